@@ -286,6 +286,13 @@ int run_cli(int argc, char** argv) {
   serve_cmd->add_option("--status-json", serve_options.status_json,
                         "JSON status lines, one a second, to this file (- for standard output)");
   serve_cmd->add_flag("--quiet,-q", serve_options.quiet, "no console status line");
+  serve_cmd->add_flag("--realtime", serve_options.realtime,
+                      "lock memory (mlockall) and run the loop under SCHED_FIFO; needs root or "
+                      "CAP_SYS_NICE");
+  serve_cmd
+      ->add_option("--rt-priority", serve_options.realtime_priority,
+                   "SCHED_FIFO priority with --realtime, 1..99")
+      ->capture_default_str();
   std::string config_out;
   CLI::App* config_cmd =
       app.add_subcommand("config", "Print every tunable parameter with its default, as TOML.");

@@ -3,6 +3,9 @@
 #include <arpa/inet.h>
 #include <fcntl.h>
 #include <netinet/in.h>
+#include <pthread.h>
+#include <sched.h>
+#include <sys/mman.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -11,18 +14,24 @@
 #include <atomic>
 #include <cctype>
 #include <cerrno>
+#include <chrono>
 #include <cmath>
 #include <csignal>
 #include <cstring>
 #include <ctime>
 #include <fstream>
 #include <iostream>
+#include <mutex>
+#include <optional>
 #include <stdexcept>
-#include <vector>
+#include <string>
+#include <string_view>
+#include <thread>
 
 #include <fmt/format.h>
 
 #include "mpcue/app/configuration.hpp"
+#include "mpcue/app/loop_statistics.hpp"
 
 namespace mpcue {
 namespace {
@@ -88,22 +97,110 @@ class UdpSocket {
   int fd_;
 };
 
-// Per-second statistics of the loop.
-struct Window {
-  std::vector<double> compute_us;  // reserved at set-up
-  std::vector<double> period_s;
-  std::uint64_t ticks = 0;
-  void clear() {
-    compute_us.clear();
-    period_s.clear();
-    ticks = 0;
-  }
+// What the status line and the JSON stream show: one window's loop figures (or the whole run's,
+// for the summary at exit) and the server's cumulative counters.
+struct StatusSnapshot {
+  double t = 0.0;  // s since start
+  LoopSummary loop;
+  ServerCounters counters;
+  MotionState state = MotionState::kParked;
+  bool input_stale = false;
 };
 
-double quantile(std::vector<double>& v, double q) {
-  if (v.empty()) return 0.0;
-  std::sort(v.begin(), v.end());
-  return v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
+std::string status_line(const StatusSnapshot& s) {
+  const ServerCounters& c = s.counters;
+  return fmt::format(
+      "t {:7.1f} s  rate {:6.1f} Hz  tick median {:6.1f} us max {:7.1f} us  period p50 {:5.2f} "
+      "p99 {:5.2f} max {:6.2f} ms  misses {}  packets {} ok {} rejected {} stale  state {}{}\n",
+      s.t, s.loop.rate, 1e6 * s.loop.compute_median, 1e6 * s.loop.compute_max,
+      1e3 * s.loop.period_p50, 1e3 * s.loop.period_p99, 1e3 * s.loop.period_max, c.deadline_misses,
+      c.decode.accepted(), c.decode.rejected(), c.stale_sequence, to_string(s.state),
+      s.input_stale ? " (no input)" : "");
+}
+
+std::string status_json(const StatusSnapshot& s, bool summary) {
+  const ServerCounters& c = s.counters;
+  std::string j = fmt::format(
+      "{{\"t\": {:.3f}, \"rate_hz\": {:.2f}, \"tick_us_median\": {:.2f}, \"tick_us_p99\": {:.2f}, "
+      "\"tick_us_max\": {:.2f}, \"period_ms_p50\": {:.3f}, \"period_ms_p99\": {:.3f}, "
+      "\"period_ms_max\": {:.3f}, \"ticks\": {}, \"deadline_misses\": {}, \"packets_ok\": {}, "
+      "\"packets_rejected\": {}, \"packets_stale\": {}, \"watchdog_trips\": {}, \"state\": \"{}\", "
+      "\"input_stale\": {}",
+      s.t, s.loop.rate, 1e6 * s.loop.compute_median, 1e6 * s.loop.compute_p99,
+      1e6 * s.loop.compute_max, 1e3 * s.loop.period_p50, 1e3 * s.loop.period_p99,
+      1e3 * s.loop.period_max, s.loop.ticks, c.deadline_misses, c.decode.accepted(),
+      c.decode.rejected(), c.stale_sequence, c.watchdog_trips, to_string(s.state),
+      s.input_stale ? "true" : "false");
+  if (summary)
+    j += fmt::format(", \"summary\": true, \"deadline_miss_rate\": {:.6f}",
+                     s.loop.deadline_miss_rate());
+  return j + "}\n";
+}
+
+// Writes the status off the real-time thread. The loop hands a snapshot over once a second with
+// try_lock, so it never waits for this thread (a snapshot that meets the lock taken is skipped);
+// this thread polls, formats and writes.
+class StatusReporter {
+ public:
+  StatusReporter(bool console, std::ostream* json)
+      : console_(console), json_(json), thread_([this] { run(); }) {}
+  ~StatusReporter() {
+    stop_.store(true);
+    thread_.join();
+  }
+  StatusReporter(const StatusReporter&) = delete;
+  StatusReporter& operator=(const StatusReporter&) = delete;
+
+  void publish(const StatusSnapshot& s) noexcept {
+    if (!mutex_.try_lock()) return;
+    pending_ = s;
+    fresh_ = true;
+    mutex_.unlock();
+  }
+
+ private:
+  void run() {
+    for (bool last = false; !last;) {
+      last = stop_.load();  // one more pass after stop: nothing published is lost
+      std::this_thread::sleep_for(std::chrono::milliseconds(last ? 0 : 50));
+      StatusSnapshot s;
+      {
+        const std::lock_guard<std::mutex> lock(mutex_);
+        if (!fresh_) continue;
+        s = pending_;
+        fresh_ = false;
+      }
+      if (console_) std::cerr << status_line(s);
+      if (json_) *json_ << status_json(s, false) << std::flush;
+    }
+  }
+
+  bool console_;
+  std::ostream* json_;
+  std::mutex mutex_;
+  StatusSnapshot pending_;
+  bool fresh_ = false;
+  std::atomic<bool> stop_{false};
+  std::thread thread_;  // last: starts once the rest is initialised
+};
+
+// --realtime: lock the process's memory (no page faults in the loop) and run the calling thread
+// under SCHED_FIFO. Set-up only; throws with what to do when the system refuses.
+void enter_real_time(int priority) {
+  if (priority < 1 || priority > 99)
+    throw std::invalid_argument("serve: --rt-priority must be in [1, 99]");
+  if (mlockall(MCL_CURRENT | MCL_FUTURE) != 0)
+    throw std::runtime_error(fmt::format(
+        "serve: --realtime: mlockall failed ({}); raise the locked-memory limit (ulimit -l, "
+        "memlock in /etc/security/limits.conf) or run with CAP_IPC_LOCK",
+        std::strerror(errno)));
+  sched_param param{};
+  param.sched_priority = priority;
+  if (const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param); err != 0)
+    throw std::runtime_error(fmt::format(
+        "serve: --realtime: SCHED_FIFO priority {} refused ({}); run as root, with CAP_SYS_NICE, "
+        "or allow rtprio in /etc/security/limits.conf",
+        priority, std::strerror(err)));
 }
 
 }  // namespace
@@ -124,6 +221,18 @@ Endpoint parse_endpoint(const std::string& text) {
     throw std::invalid_argument("serve: port out of range in '" + text + "'");
   (void)to_address(e);  // validates the host
   return e;
+}
+
+ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noexcept {
+  std::string_view text(reinterpret_cast<const char*>(datagram.data()), datagram.size());
+  const auto blank = [](char c) { return std::isspace(static_cast<unsigned char>(c)) != 0; };
+  while (!text.empty() && blank(text.front())) text.remove_prefix(1);
+  while (!text.empty() && blank(text.back())) text.remove_suffix(1);
+  if (text == "park") return ControlCommand::kPark;
+  if (text == "resume") return ControlCommand::kResume;
+  if (text == "stop") return ControlCommand::kEmergencyStop;
+  if (text == "quit") return ControlCommand::kQuit;
+  return ControlCommand::kNone;
 }
 
 int serve(const ServeOptions& o) {
@@ -157,24 +266,26 @@ int serve(const ServeOptions& o) {
   std::signal(SIGTERM, on_signal);
   if (!o.quiet)
     std::cerr << fmt::format(
-        "mpcue serve: {} telemetry on {}:{}, output to {}:{}, {} at {:g} Hz on '{}'{}\n",
+        "mpcue serve: {} telemetry on {}:{}, output to {}:{}, {} at {:g} Hz on '{}'{}{}\n",
         o.server.format, listen.host, listen.port, send_to.host, send_to.port, o.algorithm, o.rate,
-        o.platform, control_endpoint ? fmt::format(", control on {}", o.control) : "");
+        o.platform, control_endpoint ? fmt::format(", control on {}", o.control) : "",
+        o.realtime ? fmt::format(", SCHED_FIFO {}", o.realtime_priority) : "");
 
   const double T = config.sample_time;
-  Window window;
-  window.compute_us.reserve(2 * static_cast<std::size_t>(o.rate) + 16);
-  window.period_s.reserve(2 * static_cast<std::size_t>(o.rate) + 16);
+  LoopStatistics window(T), run(T);
   std::array<std::uint8_t, 2048> buffer{};
   std::array<std::uint8_t, native::kOutputPacketSize> packet{};
+  StatusSnapshot snapshot;
+  std::optional<StatusReporter> reporter;
+  reporter.emplace(!o.quiet, json);  // before --realtime: the reporter stays a normal thread
+  if (o.realtime) enter_real_time(o.realtime_priority);
   const double start = monotonic_s();
-  double next = start, last_wake = start, last_status = start;
+  double next = start, last_wake = -1.0, last_status = start;
   bool quitting = false;
-  double quit_started = 0.0;
-  std::uint64_t total_ticks = 0, total_misses = 0;
+  double quit_started = 0.0, wake = start;
   for (;;) {
     sleep_until(next);
-    const double wake = monotonic_s();
+    wake = monotonic_s();
     const bool missed = wake - next > 0.5 * T;  // started more than half a period late
     // Telemetry: everything waiting (bounded), the newest valid sample wins.
     sockaddr_in from{};
@@ -189,14 +300,12 @@ int serve(const ServeOptions& o) {
       for (int i = 0; i < 16; ++i) {
         const long n = control->receive(buffer, from);
         if (n < 0) break;
-        std::string command(reinterpret_cast<const char*>(buffer.data()),
-                            static_cast<std::size_t>(std::min<long>(n, 64)));
-        while (!command.empty() && std::isspace(static_cast<unsigned char>(command.back())))
-          command.pop_back();
-        if (command == "park") server.request_park();
-        if (command == "resume") server.request_resume();
-        if (command == "stop") server.emergency_stop();
-        if (command == "quit") g_signalled.store(true);
+        const ControlCommand command = parse_control_command(std::span<const std::uint8_t>(
+            buffer.data(), std::min<std::size_t>(static_cast<std::size_t>(n), buffer.size())));
+        if (command == ControlCommand::kPark) server.request_park();
+        if (command == ControlCommand::kResume) server.request_resume();
+        if (command == ControlCommand::kEmergencyStop) server.emergency_stop();
+        if (command == ControlCommand::kQuit) g_signalled.store(true);
       }
     }
     if ((g_signalled.load() || (o.duration > 0.0 && wake - start >= o.duration)) && !quitting) {
@@ -210,39 +319,17 @@ int serve(const ServeOptions& o) {
     native::encode_output(out, packet);
     output.send(packet, destination);
 
-    ++total_ticks;
-    total_misses += missed ? 1 : 0;
-    ++window.ticks;
-    // Within the capacity reserved at set-up: a window longer than expected (catching up after
-    // a stall) keeps its first samples rather than allocate in the loop.
-    if (window.compute_us.size() < window.compute_us.capacity()) {
-      window.compute_us.push_back(1e6 * compute);
-      window.period_s.push_back(wake - last_wake);
-    }
+    const double period = last_wake < 0.0 ? -1.0 : wake - last_wake;
+    window.record(period, compute, missed);
+    run.record(period, compute, missed);
     last_wake = wake;
     if (wake - last_status >= 1.0) {
-      const ServerCounters& c = server.counters();
-      const double rate = static_cast<double>(window.ticks) / (wake - last_status);
-      const double median = quantile(window.compute_us, 0.5),
-                   worst = quantile(window.compute_us, 1.0);
-      const double p99_period = quantile(window.period_s, 0.99);
-      if (!o.quiet)
-        std::cerr << fmt::format(
-            "t {:7.1f} s  rate {:6.1f} Hz  tick median {:6.1f} us max {:7.1f} us  period p99 "
-            "{:5.2f} ms  misses {}  packets {} ok {} rejected {} stale  state {}{}\n",
-            wake - start, rate, median, worst, 1e3 * p99_period, total_misses, c.decode.accepted(),
-            c.decode.rejected(), c.stale_sequence, to_string(server.state()),
-            server.input_stale() ? " (no input)" : "");
-      if (json)
-        *json << fmt::format(
-                     "{{\"t\": {:.3f}, \"rate_hz\": {:.2f}, \"tick_us_median\": {:.2f}, "
-                     "\"tick_us_max\": {:.2f}, \"period_ms_p99\": {:.3f}, \"deadline_misses\": {}, "
-                     "\"packets_ok\": {}, \"packets_rejected\": {}, \"packets_stale\": {}, "
-                     "\"watchdog_trips\": {}, \"state\": \"{}\", \"input_stale\": {}}}\n",
-                     wake - start, rate, median, worst, 1e3 * p99_period, total_misses,
-                     c.decode.accepted(), c.decode.rejected(), c.stale_sequence, c.watchdog_trips,
-                     to_string(server.state()), server.input_stale() ? "true" : "false")
-              << std::flush;
+      snapshot.t = wake - start;
+      snapshot.loop = window.summary(wake - last_status);
+      snapshot.counters = server.counters();
+      snapshot.state = server.state();
+      snapshot.input_stale = server.input_stale();
+      reporter->publish(snapshot);
       window.clear();
       last_status = wake;
     }
@@ -257,9 +344,14 @@ int serve(const ServeOptions& o) {
     next += T;
     if (wake - next > 1.0) next = wake;  // a long stall (suspend): do not run ticks in a burst
   }
-  if (!o.quiet)
-    std::cerr << fmt::format("mpcue serve: {} ticks, {} deadline misses; stopped {}\n", total_ticks,
-                             total_misses, to_string(server.state()));
+  reporter.reset();  // its last line is written before the summary
+  snapshot.t = wake - start;
+  snapshot.loop = run.summary(wake - start);
+  snapshot.counters = server.counters();
+  snapshot.state = server.state();
+  snapshot.input_stale = server.input_stale();
+  if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(snapshot);
+  if (json) *json << status_json(snapshot, true) << std::flush;
   return 0;
 }
 

@@ -20,10 +20,12 @@
 #include <nlohmann/json.hpp>
 #include <random>
 #include <string>
+#include <string_view>
 #include <thread>
 #include <vector>
 
 #include "mpcue/app/platform_file.hpp"
+#include "mpcue/app/serve.hpp"
 #include "mpcue/io/native_protocol.hpp"
 #include "mpcue/platform/limits.hpp"
 
@@ -41,6 +43,10 @@ int udp_socket(int bind_port) {
   }
   fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
   return fd;
+}
+
+std::size_t last_sequence_seen(const std::vector<native::OutputPacket>& outputs) {
+  return outputs.empty() ? 0 : outputs.back().sequence;
 }
 
 void send_to(int fd, int port, std::span<const std::uint8_t> bytes) {
@@ -144,9 +150,63 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   nlohmann::json last;
   for (std::string l; std::getline(in, l); ++lines) last = nlohmann::json::parse(l);
   EXPECT_GE(lines, 4);
+  // The last line is the whole run's summary.
+  EXPECT_TRUE(last.value("summary", false)) << last.dump();
   EXPECT_GT(last["packets_ok"].get<int>(), 200);
   EXPECT_GT(last["packets_rejected"].get<int>(), 5);
-  EXPECT_TRUE(last.contains("deadline_misses"));
+  EXPECT_EQ(last["ticks"].get<std::size_t>(), last_sequence_seen(outputs));
+  EXPECT_NEAR(last["rate_hz"].get<double>(), 100.0, 5.0);
+  EXPECT_NEAR(last["period_ms_p50"].get<double>(), 10.0, 1.0);
+  EXPECT_GE(last["period_ms_p99"].get<double>(), last["period_ms_p50"].get<double>());
+  EXPECT_GE(last["period_ms_max"].get<double>(), last["period_ms_p99"].get<double>());
+  EXPECT_GE(last["deadline_miss_rate"].get<double>(), 0.0);
+  EXPECT_LE(last["tick_us_median"].get<double>(), last["tick_us_max"].get<double>());
+}
+
+TEST(Serve, ControlDatagramsAreParsedWithoutSurprises) {
+  const auto parse = [](std::string_view text) {
+    return parse_control_command(std::span<const std::uint8_t>(
+        reinterpret_cast<const std::uint8_t*>(text.data()), text.size()));
+  };
+  EXPECT_EQ(parse("park"), ControlCommand::kPark);
+  EXPECT_EQ(parse("resume\n"), ControlCommand::kResume);
+  EXPECT_EQ(parse("  stop\r\n"), ControlCommand::kEmergencyStop);
+  EXPECT_EQ(parse("quit"), ControlCommand::kQuit);
+  for (const std::string_view bad : {"", "Park", "stopp", "st op", "park now", "\n"})
+    EXPECT_EQ(parse(bad), ControlCommand::kNone) << bad;
+  const std::string with_nul("stop\0", 5);  // NUL is not white space
+  EXPECT_EQ(parse(with_nul), ControlCommand::kNone);
+}
+
+// --realtime either runs (root or CAP_SYS_NICE, as here) or stops before any motion with an
+// error that says what to do; it never runs silently without it.
+TEST(Serve, RealtimeSchedulingRunsOrRefusesClearly) {
+  const int port = 40000 + static_cast<int>(getpid() % 20000);
+  const std::string cmd = fmt::format(
+      "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --realtime --duration 0.2 "
+      "--status-json - --quiet 2>&1",
+      MPCUE_CLI_PATH, port, port + 1);
+  FILE* p = popen(cmd.c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  std::string out;
+  std::array<char, 512> line{};
+  while (fgets(line.data(), line.size(), p)) out += line.data();
+  const int rc = pclose(p);
+  ASSERT_TRUE(WIFEXITED(rc)) << out;
+  if (WEXITSTATUS(rc) == 0) {
+    EXPECT_NE(out.find("\"summary\": true"), std::string::npos) << out;
+  } else {
+    EXPECT_NE(out.find("--realtime"), std::string::npos) << out;
+    EXPECT_NE(out.find("error"), std::string::npos) << out;
+  }
+  const std::string bad =
+      std::string(MPCUE_CLI_PATH) + " serve --realtime --rt-priority 0 --duration 0.1 2>&1";
+  FILE* q = popen(bad.c_str(), "r");
+  out.clear();
+  while (fgets(line.data(), line.size(), q)) out += line.data();
+  const int rc2 = pclose(q);
+  EXPECT_TRUE(WIFEXITED(rc2) && WEXITSTATUS(rc2) != 0) << out;
+  EXPECT_NE(out.find("rt-priority"), std::string::npos) << out;
 }
 
 TEST(Serve, BadOptionsGiveAClearError) {

@@ -4,6 +4,8 @@
 // (native output packets), a text control port, a status line once a second and the same as
 // JSON lines, a clean park on SIGINT/SIGTERM. docs/protocol.md describes the packets.
 
+#include <cstdint>
+#include <span>
 #include <string>
 
 #include "mpcue/app/motion_server.hpp"
@@ -17,17 +19,24 @@ struct ServeOptions {
   std::string control;  ///< control port ADDR:PORT (empty: none): "park", "resume", "stop", "quit"
   std::string algorithm = "mpc";
   std::string platform = "generic-mid";
-  std::string config;       ///< TOML file (empty: defaults)
-  double rate = 100.0;      ///< Hz; must match the configuration's control period
-  double duration = 0.0;    ///< s, then park and exit (0: until a signal or "quit")
-  std::string status_json;  ///< JSON status lines to this file ("-": standard output)
-  bool quiet = false;       ///< no console status line
+  std::string config;          ///< TOML file (empty: defaults)
+  double rate = 100.0;         ///< Hz; must match the configuration's control period
+  double duration = 0.0;       ///< s, then park and exit (0: until a signal or "quit")
+  std::string status_json;     ///< JSON status lines to this file ("-": standard output)
+  bool quiet = false;          ///< no console status line
+  bool realtime = false;       ///< lock memory and run the loop under SCHED_FIFO
+  int realtime_priority = 50;  ///< SCHED_FIFO priority, 1..99
   ServerSettings server;
 };
 
 /// Runs until a signal, "quit" or the duration; returns the process exit code. Throws
 /// std::invalid_argument / ConfigError for bad options (before any motion).
 int serve(const ServeOptions& options);
+
+/// A control-port datagram: "park", "resume", "stop" (emergency stop) or "quit", surrounding
+/// white space ignored; anything else is kNone. Real-time safe (no allocation).
+enum class ControlCommand { kNone, kPark, kResume, kEmergencyStop, kQuit };
+[[nodiscard]] ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noexcept;
 
 /// "HOST:PORT" (IPv4 dotted quad or "localhost") -> host and port; throws std::invalid_argument.
 struct Endpoint {
