@@ -1,7 +1,16 @@
 #!/usr/bin/env bash
 # Installs the Debian packages mpcue needs to build, test and plot. Idempotent: does nothing
 # (and needs no network) when everything is already installed.
+#   --with-torcs  also TORCS (`torcs`, about 330 MB), the real simulator of the live end-to-end
+#                 test; best effort: where it cannot be installed that test skips, saying so.
 set -euo pipefail
+with_torcs=0
+for arg in "$@"; do
+  case $arg in
+    --with-torcs) with_torcs=1 ;;
+    *) echo "usage: $0 [--with-torcs]" >&2; exit 2 ;;
+  esac
+done
 packages=(
   build-essential cmake pkg-config
   libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libpng-dev zlib1g-dev
@@ -11,16 +20,28 @@ packages=(
 )
 # Octave (its exact active-set qp) is the independent oracle of the solver tests.
 packages+=(octave)
-missing=()
-for p in "${packages[@]}"; do
-  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
-done
-if [ ${#missing[@]} -eq 0 ]; then
-  exit 0
-fi
-echo "mpcue: installing ${missing[*]}" >&2
+missing_of() {
+  local p
+  for p in "$@"; do
+    dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || echo "$p"
+  done
+}
 sudo_cmd=()
 if [ "$(id -u)" -ne 0 ]; then sudo_cmd=(sudo); fi
 export DEBIAN_FRONTEND=noninteractive
-"${sudo_cmd[@]}" apt-get update -qq
-"${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+updated=0
+apt_install() {
+  if [ $updated -eq 0 ]; then "${sudo_cmd[@]}" apt-get update -qq && updated=1; fi
+  "${sudo_cmd[@]}" apt-get install -y -qq --no-install-recommends "$@" >/dev/null
+}
+mapfile -t missing < <(missing_of "${packages[@]}")
+if [ ${#missing[@]} -gt 0 ]; then
+  echo "mpcue: installing ${missing[*]}" >&2
+  apt_install "${missing[@]}"
+fi
+if [ $with_torcs -eq 1 ] && [ -n "$(missing_of torcs)" ]; then
+  echo "mpcue: installing torcs (for the live end-to-end test)" >&2
+  apt_install torcs || echo "mpcue: warning: TORCS could not be installed; the live TORCS test" \
+    "(LiveTorcs.*) will skip" >&2
+fi
+exit 0

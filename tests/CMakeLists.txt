@@ -23,7 +23,17 @@ foreach(stage IN LISTS MPCUE_STAGES)
       MPCUE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
       MPCUE_PYTHON="/usr/bin/python3")
-    gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    if(stage STREQUAL "app")
+      # The live TORCS test (tests/app/live_torcs_test.cpp) keeps real time for a whole lap: it
+      # runs alone (RUN_SERIAL), so that the other tests' load does not count as its jitter.
+      gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 TEST_FILTER "-LiveTorcs.*" PROPERTIES TIMEOUT 600)
+      add_test(NAME LiveTorcs.ServesAWholeLapInsideTheLimits
+               COMMAND test_app --gtest_filter=LiveTorcs.ServesAWholeLapInsideTheLimits)
+      set_tests_properties(LiveTorcs.ServesAWholeLapInsideTheLimits PROPERTIES
+        RUN_SERIAL TRUE TIMEOUT 900 LABELS live SKIP_REGULAR_EXPRESSION "\\[  SKIPPED \\]")
+    else()
+      gtest_discover_tests(test_${stage} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+    endif()
   endif()
 endforeach()
 
