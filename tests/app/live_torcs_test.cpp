@@ -242,8 +242,10 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
   EXPECT_NEAR(summary["rate_hz"].get<double>(), 100.0, 1.0);
   EXPECT_NEAR(summary["period_ms_p50"].get<double>(), 10.0, 0.5);
   EXPECT_NEAR(1e3 * arrival_p50, 10.0, 0.5);
-  // Generous for a shared CI machine without real-time priority; the figures are printed.
-  EXPECT_LT(summary["deadline_miss_rate"].get<double>(), 0.05);
+  // Generous: on this project's shared 2-core VMs a bare 100 Hz clock_nanosleep loop under
+  // SCHED_FIFO already wakes more than 5 ms late on 2.5 % of its periods (cyclictest: max 114 ms),
+  // and the live lap measured 1.7-4 %. A server that cannot keep up misses nearly every tick.
+  EXPECT_LT(summary["deadline_miss_rate"].get<double>(), 0.10);
   EXPECT_EQ(summary["packets_rejected"].get<int>(), 0);
   EXPECT_GT(summary["packets_ok"].get<double>(), 0.9 * static_cast<double>(lap.samples.size()));
   // The platform cues for (nearly) the whole lap: everything but the start ramp and the park.
