@@ -350,10 +350,11 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
   RecordProperty("figures", figures);
   // Surge, sway, heave and pitch are pinned by the specific force they render; measured 0.98-1.
   for (const std::size_t a : {0u, 1u, 2u, 4u}) EXPECT_GT(replay[a], 0.9) << names[a];
-  // Roll and yaw are the same motion for the first 30 s (correlation 1.000) and then drift apart
-  // (measured 0.80 and 0.85 over the lap): a live tick now and then takes a sample one period
-  // early or late, and the weakly weighted tilt and yaw, shaped by the actuator envelope (which
-  // alters a third of the ticks on this rig), do not forget it. Still clearly the same motion.
+  // Roll and yaw agree closely at first (within 0.1 mrad for 8 s) and then drift apart
+  // (measured 0.80 and 0.85 over the lap): the inputs differ slightly (the CSV's 5 significant
+  // digits against the packets' float32, now and then a sample taken a period early or late),
+  // and the weakly weighted tilt and yaw, shaped by the actuator envelope (which alters a third
+  // of the ticks on this rig), let such differences grow. Still clearly the same motion.
   for (const std::size_t a : {3u, 5u}) EXPECT_GT(replay[a], 0.6) << names[a];
 }
 
