@@ -282,7 +282,7 @@ int serve(const ServeOptions& o) {
   const double start = monotonic_s();
   double next = start, last_wake = -1.0, last_status = start;
   bool quitting = false;
-  double quit_started = 0.0, wake = start;
+  double quit_started = 0.0, wake = 0.0;  // set at every wake-up
   for (;;) {
     sleep_until(next);
     wake = monotonic_s();
