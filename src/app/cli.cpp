@@ -267,6 +267,10 @@ int run_cli(int argc, char** argv) {
                    "telemetry format: mpcue, torcs, forza, beamng")
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve_options.rate, "control rate, Hz")->capture_default_str();
+  serve_cmd->add_option("--output-rate", serve_options.output_rate,
+                        "output packets per second, a whole multiple of --rate (e.g. 1000): "
+                        "between control ticks the last command is carried forward with its "
+                        "velocity and acceleration (default: --rate)");
   serve_cmd->add_option("--algorithm", serve_options.algorithm, "washout or mpc")
       ->capture_default_str();
   serve_cmd->add_option("--platform", serve_options.platform, "platform preset or TOML file")

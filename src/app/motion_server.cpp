@@ -1,5 +1,6 @@
 #include "mpcue/app/motion_server.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <stdexcept>
 
@@ -18,7 +19,12 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
     throw std::invalid_argument("serve: input timeout must be finite and > 0 s");
   if (!(std::isfinite(settings.park_after) && settings.park_after >= settings.input_timeout))
     throw std::invalid_argument("serve: park_after must be finite and >= the input timeout");
-  if (platform.hexapod) supervisor_.emplace(*platform.hexapod, config.sample_time);
+  if (platform.hexapod) {
+    supervisor_.emplace(*platform.hexapod, config.sample_time);
+    strokes_ = platform.hexapod->actuators;
+  }
+  limits_ = platform.limits;
+  last_command_ = supervisor_ ? supervisor_->envelope().command() : cartesian_;
 }
 
 void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
@@ -80,6 +86,7 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
     cartesian_.pose = r.command;
     cartesian_.limited = r.limited;
     out_ = native::make_output(++sequence_, t, cartesian_, state(), status);
+    remember(cartesian_, status);
     return out_;
   }
 
@@ -100,6 +107,55 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
   const ActuatorCommand& command = machine.tick(cueing);
   if (command.limited) status |= native::kEnvelopeLimited;
   out_ = native::make_output(++sequence_, t, command, machine.state(), status);
+  remember(command, status);
+  return out_;
+}
+
+void MotionServer::remember(const ActuatorCommand& command, std::uint16_t status) noexcept {
+  last_command_ = command;
+  last_state_ = state();
+  last_status_ = static_cast<std::uint16_t>(status & ~native::kDeadlineMissed);
+}
+
+namespace {
+
+// Position and velocity after tau at constant acceleration, stopping at rest rather than
+// reversing when the acceleration brakes the motion (an axis or leg braking to a halt).
+AxisState carry_forward(double p, double v, double a, double tau) noexcept {
+  if (v * a < 0.0) tau = std::min(tau, -v / a);
+  AxisState s;
+  s.position = p + v * tau + 0.5 * a * tau * tau;
+  s.velocity = v + a * tau;
+  s.acceleration = a;
+  return s;
+}
+
+}  // namespace
+
+const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noexcept {
+  tau = std::isfinite(tau) ? std::clamp(tau, 0.0, chain_.sample_time()) : 0.0;
+  ActuatorCommand c = last_command_;
+  const bool in_box = !supervisor_ || last_state_ == MotionState::kCueing;
+  for (std::size_t i = 0; i < c.pose.axes.size(); ++i) {
+    AxisState& s = c.pose.axes[i];
+    s = carry_forward(s.position, s.velocity, s.acceleration, tau);
+    if (in_box) {
+      const AxisLimits& l = limits_.axes[i];
+      s.position = std::clamp(s.position, l.min_position, l.max_position);
+      s.velocity = std::clamp(s.velocity, -l.max_velocity, l.max_velocity);
+    }
+  }
+  if (supervisor_) {
+    for (std::size_t i = 0; i < c.legs.size(); ++i) {
+      LegState& leg = c.legs[i];
+      const AxisState n = carry_forward(leg.length, leg.velocity, leg.acceleration, tau);
+      const ActuatorLimits& l = strokes_[i];
+      leg.length = std::clamp(n.position, l.min_length, l.max_length);
+      leg.velocity = std::clamp(n.velocity, -l.max_velocity, l.max_velocity);
+    }
+  }
+  out_ = native::make_output(++sequence_, t, c, last_state_,
+                             static_cast<std::uint16_t>(last_status_ | native::kExtrapolated));
   return out_;
 }
 

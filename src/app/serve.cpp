@@ -242,6 +242,12 @@ int serve(const ServeOptions& o) {
     throw std::invalid_argument("serve: --rate must be in [10, 2000] Hz");
   config.sample_time = 1.0 / o.rate;
   if (!(o.duration >= 0.0)) throw std::invalid_argument("serve: --duration must be >= 0");
+  const double output_rate = o.output_rate > 0.0 ? o.output_rate : o.rate;
+  const long per_tick = std::lround(output_rate / o.rate);  // packets per control period
+  if (!(std::isfinite(output_rate) && output_rate <= 2000.0 && per_tick >= 1 &&
+        std::abs(static_cast<double>(per_tick) * o.rate - output_rate) <= 1e-6 * output_rate))
+    throw std::invalid_argument(
+        "serve: --output-rate must be a whole multiple of --rate, at most 2000 Hz");
   const Endpoint listen = parse_endpoint(o.listen), send_to = parse_endpoint(o.send);
   std::optional<in_addr> source;
   if (!o.source.empty()) source = to_address({o.source, 1}).sin_addr;
@@ -266,8 +272,9 @@ int serve(const ServeOptions& o) {
   std::signal(SIGTERM, on_signal);
   if (!o.quiet)
     std::cerr << fmt::format(
-        "mpcue serve: {} telemetry on {}:{}, output to {}:{}, {} at {:g} Hz on '{}'{}{}\n",
-        o.server.format, listen.host, listen.port, send_to.host, send_to.port, o.algorithm, o.rate,
+        "mpcue serve: {} telemetry on {}:{}, output to {}:{}{}, {} at {:g} Hz on '{}'{}{}\n",
+        o.server.format, listen.host, listen.port, send_to.host, send_to.port,
+        per_tick > 1 ? fmt::format(" at {:g} Hz", output_rate) : "", o.algorithm, o.rate,
         o.platform, control_endpoint ? fmt::format(", control on {}", o.control) : "",
         o.realtime ? fmt::format(", SCHED_FIFO {}", o.realtime_priority) : "");
 
@@ -280,12 +287,25 @@ int serve(const ServeOptions& o) {
   reporter.emplace(!o.quiet, json);  // before --realtime: the reporter stays a normal thread
   if (o.realtime) enter_real_time(o.realtime_priority);
   const double start = monotonic_s();
+  const double T_out = T / static_cast<double>(per_tick);
   double next = start, last_wake = -1.0, last_status = start;
   bool quitting = false;
   double quit_started = 0.0, wake = 0.0;  // set at every wake-up
+  long slot = 0;                          // 0: a control tick; 1 .. per_tick - 1: between ticks
   for (;;) {
     sleep_until(next);
     wake = monotonic_s();
+    if (slot != 0) {
+      // Between control ticks: the last command carried forward to now.
+      const double tau = wake - last_wake;
+      if (tau < T) {
+        native::encode_output(server.extrapolate(wake - start, tau), packet);
+        output.send(packet, destination);
+      }
+      slot = (slot + 1) % per_tick;
+      next += T_out;
+      continue;
+    }
     const bool missed = wake - next > 0.5 * T;  // started more than half a period late
     // Telemetry: everything waiting (bounded), the newest valid sample wins.
     sockaddr_in from{};
@@ -341,8 +361,12 @@ int serve(const ServeOptions& o) {
                             : wake - quit_started > 3.0;
       if (done || wake - quit_started > 15.0) break;
     }
-    next += T;
-    if (wake - next > 1.0) next = wake;  // a long stall (suspend): do not run ticks in a burst
+    next += T_out;
+    slot = (slot + 1) % per_tick;
+    if (wake - next > 1.0) {  // a long stall (suspend): do not run ticks in a burst
+      next = wake;
+      slot = 0;
+    }
   }
   reporter.reset();  // its last line is written before the summary
   snapshot.t = wake - start;

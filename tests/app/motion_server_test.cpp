@@ -272,3 +272,83 @@ TEST(MotionServer, SoakTenMinutesOfRealTelemetryWithLossBurstsAndGarbage) {
 
 }  // namespace
 }  // namespace mpcue
+
+namespace mpcue {
+namespace {
+
+// `serve --output-rate`: nine packets between every two control ticks of the TORCS lap, on a
+// Cartesian platform and on a hexapod through the MPC. Every packet stays inside the limits
+// (the legs inside their strokes; the pose inside the box where the tick's was), an unclamped
+// packet is the tick's command carried forward at constant acceleration (the closed form), and
+// the motion is smoother for it: the step from the last packet before a tick to the tick is a
+// fraction of the step between ticks that a controller holding each command would see.
+TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTheSteps) {
+  const std::filesystem::path log =
+      std::filesystem::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
+  if (!std::filesystem::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+  const std::vector<VehicleSample> lap = read_vehicle_log(log).samples;
+  for (const std::string platform_name : {"generic-mid", "generic-hexapod"}) {
+    SCOPED_TRACE(platform_name);
+    const PlatformDescription platform = resolve_platform_description(platform_name);
+    MotionServer s(default_configuration(), "mpc", platform, ServerSettings{});
+    const double T = s.sample_time();
+    const int per_tick = 10;
+    double held_step = 0.0, extrapolated_step = 0.0;  // sway, m, largest over the lap
+    int closed_form_checks = 0;
+    long allocations = 0;
+    native::OutputPacket previous_tick, last_between;
+    for (std::size_t k = 0; k < 3000; ++k) {
+      s.receive(packet(static_cast<std::uint32_t>(k + 1), lap[k]));
+      const native::OutputPacket tick = on_the_wire(s.tick(T * static_cast<double>(k)));
+      if (k > 0 && tick.state == MotionState::kCueing &&
+          previous_tick.state == MotionState::kCueing) {
+        const double at_tick = tick.pose[Axis::kSway].position;
+        held_step =
+            std::max(held_step, std::abs(at_tick - previous_tick.pose[Axis::kSway].position));
+        extrapolated_step = std::max(extrapolated_step,
+                                     std::abs(at_tick - last_between.pose[Axis::kSway].position));
+      }
+      const long before = test_support::allocations();
+      for (int j = 1; j < per_tick; ++j) {
+        const double tau = T * j / per_tick;
+        const native::OutputPacket p =
+            on_the_wire(s.extrapolate(T * static_cast<double>(k) + tau, tau));
+        ASSERT_EQ(p.sequence, tick.sequence + static_cast<std::uint32_t>(j));
+        ASSERT_TRUE(p.status & native::kExtrapolated);
+        ASSERT_EQ(p.state, tick.state);
+        const bool box = !platform.hexapod || tick.state == MotionState::kCueing;
+        if (box) {
+          ASSERT_TRUE(contains(platform.limits, p.pose, 1e-9)) << "tick " << k << " + " << j;
+        }
+        if (platform.hexapod) {
+          for (std::size_t leg = 0; leg < kLegs; ++leg) {
+            ASSERT_GE(p.leg_lengths[leg], platform.hexapod->actuators[leg].min_length - 1e-12);
+            ASSERT_LE(p.leg_lengths[leg], platform.hexapod->actuators[leg].max_length + 1e-12);
+          }
+        }
+        // The closed form where neither a limit nor a halt intervenes.
+        const AxisState& a = tick.pose[Axis::kSway];
+        const AxisLimits& l = platform.limits[Axis::kSway];
+        const double expected = a.position + a.velocity * tau + 0.5 * a.acceleration * tau * tau;
+        if (a.velocity * a.acceleration >= 0.0 && expected > l.min_position &&
+            expected < l.max_position) {
+          ASSERT_NEAR(p.pose[Axis::kSway].position, expected, 1e-12);
+          ++closed_form_checks;
+        }
+        last_between = p;
+      }
+      allocations += test_support::allocations() - before;
+      previous_tick = tick;
+    }
+    std::printf("%s: largest sway step at a tick %.3g mm held, %.3g mm extrapolated\n",
+                platform_name.c_str(), 1e3 * held_step, 1e3 * extrapolated_step);
+    EXPECT_EQ(allocations, 0);
+    EXPECT_GT(closed_form_checks, 1000);
+    ASSERT_GT(held_step, 1e-4);
+    EXPECT_LT(extrapolated_step, 0.3 * held_step)
+        << "held " << held_step << " m, extrapolated " << extrapolated_step << " m";
+  }
+}
+
+}  // namespace
+}  // namespace mpcue

@@ -163,6 +163,77 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   EXPECT_LE(last["tick_us_median"].get<double>(), last["tick_us_max"].get<double>());
 }
 
+// --output-rate 500: five packets per control period, four of them carried forward between
+// ticks; all inside the limits, numbered in order, at the output rate.
+TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
+  const int base = 24000 + static_cast<int>(getpid() % 20000);
+  const int telemetry_port = base, output_port = base + 1;
+  const int receiver = udp_socket(output_port);
+  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
+  const int sender = udp_socket(0);
+  const std::string cmd = fmt::format(
+      "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform generic-mid "
+      "--output-rate 500 --duration 2 --quiet 2>&1",
+      MPCUE_CLI_PATH, telemetry_port, output_port);
+  std::atomic<bool> exited{false};
+  std::string server_output;
+  int rc = -1;
+  std::thread waiter([&] {
+    FILE* server = popen(cmd.c_str(), "r");
+    std::array<char, 512> line{};
+    while (server && fgets(line.data(), line.size(), server)) server_output += line.data();
+    rc = server ? pclose(server) : -1;
+    exited.store(true);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  std::vector<native::OutputPacket> outputs;
+  std::array<std::uint8_t, 512> buf{};
+  const auto t0 = std::chrono::steady_clock::now();
+  for (int k = 0; !exited.load(); ++k) {
+    if (k < 200) {  // 2 s of a left turn at 100 Hz
+      VehicleSample v;
+      v.t = 0.01 * k;
+      v.velocity = {20.0, 0.0, 0.0};
+      v.specific_force = {0.0, 3.0, kGravity};
+      v.angular_velocity = {0.0, 0.0, 0.15};
+      std::array<std::uint8_t, native::kInputPacketSize> bytes{};
+      native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
+      send_to(sender, telemetry_port, bytes);
+    }
+    for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
+      native::OutputPacket p;
+      if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) ==
+          DecodeStatus::kOk)
+        outputs.push_back(p);
+    }
+    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
+  }
+  waiter.join();
+  for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
+    native::OutputPacket p;
+    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) == DecodeStatus::kOk)
+      outputs.push_back(p);
+  }
+  close(sender);
+  close(receiver);
+  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << server_output;
+  // 2 s plus the 3 s wash-out at 500 packets a second; loose for a loaded machine.
+  ASSERT_GT(outputs.size(), 2000u);
+  EXPECT_LT(outputs.size(), 2700u);
+  const PlatformLimits limits = resolve_platform("generic-mid");
+  std::size_t between = 0;
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    ASSERT_TRUE(contains(limits, outputs[i].pose, 1e-9)) << "packet " << i;
+    if (i > 0) {
+      EXPECT_GT(outputs[i].sequence, outputs[i - 1].sequence);
+      EXPECT_GE(outputs[i].t, outputs[i - 1].t);
+    }
+    between += (outputs[i].status & native::kExtrapolated) ? 1 : 0;
+  }
+  const double share = static_cast<double>(between) / static_cast<double>(outputs.size());
+  EXPECT_NEAR(share, 0.8, 0.05);
+}
+
 TEST(Serve, ControlDatagramsAreParsedWithoutSurprises) {
   const auto parse = [](std::string_view text) {
     return parse_control_command(std::span<const std::uint8_t>(
@@ -210,8 +281,9 @@ TEST(Serve, RealtimeSchedulingRunsOrRefusesClearly) {
 }
 
 TEST(Serve, BadOptionsGiveAClearError) {
-  for (const std::string args : {"--listen nowhere", "--listen 127.0.0.1:99999", "--rate 0",
-                                 "--format carrier-pigeon", "--platform no-such-rig"}) {
+  for (const std::string args :
+       {"--listen nowhere", "--listen 127.0.0.1:99999", "--rate 0", "--format carrier-pigeon",
+        "--platform no-such-rig", "--output-rate 150", "--output-rate 4000"}) {
     const std::string cmd = std::string(MPCUE_CLI_PATH) + " serve --duration 0.1 " + args + " 2>&1";
     FILE* p = popen(cmd.c_str(), "r");
     std::string out;

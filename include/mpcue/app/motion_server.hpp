@@ -13,6 +13,7 @@
 // after `park_after`. A sample with the simulator's paused flag parks a hexapod at once. Input
 // resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again.
 
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -56,6 +57,14 @@ class MotionServer {
   /// and inside the platform's limits whatever was received.
   const native::OutputPacket& tick(double t, bool deadline_missed = false) noexcept;
 
+  /// Between two ticks, for a platform that wants packets faster than the control rate (`serve
+  /// --output-rate`): the last tick's command carried `tau` s forward (0 <= tau <= the control
+  /// period) with its own velocity and acceleration, p + v tau + a tau^2 / 2, v + a tau, never
+  /// past the rest an axis or leg is braking to; legs clamped into their strokes and velocity
+  /// limits, the pose into the Cartesian box (a hexapod's only while cueing: its park pose lies
+  /// below the box). Same state and status as that tick, plus native::kExtrapolated. Real-time.
+  const native::OutputPacket& extrapolate(double t, double tau) noexcept;
+
   /// Operator commands (the control port): park and stay parked, resume cueing, emergency stop.
   void request_park() noexcept;
   void request_resume() noexcept;
@@ -69,6 +78,8 @@ class MotionServer {
   [[nodiscard]] double sample_time() const noexcept { return chain_.sample_time(); }
 
  private:
+  void remember(const ActuatorCommand& command, std::uint16_t status) noexcept;
+
   std::unique_ptr<TelemetryAdapter> adapter_;
   ServerSettings settings_;
   MotionCueingChain chain_;
@@ -85,6 +96,11 @@ class MotionServer {
   bool stopped_ = false;  // emergency stop (Cartesian platforms: washed out and held)
   std::uint32_t sequence_ = 0;
   ActuatorCommand cartesian_;  // Cartesian platforms: the chain's command, no legs
+  PlatformLimits limits_;
+  std::array<ActuatorLimits, kLegs> strokes_{};  // hexapods
+  ActuatorCommand last_command_;                 // what the last tick sent, for extrapolate()
+  MotionState last_state_ = MotionState::kParked;
+  std::uint16_t last_status_ = 0;
   ServerCounters counters_;
   native::OutputPacket out_;
 };

@@ -21,6 +21,7 @@ struct ServeOptions {
   std::string platform = "generic-mid";
   std::string config;          ///< TOML file (empty: defaults)
   double rate = 100.0;         ///< Hz; must match the configuration's control period
+  double output_rate = 0.0;    ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
   double duration = 0.0;       ///< s, then park and exit (0: until a signal or "quit")
   std::string status_json;     ///< JSON status lines to this file ("-": standard output)
   bool quiet = false;          ///< no console status line

@@ -79,6 +79,7 @@ enum OutputStatus : std::uint16_t {
   kInputStale = 1u << 1,       ///< no valid input within the server's timeout
   kInputPaused = 1u << 2,      ///< the simulator says it is paused
   kDeadlineMissed = 1u << 3,   ///< this tick started late
+  kExtrapolated = 1u << 4,     ///< a packet between control ticks (serve --output-rate)
 };
 
 /// Motion states on the wire: fixed numbers, independent of the C++ enum's order.
