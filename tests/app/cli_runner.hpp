@@ -1,9 +1,11 @@
 #pragma once
-// Helpers of the end-to-end tests that run the real CLI (MPCUE_CLI_PATH): run it, make a fresh
-// output folder, read its metrics.json and trajectory.csv.
+// Helpers of the end-to-end tests that run the real CLI (MPCUE_CLI_PATH): run it (to its end, or
+// in the background while the test plays simulator and controller), make a fresh output folder,
+// read its metrics.json and trajectory.csv.
 #include <gtest/gtest.h>
 
 #include <array>
+#include <atomic>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
 namespace mpcue::cli_test {
@@ -22,16 +25,45 @@ struct Outcome {
   std::string output;  // stdout and stderr
 };
 
-/// Runs `mpcue ARGS` and returns its exit code and output.
-inline Outcome run(const std::string& args) {
-  const std::string cmd = std::string(MPCUE_CLI_PATH) + " " + args + " 2>&1";
-  FILE* pipe = popen(cmd.c_str(), "r");
+/// Runs a shell command to its end; its exit code and output (stdout and stderr).
+inline Outcome run_shell(const std::string& command) {
+  FILE* pipe = popen((command + " 2>&1").c_str(), "r");
   std::string out;
   std::array<char, 4096> buf{};
   while (pipe && fgets(buf.data(), buf.size(), pipe)) out += buf.data();
   const int status = pipe ? pclose(pipe) : -1;
   return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, out};
 }
+
+/// Runs `mpcue ARGS` and returns its exit code and output.
+inline Outcome run(const std::string& args) {
+  return run_shell(std::string(MPCUE_CLI_PATH) + " " + args);
+}
+
+/// A shell command (stderr joined to stdout) run to its end on its own thread, so that the test
+/// can meanwhile talk to it; its output and exit code once done(). The destructor waits for it.
+class BackgroundCommand {
+ public:
+  explicit BackgroundCommand(const std::string& command)
+      : thread_([this, command] {
+          const Outcome o = run_shell(command);
+          output_ = o.output;
+          exit_code_ = o.exit_code;
+          done_.store(true);
+        }) {}
+  ~BackgroundCommand() { thread_.join(); }
+  BackgroundCommand(const BackgroundCommand&) = delete;
+  BackgroundCommand& operator=(const BackgroundCommand&) = delete;
+  [[nodiscard]] bool done() const { return done_.load(); }
+  [[nodiscard]] int exit_code() const { return exit_code_; }           ///< valid once done()
+  [[nodiscard]] const std::string& output() const { return output_; }  ///< valid once done()
+
+ private:
+  std::string output_;
+  int exit_code_ = -1;
+  std::atomic<bool> done_{false};
+  std::thread thread_;  // last: starts once the rest is initialised
+};
 
 /// An empty folder path under the test's temporary directory (removed if it exists).
 inline fs::path fresh_dir(const std::string& prefix, const std::string& name) {

@@ -45,33 +45,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kTorcs = "/usr/games/torcs";
 
-// The output of a shell command, run to its end on its own thread.
-class Process {
- public:
-  explicit Process(const std::string& command)
-      : thread_([this, command] {
-          FILE* p = popen((command + " 2>&1").c_str(), "r");
-          std::array<char, 512> line{};
-          while (p && fgets(line.data(), line.size(), p)) output_ += line.data();
-          const int status = p ? pclose(p) : -1;
-          exit_code_ = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-          done_.store(true);
-        }) {}
-  ~Process() { thread_.join(); }
-  Process(const Process&) = delete;
-  Process& operator=(const Process&) = delete;
-  [[nodiscard]] bool done() const { return done_.load(); }
-  // Valid once done().
-  [[nodiscard]] int exit_code() const { return exit_code_; }
-  [[nodiscard]] const std::string& output() const { return output_; }
-
- private:
-  std::string output_;
-  int exit_code_ = -1;
-  std::atomic<bool> done_{false};
-  std::thread thread_;
-};
-
 int bound_udp_socket(int port) {
   const int fd = socket(AF_INET, SOCK_DGRAM, 0);
   const int buffer = 4 << 20;  // the test thread may be descheduled; lose nothing meanwhile
@@ -170,14 +143,14 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
     }
   };
 
-  std::optional<Process> server;
+  std::optional<cli_test::BackgroundCommand> server;
   server.emplace(fmt::format(
       "{} serve --format torcs --listen 127.0.0.1:{} --send 127.0.0.1:{} --control 127.0.0.1:{} "
       "--algorithm mpc --platform {} --status-json {} --quiet",
       MPCUE_CLI_PATH, telemetry_port, output_port, control_port, platform, status.string()));
   std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the server binds
   ASSERT_FALSE(server->done()) << server->output();
-  std::optional<Process> torcs;
+  std::optional<cli_test::BackgroundCommand> torcs;
   torcs.emplace(fmt::format("TLM_UDP={} TLM_REALTIME=1 {} {} berniw 1 {} 5", telemetry_port,
                             record.string(), track, telemetry_csv.string()));
   while (!torcs->done() && now() < 400.0) drain(20);

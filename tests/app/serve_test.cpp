@@ -24,6 +24,7 @@
 #include <thread>
 #include <vector>
 
+#include "app/cli_runner.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/app/serve.hpp"
 #include "mpcue/io/native_protocol.hpp"
@@ -57,6 +58,40 @@ void send_to(int fd, int port, std::span<const std::uint8_t> bytes) {
   (void)sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
 }
 
+// Telemetry sample k (100 Hz) of a steady left turn, as a native packet.
+std::array<std::uint8_t, native::kInputPacketSize> left_turn_packet(int k) {
+  VehicleSample v;
+  v.t = 0.01 * k;
+  v.velocity = {20.0, 0.0, 0.0};
+  v.specific_force = {0.0, 3.0, kGravity};
+  v.angular_velocity = {0.0, 0.0, 0.15};
+  std::array<std::uint8_t, native::kInputPacketSize> bytes{};
+  native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
+  return bytes;
+}
+
+// Every output packet waiting on the (non-blocking) receiver, decoded.
+void drain(int receiver, std::vector<native::OutputPacket>& outputs) {
+  std::array<std::uint8_t, 512> buf{};
+  for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
+    native::OutputPacket p;
+    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) == DecodeStatus::kOk)
+      outputs.push_back(p);
+  }
+}
+
+// Keeps receiving until the server has exited (the socket buffer holds only a few hundred
+// packets), then checks that it exited cleanly.
+void receive_until_exit(const cli_test::BackgroundCommand& server, int receiver,
+                        std::vector<native::OutputPacket>& outputs) {
+  while (!server.done()) {
+    drain(receiver, outputs);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  drain(receiver, outputs);
+  EXPECT_EQ(server.exit_code(), 0) << server.output();
+}
+
 TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   const int base = 20000 + static_cast<int>(getpid() % 20000);
   const int telemetry_port = base, output_port = base + 1;
@@ -66,67 +101,32 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   const std::filesystem::path status =
       std::filesystem::path(testing::TempDir()) / "mpcue_serve_status.jsonl";
   std::filesystem::remove(status);
-  const std::string cmd = fmt::format(
-      "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform "
-      "generic-mid --duration 4 --quiet --status-json {} 2>&1",
-      MPCUE_CLI_PATH, telemetry_port, output_port, status.string());
-  FILE* server = popen(cmd.c_str(), "r");
-  ASSERT_NE(server, nullptr);
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the server binds
-
   std::vector<native::OutputPacket> outputs;
-  const auto drain = [&] {
-    std::array<std::uint8_t, 512> buf{};
-    for (;;) {
-      const ssize_t n = recv(receiver, buf.data(), buf.size(), 0);
-      if (n < 0) break;
-      native::OutputPacket p;
-      if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) ==
-          DecodeStatus::kOk)
-        outputs.push_back(p);
+  {
+    const cli_test::BackgroundCommand server(
+        fmt::format("{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform "
+                    "generic-mid --duration 4 --quiet --status-json {}",
+                    MPCUE_CLI_PATH, telemetry_port, output_port, status.string()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the server binds
+    std::mt19937 rng(9);
+    std::uniform_real_distribution<double> u(0.0, 1.0);
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 250; ++k) {  // 2.5 s of telemetry at 100 Hz
+      const auto bytes = left_turn_packet(k);
+      if (u(rng) > 0.1) send_to(sender, telemetry_port, bytes);  // 10 % lost
+      if (u(rng) < 0.1) send_to(sender, telemetry_port, bytes);  // duplicated
+      if (u(rng) < 0.1) {
+        std::array<std::uint8_t, 37> junk{};
+        for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+        send_to(sender, telemetry_port, junk);
+      }
+      drain(receiver, outputs);
+      std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
     }
-  };
-  std::mt19937 rng(9);
-  std::uniform_real_distribution<double> u(0.0, 1.0);
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; k < 250; ++k) {  // 2.5 s of telemetry at 100 Hz
-    VehicleSample v;
-    v.t = 0.01 * k;
-    v.velocity = {20.0, 0.0, 0.0};
-    v.specific_force = {0.0, 3.0, kGravity};
-    v.angular_velocity = {0.0, 0.0, 0.15};
-    std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-    native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
-    if (u(rng) > 0.1) send_to(sender, telemetry_port, bytes);  // 10 % lost
-    if (u(rng) < 0.1) send_to(sender, telemetry_port, bytes);  // duplicated
-    if (u(rng) < 0.1) {
-      std::array<std::uint8_t, 37> junk{};
-      for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
-      send_to(sender, telemetry_port, junk);
-    }
-    drain();
-    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
+    receive_until_exit(server, receiver, outputs);
   }
-  // Keep receiving while the server washes out and exits (the socket buffer holds only a few
-  // hundred packets).
-  std::string server_output;
-  int rc = -1;
-  std::atomic<bool> exited{false};
-  std::thread waiter([&] {
-    std::array<char, 512> line{};
-    while (fgets(line.data(), line.size(), server)) server_output += line.data();
-    rc = pclose(server);
-    exited.store(true);
-  });
-  while (!exited.load()) {
-    drain();
-    std::this_thread::sleep_for(std::chrono::milliseconds(5));
-  }
-  waiter.join();
-  drain();
   close(sender);
   close(receiver);
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << server_output;
 
   // 4 s plus the 3 s wash-out before exit at 100 Hz; loose bounds for a loaded machine.
   EXPECT_GT(outputs.size(), 450u);
@@ -171,52 +171,23 @@ TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
   const int receiver = udp_socket(output_port);
   ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
   const int sender = udp_socket(0);
-  const std::string cmd = fmt::format(
-      "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform generic-mid "
-      "--output-rate 500 --duration 2 --quiet 2>&1",
-      MPCUE_CLI_PATH, telemetry_port, output_port);
-  std::atomic<bool> exited{false};
-  std::string server_output;
-  int rc = -1;
-  std::thread waiter([&] {
-    FILE* server = popen(cmd.c_str(), "r");
-    std::array<char, 512> line{};
-    while (server && fgets(line.data(), line.size(), server)) server_output += line.data();
-    rc = server ? pclose(server) : -1;
-    exited.store(true);
-  });
-  std::this_thread::sleep_for(std::chrono::milliseconds(200));
   std::vector<native::OutputPacket> outputs;
-  std::array<std::uint8_t, 512> buf{};
-  const auto t0 = std::chrono::steady_clock::now();
-  for (int k = 0; !exited.load(); ++k) {
-    if (k < 200) {  // 2 s of a left turn at 100 Hz
-      VehicleSample v;
-      v.t = 0.01 * k;
-      v.velocity = {20.0, 0.0, 0.0};
-      v.specific_force = {0.0, 3.0, kGravity};
-      v.angular_velocity = {0.0, 0.0, 0.15};
-      std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-      native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
-      send_to(sender, telemetry_port, bytes);
+  {
+    const cli_test::BackgroundCommand server(
+        fmt::format("{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform "
+                    "generic-mid --output-rate 500 --duration 2 --quiet",
+                    MPCUE_CLI_PATH, telemetry_port, output_port));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the server binds
+    const auto t0 = std::chrono::steady_clock::now();
+    for (int k = 0; k < 200; ++k) {  // 2 s of a left turn at 100 Hz
+      send_to(sender, telemetry_port, left_turn_packet(k));
+      drain(receiver, outputs);
+      std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
     }
-    for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
-      native::OutputPacket p;
-      if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) ==
-          DecodeStatus::kOk)
-        outputs.push_back(p);
-    }
-    std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
-  }
-  waiter.join();
-  for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
-    native::OutputPacket p;
-    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) == DecodeStatus::kOk)
-      outputs.push_back(p);
+    receive_until_exit(server, receiver, outputs);
   }
   close(sender);
   close(receiver);
-  ASSERT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) == 0) << server_output;
   // 2 s plus the 3 s wash-out at 500 packets a second; loose for a loaded machine.
   ASSERT_GT(outputs.size(), 2000u);
   EXPECT_LT(outputs.size(), 2700u);
@@ -253,45 +224,28 @@ TEST(Serve, ControlDatagramsAreParsedWithoutSurprises) {
 // error that says what to do; it never runs silently without it.
 TEST(Serve, RealtimeSchedulingRunsOrRefusesClearly) {
   const int port = 40000 + static_cast<int>(getpid() % 20000);
-  const std::string cmd = fmt::format(
-      "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --realtime --duration 0.2 "
-      "--status-json - --quiet 2>&1",
-      MPCUE_CLI_PATH, port, port + 1);
-  FILE* p = popen(cmd.c_str(), "r");
-  ASSERT_NE(p, nullptr);
-  std::string out;
-  std::array<char, 512> line{};
-  while (fgets(line.data(), line.size(), p)) out += line.data();
-  const int rc = pclose(p);
-  ASSERT_TRUE(WIFEXITED(rc)) << out;
-  if (WEXITSTATUS(rc) == 0) {
-    EXPECT_NE(out.find("\"summary\": true"), std::string::npos) << out;
+  const cli_test::Outcome run = cli_test::run(
+      fmt::format("serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --realtime --duration 0.2 "
+                  "--status-json - --quiet",
+                  port, port + 1));
+  if (run.exit_code == 0) {
+    EXPECT_NE(run.output.find("\"summary\": true"), std::string::npos) << run.output;
   } else {
-    EXPECT_NE(out.find("--realtime"), std::string::npos) << out;
-    EXPECT_NE(out.find("error"), std::string::npos) << out;
+    EXPECT_NE(run.output.find("--realtime"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("error"), std::string::npos) << run.output;
   }
-  const std::string bad =
-      std::string(MPCUE_CLI_PATH) + " serve --realtime --rt-priority 0 --duration 0.1 2>&1";
-  FILE* q = popen(bad.c_str(), "r");
-  out.clear();
-  while (fgets(line.data(), line.size(), q)) out += line.data();
-  const int rc2 = pclose(q);
-  EXPECT_TRUE(WIFEXITED(rc2) && WEXITSTATUS(rc2) != 0) << out;
-  EXPECT_NE(out.find("rt-priority"), std::string::npos) << out;
+  const cli_test::Outcome bad = cli_test::run("serve --realtime --rt-priority 0 --duration 0.1");
+  EXPECT_NE(bad.exit_code, 0) << bad.output;
+  EXPECT_NE(bad.output.find("rt-priority"), std::string::npos) << bad.output;
 }
 
 TEST(Serve, BadOptionsGiveAClearError) {
   for (const std::string args :
        {"--listen nowhere", "--listen 127.0.0.1:99999", "--rate 0", "--format carrier-pigeon",
         "--platform no-such-rig", "--output-rate 150", "--output-rate 4000"}) {
-    const std::string cmd = std::string(MPCUE_CLI_PATH) + " serve --duration 0.1 " + args + " 2>&1";
-    FILE* p = popen(cmd.c_str(), "r");
-    std::string out;
-    std::array<char, 512> line{};
-    while (fgets(line.data(), line.size(), p)) out += line.data();
-    const int rc = pclose(p);
-    EXPECT_TRUE(WIFEXITED(rc) && WEXITSTATUS(rc) != 0) << args;
-    EXPECT_NE(out.find("error"), std::string::npos) << args << ": " << out;
+    const cli_test::Outcome run = cli_test::run("serve --duration 0.1 " + args);
+    EXPECT_NE(run.exit_code, 0) << args;
+    EXPECT_NE(run.output.find("error"), std::string::npos) << args << ": " << run.output;
   }
 }
 
