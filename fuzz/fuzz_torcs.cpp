@@ -1,21 +1,8 @@
-// libFuzzer target: decode_torcs_telemetry on arbitrary bytes (docs/protocol.md, "Bad input and
-// fuzzing"). Aborts if an accepted sample is outside the documented bounds or a rejection touched
-// the output; ASan/UBSan catch every out-of-bounds read.
+// libFuzzer target: decode_torcs_telemetry on arbitrary bytes (the checks:
+// telemetry_fuzz_target.hpp).
 
-#include <cstdint>
-#include <cstdlib>
-#include <span>
-
-#include "mpcue/io/telemetry_adapter.hpp"
+#include "telemetry_fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
-  mpcue::TelemetrySample s;
-  s.vehicle.t = -12345.0;
-  const mpcue::DecodeStatus status = mpcue::decode_torcs_telemetry(std::span(data, size), s);
-  if (status == mpcue::DecodeStatus::kOk) {
-    if (mpcue::check_sample(s.vehicle) != mpcue::DecodeStatus::kOk) std::abort();
-  } else if (s.vehicle.t != -12345.0) {
-    std::abort();
-  }
-  return 0;
+  return mpcue::fuzz::fuzz_telemetry_decoder(mpcue::decode_torcs_telemetry, data, size);
 }

@@ -17,6 +17,7 @@
 #include "mpcue/app/run_report.hpp"
 #include "mpcue/app/serve.hpp"
 #include "mpcue/app/workspace_report.hpp"
+#include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 
@@ -264,7 +265,7 @@ int run_cli(int argc, char** argv) {
                         "control port HOST:PORT (text datagrams: park, resume, stop, quit)");
   serve_cmd
       ->add_option("--format", serve_options.server.format,
-                   "telemetry format: mpcue, torcs, forza, beamng")
+                   fmt::format("telemetry format: {}", fmt::join(telemetry_format_names(), ", ")))
       ->capture_default_str();
   serve_cmd->add_option("--rate", serve_options.rate, "control rate, Hz")->capture_default_str();
   serve_cmd->add_option("--output-rate", serve_options.output_rate,
