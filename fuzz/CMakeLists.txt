@@ -10,7 +10,8 @@ add_library(mpcue_fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/src/io/torcs.cpp
   ${PROJECT_SOURCE_DIR}/src/io/torcs_telemetry.cpp
   ${PROJECT_SOURCE_DIR}/src/io/forza_telemetry.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/beamng_telemetry.cpp)
+  ${PROJECT_SOURCE_DIR}/src/io/beamng_telemetry.cpp
+  ${PROJECT_SOURCE_DIR}/src/platform/limits.cpp)
 target_include_directories(mpcue_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(mpcue_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE mpcue_warnings)
 target_compile_options(mpcue_fuzz_parsers PRIVATE ${MPCUE_FUZZ_FLAGS} -fsanitize=fuzzer-no-link)

@@ -38,9 +38,6 @@ inline void write_u32(std::uint8_t* p, std::uint32_t v) noexcept {
 inline void write_u64(std::uint8_t* p, std::uint64_t v) noexcept {
   for (int i = 0; i < 8; ++i) p[i] = static_cast<std::uint8_t>(v >> (8 * i));
 }
-inline void write_f32(std::uint8_t* p, float v) noexcept {
-  write_u32(p, std::bit_cast<std::uint32_t>(v));
-}
 inline void write_f64(std::uint8_t* p, double v) noexcept {
   write_u64(p, std::bit_cast<std::uint64_t>(v));
 }

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "little_endian.hpp"
+#include "mpcue/platform/limits.hpp"
 
 namespace mpcue::native {
 
@@ -160,16 +161,14 @@ DecodeStatus decode_output(std::span<const std::uint8_t> bytes, OutputPacket& ou
   packet.status = wire::read_u16(p + kOutStatus);
   packet.sequence = wire::read_u32(p + kOutSequence);
   packet.t = read_f64(p + kOutTime);
-  bool finite = std::isfinite(packet.t);
   for (int a = 0; a < kAxes; ++a) {
     const std::uint8_t* axis = p + kOutAxes + kOutAxisStride * a;
     AxisState& s = packet.pose.axes[a];
     s.position = read_f64(axis);
     s.velocity = read_f64(axis + 8);
     s.acceleration = read_f64(axis + 16);
-    finite = finite && std::isfinite(s.position) && std::isfinite(s.velocity) &&
-             std::isfinite(s.acceleration);
   }
+  bool finite = std::isfinite(packet.t) && is_finite(packet.pose);
   for (int i = 0; i < kLegs; ++i) {
     packet.leg_lengths[i] = read_f64(p + kOutLegLengths + 8 * i);
     finite = finite && std::isfinite(packet.leg_lengths[i]);

@@ -42,7 +42,6 @@ TEST(NativeUdp, InputAndOutputPacketsCrossTheLoopback) {
   ASSERT_GE(simulator.fd, 0);
   ASSERT_GE(server.fd, 0);
   const auto adapter = make_telemetry_adapter("mpcue");
-  DecodeCounters counters;
   for (std::uint32_t k = 0; k < 50; ++k) {
     native::InputPacket in;
     in.sequence = 1000 + k;
@@ -62,7 +61,6 @@ TEST(NativeUdp, InputAndOutputPacketsCrossTheLoopback) {
     TelemetrySample s;
     const DecodeStatus status =
         adapter->decode(std::span(datagram.data(), static_cast<std::size_t>(n)), s);
-    counters.record(status);
     ASSERT_EQ(status, DecodeStatus::kOk);
     EXPECT_EQ(s.sequence, 1000 + k);
     EXPECT_EQ(s.vehicle.specific_force.x(), 0.5 * k);
@@ -87,7 +85,6 @@ TEST(NativeUdp, InputAndOutputPacketsCrossTheLoopback) {
     EXPECT_EQ(out.pose.axes[1].position, -0.01 * k);
     EXPECT_EQ(out.state, MotionState::kCueing);
   }
-  EXPECT_EQ(counters.accepted(), 50u);
 }
 
 }  // namespace

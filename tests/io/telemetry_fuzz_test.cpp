@@ -29,13 +29,13 @@ using Decoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&
 
 DecodeStatus decode_output_as_telemetry(std::span<const std::uint8_t> bytes,
                                         TelemetrySample& out) noexcept {
+  // The caller's sentinel goes into the packet and comes back out whatever the status, so that
+  // a rejection that wrote into the packet shows (the sample bounds do not apply to it).
   native::OutputPacket p;
+  p.t = out.vehicle.t;
   const DecodeStatus s = native::decode_output(bytes, p);
-  // Reuse the sample-side property check on what the output packet carries.
-  if (s == DecodeStatus::kOk) {
-    out.vehicle.t = p.t;
-    out.sequence = p.sequence;
-  }
+  out.vehicle.t = p.t;
+  out.sequence = p.sequence;
   return s;
 }
 

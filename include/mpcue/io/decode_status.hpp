@@ -24,7 +24,8 @@ enum class DecodeStatus : std::uint8_t {
   kNonFinite,   ///< a NaN or infinity in a value the sample is made of
   kAbsurd,      ///< finite but beyond the physical bounds below (or an invalid enum value)
 };
-inline constexpr std::size_t kDecodeStatusCount = 7;
+inline constexpr std::size_t kDecodeStatusCount =
+    static_cast<std::size_t>(DecodeStatus::kAbsurd) + 1;
 
 [[nodiscard]] const char* to_string(DecodeStatus s) noexcept;
 
