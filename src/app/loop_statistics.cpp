@@ -24,7 +24,6 @@ void Histogram::add(double value) noexcept {
   lowest_ = std::min(lowest_, bin);
   highest_ = std::max(highest_, bin);
   max_ = count_ == 0 ? value : std::max(max_, value);
-  sum_ += value;
   ++count_;
 }
 
@@ -33,13 +32,9 @@ void Histogram::clear() noexcept {
   std::fill(counts_.begin() + static_cast<std::ptrdiff_t>(lowest_),
             counts_.begin() + static_cast<std::ptrdiff_t>(highest_) + 1, 0U);
   count_ = 0;
-  sum_ = max_ = 0.0;
+  max_ = 0.0;
   lowest_ = counts_.size();
   highest_ = 0;
-}
-
-double Histogram::mean() const noexcept {
-  return count_ ? sum_ / static_cast<double>(count_) : 0.0;
 }
 
 double Histogram::quantile(double q) const noexcept {
@@ -83,7 +78,6 @@ void LoopStatistics::clear() noexcept {
 LoopSummary LoopStatistics::summary(double elapsed) const noexcept {
   LoopSummary s;
   s.ticks = ticks_;
-  s.elapsed = elapsed;
   s.rate = elapsed > 0.0 ? static_cast<double>(ticks_) / elapsed : 0.0;
   s.period_p50 = period_.quantile(0.5);
   s.period_p99 = period_.quantile(0.99);

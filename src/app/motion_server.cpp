@@ -21,10 +21,8 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
     throw std::invalid_argument("serve: park_after must be finite and >= the input timeout");
   if (platform.hexapod) {
     supervisor_.emplace(*platform.hexapod, config.sample_time);
-    strokes_ = platform.hexapod->actuators;
+    last_command_ = supervisor_->envelope().command();
   }
-  limits_ = platform.limits;
-  last_command_ = supervisor_ ? supervisor_->envelope().command() : cartesian_;
 }
 
 void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
@@ -83,10 +81,11 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
     // A Cartesian platform has no park pose: neutral is its rest, and an emergency stop
     // washes out to it and holds (the final limiter bounds every step).
     const ChainTick& r = chain_.tick(input);
-    cartesian_.pose = r.command;
-    cartesian_.limited = r.limited;
-    out_ = native::make_output(++sequence_, t, cartesian_, state(), status);
-    remember(cartesian_, status);
+    ActuatorCommand command;  // no legs
+    command.pose = r.command;
+    command.limited = r.limited;
+    out_ = native::make_output(++sequence_, t, command, state(), status);
+    remember(command, status);
     return out_;
   }
 
@@ -105,7 +104,6 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
     chain_.reset();
   }
   const ActuatorCommand& command = machine.tick(cueing);
-  if (command.limited) status |= native::kEnvelopeLimited;
   out_ = native::make_output(++sequence_, t, command, machine.state(), status);
   remember(command, status);
   return out_;
@@ -140,7 +138,7 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
     AxisState& s = c.pose.axes[i];
     s = carry_forward(s.position, s.velocity, s.acceleration, tau);
     if (in_box) {
-      const AxisLimits& l = limits_.axes[i];
+      const AxisLimits& l = chain_.platform().axes[i];
       s.position = std::clamp(s.position, l.min_position, l.max_position);
       s.velocity = std::clamp(s.velocity, -l.max_velocity, l.max_velocity);
     }
@@ -149,7 +147,7 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
     for (std::size_t i = 0; i < c.legs.size(); ++i) {
       LegState& leg = c.legs[i];
       const AxisState n = carry_forward(leg.length, leg.velocity, leg.acceleration, tau);
-      const ActuatorLimits& l = strokes_[i];
+      const ActuatorLimits& l = supervisor_->envelope().leg(static_cast<int>(i)).limits();
       leg.length = std::clamp(n.position, l.min_length, l.max_length);
       leg.velocity = std::clamp(n.velocity, -l.max_velocity, l.max_velocity);
     }

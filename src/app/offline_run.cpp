@@ -14,13 +14,6 @@
 namespace mpcue {
 namespace {
 
-bool finite(const PlatformCommand& c) {
-  for (const AxisState& a : c.axes)
-    if (!std::isfinite(a.position) || !std::isfinite(a.velocity) || !std::isfinite(a.acceleration))
-      return false;
-  return true;
-}
-
 // Checked against the limits directly, not through the envelope's own code.
 bool inside(const HexapodGeometry& g, const LegStates& legs) {
   for (int i = 0; i < kLegs; ++i) {
@@ -158,7 +151,7 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings) {
                                                     r.platform_at_head.angular_velocity);
     r.within_limits = contains(settings.platform, r.chain.command, 1e-9);
     if (!r.within_limits) ++result.limit_violations;
-    if (!finite(r.chain.command)) ++result.non_finite_commands;
+    if (!is_finite(r.chain.command)) ++result.non_finite_commands;
     result.ticks.push_back(r);
   }
   if (mpc) result.solver.counters = mpc->counters();

@@ -282,11 +282,19 @@ int serve(const ServeOptions& o) {
   LoopStatistics window(T), run(T);
   std::array<std::uint8_t, 2048> buffer{};
   std::array<std::uint8_t, native::kOutputPacketSize> packet{};
-  StatusSnapshot snapshot;
   std::optional<StatusReporter> reporter;
   reporter.emplace(!o.quiet, json);  // before --realtime: the reporter stays a normal thread
   if (o.realtime) enter_real_time(o.realtime_priority);
   const double start = monotonic_s();
+  const auto snapshot = [&server, start](double now, const LoopSummary& loop) {
+    StatusSnapshot s;
+    s.t = now - start;
+    s.loop = loop;
+    s.counters = server.counters();
+    s.state = server.state();
+    s.input_stale = server.input_stale();
+    return s;
+  };
   const double T_out = T / static_cast<double>(per_tick);
   double next = start, last_wake = -1.0, last_status = start;
   bool quitting = false;
@@ -344,12 +352,7 @@ int serve(const ServeOptions& o) {
     run.record(period, compute, missed);
     last_wake = wake;
     if (wake - last_status >= 1.0) {
-      snapshot.t = wake - start;
-      snapshot.loop = window.summary(wake - last_status);
-      snapshot.counters = server.counters();
-      snapshot.state = server.state();
-      snapshot.input_stale = server.input_stale();
-      reporter->publish(snapshot);
+      reporter->publish(snapshot(wake, window.summary(wake - last_status)));
       window.clear();
       last_status = wake;
     }
@@ -369,13 +372,9 @@ int serve(const ServeOptions& o) {
     }
   }
   reporter.reset();  // its last line is written before the summary
-  snapshot.t = wake - start;
-  snapshot.loop = run.summary(wake - start);
-  snapshot.counters = server.counters();
-  snapshot.state = server.state();
-  snapshot.input_stale = server.input_stale();
-  if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(snapshot);
-  if (json) *json << status_json(snapshot, true) << std::flush;
+  const StatusSnapshot summary = snapshot(wake, run.summary(wake - start));
+  if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(summary);
+  if (json) *json << status_json(summary, true) << std::flush;
   return 0;
 }
 

@@ -7,8 +7,6 @@
 // pitches nose up under acceleration) and against an offline `mpcue run` of the same lap (the
 // telemetry TORCS recorded while it streamed), and the park at the end. Skipped, saying so, where
 // TORCS is not installed (scripts/install-deps.sh --with-torcs installs it). About 110 s.
-#include <arpa/inet.h>
-#include <netinet/in.h>
 #include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
@@ -32,8 +30,11 @@
 #include <vector>
 
 #include "app/cli_runner.hpp"
+#include "app/loopback.hpp"
 #include "mpcue/app/platform_file.hpp"
+#include "mpcue/app/run_report.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
+#include "mpcue/evaluation/metrics.hpp"
 #include "mpcue/io/native_protocol.hpp"
 #include "mpcue/io/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
@@ -45,44 +46,6 @@ namespace fs = std::filesystem;
 
 constexpr const char* kTorcs = "/usr/games/torcs";
 
-int bound_udp_socket(int port) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  const int buffer = 4 << 20;  // the test thread may be descheduled; lose nothing meanwhile
-  (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    close(fd);
-    return -1;
-  }
-  return fd;
-}
-
-void send_text(int port, const std::string& text) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  (void)sendto(fd, text.data(), text.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  close(fd);
-}
-
-double pearson(const std::vector<double>& a, const std::vector<double>& b) {
-  const double n = static_cast<double>(a.size());
-  double ma = 0, mb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) ma += a[i] / n, mb += b[i] / n;
-  double sab = 0, saa = 0, sbb = 0;
-  for (std::size_t i = 0; i < a.size(); ++i) {
-    sab += (a[i] - ma) * (b[i] - mb);
-    saa += (a[i] - ma) * (a[i] - ma);
-    sbb += (b[i] - mb) * (b[i] - mb);
-  }
-  return saa > 0 && sbb > 0 ? sab / std::sqrt(saa * sbb) : 0.0;
-}
-
 // Linear interpolation of (t, v), t increasing; NaN outside.
 double interpolate(const std::vector<double>& t, const std::vector<double>& v, double at) {
   if (t.empty() || at < t.front() || at > t.back()) return std::nan("");
@@ -92,11 +55,6 @@ double interpolate(const std::vector<double>& t, const std::vector<double>& v, d
   if (i == 0) return v.front();
   const double w = (at - t[i - 1]) / (t[i] - t[i - 1]);
   return (1 - w) * v[i - 1] + w * v[i];
-}
-
-double quantile(std::vector<double> v, double q) {
-  std::sort(v.begin(), v.end());
-  return v.empty() ? 0.0 : v[static_cast<std::size_t>(q * static_cast<double>(v.size() - 1))];
 }
 
 struct Received {
@@ -117,7 +75,7 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
 
   const int base = 30000 + static_cast<int>(getpid() % 10000) * 3;
   const int telemetry_port = base, output_port = base + 1, control_port = base + 2;
-  const int receiver = bound_udp_socket(output_port);
+  const int receiver = loopback::udp_socket(output_port);
   ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
   const fs::path dir = cli_test::fresh_dir("live_torcs_", track.substr(track.find('/') + 1));
   fs::create_directories(dir);
@@ -155,7 +113,7 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
                             record.string(), track, telemetry_csv.string()));
   while (!torcs->done() && now() < 400.0) drain(20);
   for (const double until = now() + 0.5; now() < until;) drain(20);
-  send_text(control_port, "quit");  // the operator: park and exit
+  loopback::send_text(control_port, "quit");  // the operator: park and exit
   while (!server->done() && now() < 430.0) drain(20);
   drain(50);
   close(receiver);
@@ -209,12 +167,10 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
   std::vector<double> arrival_period;
   for (std::size_t i = 1; i < received.size(); ++i)
     arrival_period.push_back(received[i].arrival - received[i - 1].arrival);
-  const double arrival_p50 = quantile(arrival_period, 0.5),
-               arrival_p99 = quantile(arrival_period, 0.99),
-               arrival_max = quantile(arrival_period, 1.0);
+  const Spread arrival = spread(arrival_period);
   EXPECT_NEAR(summary["rate_hz"].get<double>(), 100.0, 1.0);
   EXPECT_NEAR(summary["period_ms_p50"].get<double>(), 10.0, 0.5);
-  EXPECT_NEAR(1e3 * arrival_p50, 10.0, 0.5);
+  EXPECT_NEAR(1e3 * arrival.median, 10.0, 0.5);
   // Generous: on this project's shared 2-core VMs a bare 100 Hz clock_nanosleep loop under
   // SCHED_FIFO already wakes more than 5 ms late on 2.5 % of its periods (cyclictest: max 114 ms),
   // and the live lap measured 1.7-4 %. A server that cannot keep up misses nearly every tick.
@@ -264,7 +220,8 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
     sway.push_back(y);
     pitch.push_back(th);
   }
-  const double corr_sway = pearson(sway, f_y), corr_pitch = pearson(pitch, f_x);
+  const double corr_sway = pearson_correlation(sway, f_y),
+               corr_pitch = pearson_correlation(pitch, f_x);
   EXPECT_GT(corr_sway, 0.3);
   EXPECT_LT(corr_pitch, -0.3);
 
@@ -293,7 +250,7 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
       a.push_back(column[k]);
       b.push_back(v);
     }
-    return pearson(a, b);
+    return pearson_correlation(a, b);
   };
   for (double lag = -0.3; lag <= 0.3 + 1e-9; lag += 0.01) {
     const double c = replay_corr(1, lag);
@@ -315,8 +272,8 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
       summary["period_ms_max"].get<double>(), summary["deadline_misses"].get<int>(),
       summary["ticks"].get<int>(), 100.0 * summary["deadline_miss_rate"].get<double>(),
       summary["tick_us_median"].get<double>(), summary["tick_us_p99"].get<double>(),
-      summary["tick_us_max"].get<double>(), received.size(), 1e3 * arrival_p50, 1e3 * arrival_p99,
-      1e3 * arrival_max, cueing, limited, summary["packets_ok"].get<int>(),
+      summary["tick_us_max"].get<double>(), received.size(), 1e3 * arrival.median,
+      1e3 * arrival.p99, 1e3 * arrival.max, cueing, limited, summary["packets_ok"].get<int>(),
       summary["packets_rejected"].get<int>(), summary["packets_stale"].get<int>(), corr_sway,
       corr_pitch, best_lag, replay[0], replay[1], replay[2], replay[3], replay[4], replay[5]);
   std::cout << figures << "  kept in " << dir.string() << "\n";

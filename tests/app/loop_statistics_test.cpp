@@ -40,9 +40,6 @@ TEST(Histogram, QuantilesAreWithinOneBinOfTheExactOrderStatistics) {
   }
   EXPECT_DOUBLE_EQ(h.max(), *std::max_element(samples.begin(), samples.end()));
   EXPECT_DOUBLE_EQ(h.quantile(1.0), h.max());
-  double sum = 0.0;
-  for (const double x : samples) sum += x;
-  EXPECT_NEAR(h.mean(), sum / samples.size(), 1e-12);
 }
 
 TEST(Histogram, OutliersBeyondTheRangeKeepTheirExactMaximum) {

@@ -2,9 +2,6 @@
 // left turn at 100 Hz with lost, duplicated and garbage datagrams) and the platform controller
 // (it receives the output packets). Checks: the rate, every output finite and inside the
 // limits, the cue's sign, the status stream, and the clean park at the end.
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -25,6 +22,7 @@
 #include <vector>
 
 #include "app/cli_runner.hpp"
+#include "app/loopback.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/app/serve.hpp"
 #include "mpcue/io/native_protocol.hpp"
@@ -33,29 +31,11 @@
 namespace mpcue {
 namespace {
 
-int udp_socket(int bind_port) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  if (bind_port > 0) {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(bind_port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) return -1;
-  }
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
-  return fd;
-}
+using loopback::send_to;
+using loopback::udp_socket;
 
 std::size_t last_sequence_seen(const std::vector<native::OutputPacket>& outputs) {
   return outputs.empty() ? 0 : outputs.back().sequence;
-}
-
-void send_to(int fd, int port, std::span<const std::uint8_t> bytes) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  (void)sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
 }
 
 // Telemetry sample k (100 Hz) of a steady left turn, as a native packet.
@@ -157,10 +137,11 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   EXPECT_EQ(last["ticks"].get<std::size_t>(), last_sequence_seen(outputs));
   EXPECT_NEAR(last["rate_hz"].get<double>(), 100.0, 5.0);
   EXPECT_NEAR(last["period_ms_p50"].get<double>(), 10.0, 1.0);
-  EXPECT_GE(last["period_ms_p99"].get<double>(), last["period_ms_p50"].get<double>());
-  EXPECT_GE(last["period_ms_max"].get<double>(), last["period_ms_p99"].get<double>());
-  EXPECT_GE(last["deadline_miss_rate"].get<double>(), 0.0);
-  EXPECT_LE(last["tick_us_median"].get<double>(), last["tick_us_max"].get<double>());
+  // The summary's miss rate is its misses over its ticks (the quantiles' own bounds are the
+  // Histogram tests' business).
+  EXPECT_NEAR(last["deadline_miss_rate"].get<double>(),
+              last["deadline_misses"].get<double>() / last["ticks"].get<double>(), 1e-6);
+  EXPECT_LT(last["deadline_miss_rate"].get<double>(), 0.1);
 }
 
 // --output-rate 500: five packets per control period, four of them carried forward between

@@ -194,8 +194,9 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
   fine.block = 1;
   MpcParameters blocked = short_horizon();
   blocked.block = 5;
-  MpcCueing a(fine, platform_preset("generic-mid"), kDt);
-  MpcCueing b(blocked, platform_preset("generic-mid"), kDt);
+  const PlatformLimits limits = platform_preset("generic-mid");
+  MpcCueing a(fine, limits, kDt);
+  MpcCueing b(blocked, limits, kDt);
   EXPECT_EQ(a.stages(), 40);
   EXPECT_EQ(b.stages(), 8);
   EXPECT_EQ(b.last_qp(MpcSubsystemKind::kLateralRoll).stages, 8);
@@ -206,9 +207,9 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
     ref.angular_velocity = {0.0, 0.0, k > 100 && k < 150 ? 0.3 : 0.0};
     const PlatformCommand ca = a.step(ref), cb = b.step(ref);
     for (Axis axis : {Axis::kSway, Axis::kRoll, Axis::kYaw}) {
-      diff = std::max(diff, std::abs(ca[axis].position - cb[axis].position) /
-                                (axis == Axis::kSway ? 0.25 : 0.26));
-      size = std::max(size, std::abs(ca[axis].position) / (axis == Axis::kSway ? 0.25 : 0.26));
+      const double range = limits[axis].max_position;  // each axis relative to its own travel
+      diff = std::max(diff, std::abs(ca[axis].position - cb[axis].position) / range);
+      size = std::max(size, std::abs(ca[axis].position) / range);
     }
   }
   EXPECT_GT(size, 0.1);

@@ -348,7 +348,9 @@ TEST(RiccatiQp, StalledWarmStartRestartsColdAndStillSolves) {
     RiccatiQpSolver warm(qp.data, qp.horizon, s);
     Solution sc = make_solution(qp.data, qp.horizon), sw = sc;
     ASSERT_EQ(cold.solve(qp.x0, qp.stage, sc), Status::kSolved);
-    (void)warm.solve(qp.x0, other, sw);  // leaves the warm start of the other problem
+    // Solved, so that it leaves its warm start (an unsolved QP leaves none, and the next solve
+    // would start cold anyway).
+    ASSERT_EQ(warm.solve(qp.x0, other, sw), Status::kSolved) << trial;
     ASSERT_EQ(warm.solve(qp.x0, qp.stage, sw), Status::kSolved) << trial;
     EXPECT_LT(rel_diff_traj(sw.u, sc.u), 1e-6) << trial;
     const auto kkt = testing::check_kkt(qp, sw);

@@ -24,7 +24,6 @@ class Histogram {
 
   [[nodiscard]] std::uint64_t count() const noexcept { return count_; }
   [[nodiscard]] double max() const noexcept { return count_ ? max_ : 0.0; }
-  [[nodiscard]] double mean() const noexcept;
   /// Nearest-rank quantile, q in [0, 1]: the upper edge of the bin holding the ceil(q n)-th
   /// smallest value, capped at the exact maximum (so quantile(1) == max()); the maximum itself
   /// when that value is in the overflow (last) bin. 0 when empty.
@@ -34,15 +33,14 @@ class Histogram {
   double bin_width_;
   std::vector<std::uint32_t> counts_;
   std::uint64_t count_ = 0;
-  double sum_ = 0.0, max_ = 0.0;
+  double max_ = 0.0;
   std::size_t lowest_ = 0, highest_ = 0;  // bins touched since the last clear
 };
 
 /// One window's (or the whole run's) loop figures; times in seconds.
 struct LoopSummary {
   std::uint64_t ticks = 0;
-  double elapsed = 0.0;  ///< s covered
-  double rate = 0.0;     ///< ticks / elapsed, Hz
+  double rate = 0.0;  ///< ticks per second of the time covered, Hz
   double period_p50 = 0.0, period_p99 = 0.0, period_max = 0.0;
   double compute_median = 0.0, compute_p99 = 0.0, compute_max = 0.0;
   std::uint64_t deadline_misses = 0;

@@ -13,7 +13,6 @@
 // after `park_after`. A sample with the simulator's paused flag parks a hexapod at once. Input
 // resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again.
 
-#include <array>
 #include <cstdint>
 #include <memory>
 #include <optional>
@@ -95,10 +94,7 @@ class MotionServer {
   bool parked_by_operator_ = false;
   bool stopped_ = false;  // emergency stop (Cartesian platforms: washed out and held)
   std::uint32_t sequence_ = 0;
-  ActuatorCommand cartesian_;  // Cartesian platforms: the chain's command, no legs
-  PlatformLimits limits_;
-  std::array<ActuatorLimits, kLegs> strokes_{};  // hexapods
-  ActuatorCommand last_command_;                 // what the last tick sent, for extrapolate()
+  ActuatorCommand last_command_;  // what the last tick sent, for extrapolate()
   MotionState last_state_ = MotionState::kParked;
   std::uint16_t last_status_ = 0;
   ServerCounters counters_;

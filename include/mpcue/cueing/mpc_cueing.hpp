@@ -74,7 +74,7 @@ struct MpcParameters {
   /// the MCA's QPs: 11 % fewer instructions per tick than 2, for 4 % more iterations.
   int correctors = 0;
   /// A warm-started QP not solved after this many iterations restarts cold (0: never).
-  int warm_restart_iterations = 12;
+  int warm_restart_iterations = solver::Settings{}.warm_restart_iterations;
 };
 
 /// What one tick of the MPC did.
