@@ -205,6 +205,14 @@ max_jerk = 400.0
   const mpcue::PlatformDescription r =
       mpcue::resolve_platform_description((dir / "rig.toml").string());
   ASSERT_TRUE(r.hexapod);
+  // The radius/angle form and the neutral leg length give the generic hexapod's geometry (built
+  // in code from joint coordinates), and so its derived box.
+  const mpcue::HexapodGeometry generic = mpcue::generic_hexapod_geometry();
+  for (int i = 0; i < mpcue::kLegs; ++i) {
+    EXPECT_LT((r.hexapod->base_joints[i] - generic.base_joints[i]).norm(), 1e-12) << i;
+    EXPECT_LT((r.hexapod->platform_joints[i] - generic.platform_joints[i]).norm(), 1e-12) << i;
+  }
+  EXPECT_NEAR(r.hexapod->neutral_height, generic.neutral_height, 1e-12);
   const mpcue::PlatformLimits derived = mpcue::generic_hexapod_limits();
   for (int k = 0; k < mpcue::kAxes; ++k)
     EXPECT_NEAR(r.limits.axes[k].max_position, derived.axes[k].max_position, 1e-9);
