@@ -328,12 +328,8 @@ int run_cli(int argc, char** argv) {
       return 0;
     }
     if (*workspace_cmd) {
-      const PlatformDescription d = resolve_platform_description(workspace_platform);
-      if (!d.hexapod)
-        throw std::invalid_argument(
-            fmt::format("platform '{}' has no hexapod geometry (hexapod presets: {})",
-                        workspace_platform, fmt::join(hexapod_preset_names(), ", ")));
-      std::cout << write_workspace_report(d, workspace_out, workspace_combination);
+      std::cout << write_workspace_report(resolve_platform_description(workspace_platform),
+                                          workspace_out, workspace_combination);
       return 0;
     }
     if (*serve_cmd) return serve(serve_options);

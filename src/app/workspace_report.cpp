@@ -11,6 +11,7 @@
 
 #include "mpcue/io/input_error.hpp"
 #include "mpcue/io/plot.hpp"
+#include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
 
 namespace mpcue {
@@ -69,7 +70,10 @@ void plot_pair(const HexapodKinematics& h, const PlatformLimits& box, Axis along
 std::string write_workspace_report(const PlatformDescription& platform,
                                    const std::filesystem::path& dir,
                                    const std::vector<std::string>& combination) {
-  if (!platform.hexapod) throw std::invalid_argument("the platform has no hexapod geometry");
+  if (!platform.hexapod)
+    throw std::invalid_argument(
+        fmt::format("platform '{}' has no hexapod geometry (hexapod presets: {})",
+                    platform.limits.name, fmt::join(hexapod_preset_names(), ", ")));
   std::array<bool, kAxes> chosen{};
   for (const std::string& name : combination) {
     const auto it = std::find(kAxisNames.begin(), kAxisNames.end(), name);

@@ -164,6 +164,7 @@ TEST(HexapodCli, WorkspacePrintsRangesAndWritesPlots) {
   const Outcome bad = run("workspace --platform generic-mid --out " + out.string());
   EXPECT_EQ(bad.exit_code, 1);
   EXPECT_NE(bad.output.find("no hexapod geometry"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("generic-hexapod"), std::string::npos) << bad.output;  // the choices
 }
 
 TEST(HexapodCli, PlatformFilesRoundTripAndRunWithTheRadiusAngleForm) {
