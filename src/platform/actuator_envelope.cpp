@@ -104,7 +104,7 @@ void ActuatorEnvelope::reset() noexcept { (void)reset(PoseVector::Zero()); }
 bool ActuatorEnvelope::reset(const PoseVector& pose) noexcept {
   hits_ = {};
   intervening_.fill(false);
-  rejoin_.fill(false);
+  braked_ = false;
   any_intervening_ = false;
   const LegVector L = kinematics_.leg_lengths(pose);
   bool ok = pose.allFinite();
@@ -174,8 +174,9 @@ const ActuatorCommand& ActuatorEnvelope::limit(const PlatformCommand& desired) n
       continue;
     }
     // Re-joining after an intervention must not step the acceleration by more than J T.
-    const bool smooth = !rejoin_[i] || std::abs(d[i].acceleration - s.acceleration) <=
-                                           l.max_jerk * T_ * (1.0 + 1e-9);
+    const bool rejoining = intervening_[i] || braked_;  // altered or braked last tick
+    const bool smooth = !rejoining || std::abs(d[i].acceleration - s.acceleration) <=
+                                          l.max_jerk * T_ * (1.0 + 1e-9);
     if (smooth && env.within_limits(d[i]) && env.reachable(s, d[i]) && env.viable(d[i])) {
       next[i] = d[i];
       continue;
@@ -187,7 +188,7 @@ const ActuatorCommand& ActuatorEnvelope::limit(const PlatformCommand& desired) n
     altered[i] = true;
   }
   command_.legs = next;
-  rejoin_ = altered;
+  braked_ = false;
   count(altered, !valid);
   update_pose(any_intervening_ ? nullptr : &desired);
   return command_;
@@ -198,7 +199,7 @@ const ActuatorCommand& ActuatorEnvelope::brake() noexcept {
     command_.legs[i] = legs_[i].advance(command_.legs[i], legs_[i].braking_jerk(command_.legs[i]));
   ++hits_.braking_ticks;
   // The next desired command re-joins smoothly (jerk-limited).
-  rejoin_.fill(true);
+  braked_ = true;
   update_pose(nullptr);
   command_.limited = true;
   return command_;

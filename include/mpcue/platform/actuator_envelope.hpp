@@ -138,8 +138,8 @@ class ActuatorEnvelope {
   double T_;
   EnvelopeConfig config_;
   std::array<LegEnvelope, kLegs> legs_{};
-  std::array<bool, kLegs> intervening_{};  // altered last tick (for counting episodes)
-  std::array<bool, kLegs> rejoin_{};       // altered or braked last tick: re-join smoothly
+  std::array<bool, kLegs> intervening_{};  // altered last tick: counts episodes, re-joins smoothly
+  bool braked_ = false;                    // the last tick braked every leg: all re-join smoothly
   bool any_intervening_ = false;
   ActuatorCommand command_;
   ActuatorHits hits_;
