@@ -6,9 +6,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <optional>
+#include <string_view>
 
 #include "mpcue/app/configuration.hpp"
 #include "mpcue/app/drive.hpp"
@@ -20,6 +23,8 @@
 #include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
+
+#include <unistd.h>
 
 namespace mpcue {
 namespace {
@@ -36,6 +41,37 @@ struct RunOptions {
   int dump_every = 100;
   bool quiet = false;
 };
+
+// The progress line of `mpcue run`: on stderr when it is a terminal, never with --quiet;
+// MPCUE_PROGRESS=1 forces it (any other value but 0), MPCUE_PROGRESS=0 turns it off.
+bool progress_wanted(bool quiet) {
+  if (quiet) return false;
+  if (const char* forced = std::getenv("MPCUE_PROGRESS")) return std::string_view(forced) != "0";
+  return isatty(STDERR_FILENO) != 0;
+}
+
+// One line refreshed in place (\r) at most four times a second, cleared at the end of the run.
+RunProgress progress_line(const std::string& label, double sample_time,
+                          std::chrono::steady_clock::time_point start) {
+  RunProgress p;
+  p.every = 100;
+  p.report = [label, sample_time, start,
+              last = std::optional<std::chrono::steady_clock::time_point>{}](
+                 std::size_t done, std::size_t total) mutable {
+    const auto now = std::chrono::steady_clock::now();
+    if (done < total && last && now - *last < std::chrono::milliseconds(250)) return;
+    last = now;
+    const std::string line = fmt::format(
+        "  {:<22} {:3.0f} %  {:.1f} of {:.1f} s simulated  {:.1f} s elapsed", label,
+        100.0 * static_cast<double>(done) / static_cast<double>(total),
+        static_cast<double>(done) * sample_time, static_cast<double>(total) * sample_time,
+        std::chrono::duration<double>(now - start).count());
+    std::cerr << '\r' << line;
+    if (done == total) std::cerr << '\r' << std::string(line.size(), ' ') << '\r';
+    std::cerr.flush();
+  };
+  return p;
+}
 
 std::string variant_name(const std::string& algorithm, PreprocessingMode mode) {
   return fmt::format("{}-{}", algorithm, to_string(mode));
@@ -131,6 +167,7 @@ int run_command(const RunOptions& o) {
         drive.resampled ? ", resampled to the control period" : "", platform.name);
   std::vector<RunResult> runs;
   std::vector<RunMetrics> metrics;
+  const bool show_progress = progress_wanted(o.quiet);
   for (const std::string& algorithm : algorithms) {
     for (PreprocessingMode mode : modes) {
       RunSettings settings;
@@ -144,7 +181,10 @@ int run_command(const RunOptions& o) {
             (std::filesystem::path(o.dump_qp) / variant_name(algorithm, mode)).string();
       settings.dump_every = o.dump_every;
       const auto start = std::chrono::steady_clock::now();
-      runs.push_back(run_offline(drive, settings));
+      std::optional<RunProgress> progress;
+      if (show_progress)
+        progress = progress_line(variant_name(algorithm, mode), config.sample_time, start);
+      runs.push_back(run_offline(drive, settings, progress ? &*progress : nullptr));
       metrics.push_back(evaluate_run(runs.back()));
       const std::filesystem::path dir = several ? out / variant_name(algorithm, mode) : out;
       write_run_outputs(runs.back(), metrics.back(), dir);

@@ -151,6 +151,12 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
       leg.length = std::clamp(n.position, l.min_length, l.max_length);
       leg.velocity = std::clamp(n.velocity, -l.max_velocity, l.max_velocity);
     }
+    // A hexapod's pose is the one its legs take (forward kinematics of the carried-forward legs),
+    // not a separate extrapolation of the last pose; kept when it cannot be found.
+    bool found = false;
+    const PlatformCommand legs_pose =
+        supervisor_->envelope().kinematics().command(c.legs, pose_of(c.pose), &found);
+    if (found) c.pose = legs_pose;
   }
   out_ = native::make_output(++sequence_, t, c, last_state_,
                              static_cast<std::uint16_t>(last_status_ | native::kExtrapolated));

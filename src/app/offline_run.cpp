@@ -69,7 +69,8 @@ void write_dumps(const std::vector<solver::QpDump>& dumps, const std::filesystem
 
 }  // namespace
 
-RunResult run_offline(const Drive& drive, const RunSettings& settings) {
+RunResult run_offline(const Drive& drive, const RunSettings& settings,
+                      const RunProgress* progress) {
   const RunConfiguration& cfg = settings.config;
   MotionCueingChain chain(cfg.input_limits, cfg.preprocessing,
                           make_algorithm(settings.algorithm, cfg, settings.platform),
@@ -139,10 +140,11 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings) {
       r.actuator_limited = a.limited;
       r.legs_within_limits = inside(*settings.hexapod, a.legs);
       if (!r.legs_within_limits) ++result.actuator_violations;
-      r.platform_at_head = platform_motion_at_head(a.pose);
+      r.platform = a.pose;
     } else {
-      r.platform_at_head = platform_motion_at_head(r.chain.command);
+      r.platform = r.chain.command;
     }
+    r.platform_at_head = platform_motion_at_head(r.platform);
     r.perceived_vehicle = vehicle_perception.step(r.vehicle_at_head.specific_force,
                                                   r.vehicle_at_head.angular_velocity);
     r.perceived_reference = reference_perception.step(r.chain.reference.specific_force,
@@ -153,6 +155,9 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings) {
     if (!r.within_limits) ++result.limit_violations;
     if (!is_finite(r.chain.command)) ++result.non_finite_commands;
     result.ticks.push_back(r);
+    if (progress && progress->report && progress->every > 0 &&
+        ((k + 1) % progress->every == 0 || k + 1 == drive.samples.size()))
+      progress->report(k + 1, drive.samples.size());
   }
   if (mpc) result.solver.counters = mpc->counters();
   if (!slowest_dumps.empty()) {

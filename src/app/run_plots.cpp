@@ -120,13 +120,13 @@ void write_comparison_plots(const std::vector<const RunResult*>& runs,
   for (std::size_t i = 0; i < runs.size(); ++i) {
     const Rgb c = kRunColours[(i + 1) % 6];
     sway.series.push_back(line(*runs[i], run_label(*runs[i]), c, false, [](const TickRecord& t) {
-      return t.chain.command[Axis::kSway].position;
+      return t.platform[Axis::kSway].position;
     }));
     yaw_angle.series.push_back(
         line(*runs[i], run_label(*runs[i]), c, false,
-             [](const TickRecord& t) { return kRadToDeg * t.chain.command[Axis::kYaw].position; }));
+             [](const TickRecord& t) { return kRadToDeg * t.platform[Axis::kYaw].position; }));
     roll.series.push_back(line(*runs[i], run_label(*runs[i]), c, false, [](const TickRecord& t) {
-      return kRadToDeg * t.chain.command[Axis::kRoll].position;
+      return kRadToDeg * t.platform[Axis::kRoll].position;
     }));
   }
   displacement.panels = {std::move(sway), std::move(yaw_angle), std::move(roll)};

@@ -96,7 +96,7 @@ RunMetrics evaluate_run(const RunResult& run) {
   }
   std::vector<PlatformCommand> commands;
   commands.reserve(run.ticks.size());
-  for (const TickRecord& t : run.ticks) commands.push_back(t.chain.command);
+  for (const TickRecord& t : run.ticks) commands.push_back(t.platform);
   m.workspace_use = workspace_use(commands, run.settings.platform);
   m.limit_hits = run.limit_hits;
   m.limit_violations = run.limit_violations;
@@ -242,9 +242,9 @@ CsvTable trajectory_table(const RunResult& run) {
   for (const TickRecord& t : run.ticks) {
     row.clear();
     row.push_back(t.input.t);
-    for (const AxisState& a : t.chain.command.axes) row.push_back(a.position);
-    for (const AxisState& a : t.chain.command.axes) row.push_back(a.velocity);
-    for (const AxisState& a : t.chain.command.axes) row.push_back(a.acceleration);
+    for (const AxisState& a : t.platform.axes) row.push_back(a.position);
+    for (const AxisState& a : t.platform.axes) row.push_back(a.velocity);
+    for (const AxisState& a : t.platform.axes) row.push_back(a.acceleration);
     for (const AxisState& a : t.chain.desired.axes) row.push_back(a.position);
     row.push_back(t.chain.limited ? 1.0 : 0.0);
     row.push_back(t.chain.vehicle.velocity.x());

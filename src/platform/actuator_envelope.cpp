@@ -213,7 +213,10 @@ void ActuatorEnvelope::update_pose(const PlatformCommand* unaltered) noexcept {
   }
   command_.limited = true;
   bool ok = false;
-  const PlatformCommand c = kinematics_.command(command_.legs, pose_of(command_.pose), &ok);
+  PlatformCommand c = kinematics_.command(command_.legs, pose_of(command_.pose), &ok);
+  // The pose must be the one the legs give: should Newton fail from the last pose, it gets a
+  // second, bounded, chance from neutral before the pose is held.
+  if (!ok) c = kinematics_.command(command_.legs, PoseVector::Zero(), &ok);
   if (ok) {
     command_.pose = c;
   } else {

@@ -17,6 +17,7 @@
 #include "mpcue/platform/presets.hpp"
 
 #include "cli_runner.hpp"
+#include "support/hexapod_truth.hpp"
 
 namespace {
 
@@ -117,6 +118,87 @@ TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
   double limited = 0;
   for (double v : cols.at("actuator_limited")) limited += v;
   EXPECT_EQ(limited, m["actuators"]["limit_hits"].get<double>());
+}
+
+TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {
+  // Issue 9, item 8: on a hexapod the platform_* columns, the specific force and angular
+  // velocity the platform gives (and so the perceived signals) and workspace_use are those of the
+  // motion the enveloped legs make, not the algorithm's desired pose. The truth: inverse
+  // kinematics of the pose columns written in the test (support/hexapod_truth.hpp) reproduces
+  // the leg columns in every row; the platform's specific force and body rates follow from the
+  // pose columns by rigid-body kinematics.
+  const fs::path out = fresh_dir("pose_of_legs");
+  const Outcome o =
+      run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform dim-hexapod "
+          "--quiet --out " +
+          out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const auto cols = read_csv(out / "trajectory.csv");
+  const mpcue::HexapodGeometry g = mpcue::hexapod_preset("dim-hexapod");
+  const mpcue::PlatformLimits box = mpcue::platform_preset("dim-hexapod");
+  const std::size_t n = cols.at("t").size();
+  const auto& names = mpcue::kAxisNames;
+  const auto col = [&](const std::string& name, std::size_t k) { return cols.at(name).at(k); };
+  std::size_t rows_off_desired = 0;
+  double worst_leg = 0.0, worst_rate = 0.0, worst_force = 0.0, worst_omega = 0.0;
+  std::array<double, mpcue::kAxes> use{};
+  for (std::size_t k = 0; k < n; ++k) {
+    mpcue::PoseVector q, dq, ddq;
+    for (int a = 0; a < mpcue::kAxes; ++a) {
+      const std::string axis = names[static_cast<std::size_t>(a)];
+      q[a] = col("platform_" + axis, k);
+      dq[a] = col("platform_" + axis + "_velocity", k);
+      ddq[a] = col("platform_" + axis + "_acceleration", k);
+      const mpcue::AxisLimits& l = box.axes[static_cast<std::size_t>(a)];
+      use[static_cast<std::size_t>(a)] =
+          std::max(use[static_cast<std::size_t>(a)],
+                   q[a] >= 0 ? q[a] / l.max_position : q[a] / l.min_position);
+      if (std::abs(q[a] - col("desired_" + axis, k)) > (a < 3 ? 2e-3 : 0.1 * M_PI / 180)) {
+        ++rows_off_desired;
+        // Off the algorithm's pose only where the final limiter or the envelope intervened.
+        EXPECT_TRUE(col("actuator_limited", k) == 1.0 || col("limited", k) == 1.0) << "row " << k;
+      }
+    }
+    const mpcue::LegVector L = mpcue::test::leg_lengths_of(g, q);
+    const mpcue::LegVector dL = mpcue::test::leg_rates_of(g, q, dq);
+    for (int i = 0; i < mpcue::kLegs; ++i) {
+      const std::string leg = "leg_" + std::to_string(i + 1);
+      worst_leg = std::max(worst_leg, std::abs(L[i] - col(leg, k)));
+      worst_rate = std::max(worst_rate, std::abs(dL[i] - col(leg + "_velocity", k)));
+    }
+    // f = R^T (a - g), g = (0, 0, -9.81); omega from R^T R' (R' by a central difference).
+    const auto R = [](const mpcue::PoseVector& p) {
+      return (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+    };
+    const Eigen::Vector3d f = R(q).transpose() * (ddq.head<3>() + Eigen::Vector3d(0, 0, 9.81)) -
+                              Eigen::Vector3d(0, 0, 9.81);
+    constexpr double h = 1e-6;
+    const Eigen::Matrix3d W = R(q).transpose() * (R(q + h * dq) - R(q - h * dq)) / (2 * h);
+    const Eigen::Vector3d w(W(2, 1), W(0, 2), W(1, 0));
+    for (int c = 0; c < 3; ++c) {
+      static const std::array<const char*, 3> fs{"f_x", "f_y", "f_z"},
+          ws{"omega_x", "omega_y", "omega_z"};
+      worst_force =
+          std::max(worst_force, std::abs(f[c] - col(std::string("platform_") + fs[c], k)));
+      worst_omega =
+          std::max(worst_omega, std::abs(w[c] - col(std::string("platform_") + ws[c], k)));
+    }
+  }
+  EXPECT_LT(worst_leg, 1e-6) << "m, inverse kinematics of the pose columns against the legs";
+  EXPECT_LT(worst_rate, 1e-6) << "m/s, J q' of the pose columns against the leg velocities";
+  EXPECT_LT(worst_force, 1e-6) << "m/s^2, platform specific force against the pose columns";
+  EXPECT_LT(worst_omega, 1e-6) << "rad/s, platform angular velocity against the pose columns";
+  // The envelope reshaped the motion (the run is not trivially consistent), and workspace_use
+  // is that of the pose the legs take.
+  EXPECT_GT(rows_off_desired, 50u);
+  const nlohmann::json m = read_json(out / "metrics.json");
+  for (int a = 0; a < mpcue::kAxes; ++a)
+    EXPECT_NEAR(m["workspace_use"][names[static_cast<std::size_t>(a)]].get<double>(),
+                use[static_cast<std::size_t>(a)], 1e-6)
+        << names[static_cast<std::size_t>(a)];
 }
 
 TEST(HexapodCli, CartesianPlatformsHaveNoLegColumns) {

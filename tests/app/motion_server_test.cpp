@@ -316,7 +316,10 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
         ASSERT_EQ(p.sequence, tick.sequence + static_cast<std::uint32_t>(j));
         ASSERT_TRUE(p.status & native::kExtrapolated);
         ASSERT_EQ(p.state, tick.state);
-        const bool box = !platform.hexapod || tick.state == MotionState::kCueing;
+        // A hexapod's pose is that of its legs: inside the box while cueing unless the envelope
+        // altered them (docs/platform.md, "What every output guarantees").
+        const bool unaltered = !(p.status & native::kEnvelopeLimited);
+        const bool box = !platform.hexapod || (tick.state == MotionState::kCueing && unaltered);
         if (box) {
           ASSERT_TRUE(contains(platform.limits, p.pose, 1e-9)) << "tick " << k << " + " << j;
         }
@@ -330,7 +333,9 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
         const AxisState& a = tick.pose[Axis::kSway];
         const AxisLimits& l = platform.limits[Axis::kSway];
         const double expected = a.position + a.velocity * tau + 0.5 * a.acceleration * tau * tau;
-        if (a.velocity * a.acceleration >= 0.0 && expected > l.min_position &&
+        // A hexapod's pose is instead the forward kinematics of its carried-forward legs (each
+        // halting at its own rest): tests/app/served_pose_test.cpp.
+        if (!platform.hexapod && a.velocity * a.acceleration >= 0.0 && expected > l.min_position &&
             expected < l.max_position) {
           ASSERT_NEAR(p.pose[Axis::kSway].position, expected, 1e-12);
           ++closed_form_checks;
@@ -343,7 +348,9 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
     std::printf("%s: largest sway step at a tick %.3g mm held, %.3g mm extrapolated\n",
                 platform_name.c_str(), 1e3 * held_step, 1e3 * extrapolated_step);
     EXPECT_EQ(allocations, 0);
-    EXPECT_GT(closed_form_checks, 1000);
+    if (!platform.hexapod) {
+      EXPECT_GT(closed_form_checks, 1000);
+    }
     ASSERT_GT(held_step, 1e-4);
     EXPECT_LT(extrapolated_step, 0.3 * held_step)
         << "held " << held_step << " m, extrapolated " << extrapolated_step << " m";

@@ -2,11 +2,17 @@
 // conditions.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <random>
 
+#include "mpcue/platform/final_limiter.hpp"
+#include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/hexapod_truth.hpp"
 
 namespace mpcue {
 namespace {
@@ -199,6 +205,86 @@ TEST_P(Supervisor, TicksDoNotAllocate) {
   run(supervisor, 400, nullptr);
   EXPECT_EQ(supervisor.state(), MotionState::kParked);
   EXPECT_EQ(test_support::allocations(), before);
+}
+
+// Issue 9, item 12: the guarantee docs/platform.md ("What every output guarantees") states,
+// checked on every output of hostile streams: the final limiter's output of steps between
+// (and past) the box's corners (what an MPC makes of a 5 g step), random jumps, NaN bursts,
+// with input losses (braking), parks, restarts and emergency stops. Always: every leg finite and
+// inside its stroke, velocity and acceleration limits, and the pose the one those legs take
+// (inverse kinematics of the pose, written in the test, gives the legs' lengths and rates).
+// While cueing and not altered by the envelope: the pose is the limiter's command, bit for bit,
+// so inside the Cartesian box with its velocity and acceleration limits. Altered (a leg braked
+// or tracking): no Cartesian bound is promised, and the stream shows why.
+TEST_P(Supervisor, EveryOutputKeepsTheDocumentedGuarantee) {
+  const PlatformLimits box = platform_preset(GetParam());
+  FinalLimiter limiter(box, kT);
+  std::mt19937_64 rng(9);
+  std::uniform_real_distribution<double> unit(0.0, 1.0), sign(-1.0, 1.0);
+  PlatformCommand target;
+  int lost = 0;
+  std::size_t cueing_unaltered = 0, altered_over_box = 0;
+  double worst_length = 0.0, worst_rate = 0.0;
+  supervisor.request_start();
+  for (int k = 0; k < 40'000; ++k) {
+    const double u = unit(rng);
+    if (u < 0.01) {  // a step: mostly well inside the box, one in four to 1.5 times past a corner
+      const bool extreme = unit(rng) < 0.25;
+      for (int a = 0; a < kAxes; ++a) {
+        const AxisLimits& l = box.axes[static_cast<std::size_t>(a)];
+        const double s = sign(rng) * (extreme ? 1.5 : 0.3);
+        target.axes[static_cast<std::size_t>(a)] = {
+            s > 0 ? s * l.max_position : -s * l.min_position, 0.0, 0.0};
+      }
+    } else if (u < 0.012) {
+      for (AxisState& a : target.axes) a = {std::nan(""), 0.0, 0.0};  // a NaN burst
+    } else if (u < 0.013) {
+      lost = static_cast<int>(5 + 50 * unit(rng));  // input lost: the legs brake
+    } else if (u < 0.0133) {
+      supervisor.emergency_stop();
+    } else if (u < 0.0136) {
+      supervisor.request_park();
+    }
+    if (supervisor.state() == MotionState::kStopped) supervisor.request_park();
+    if (supervisor.state() == MotionState::kParked) supervisor.request_start();
+    const PlatformCommand command = limiter.limit(target);
+    const bool has_input = lost == 0;
+    if (lost > 0) --lost;
+    const bool cueing = supervisor.state() == MotionState::kCueing;  // the state it ticks in
+    const ActuatorCommand& out = supervisor.tick(has_input ? &command : nullptr);
+    for (int i = 0; i < kLegs; ++i) {
+      const ActuatorLimits& a = geometry.actuators[i];
+      const LegState& l = out.legs[i];
+      ASSERT_TRUE(l.length >= a.min_length && l.length <= a.max_length) << k << " leg " << i;
+      ASSERT_LE(std::abs(l.velocity), a.max_velocity) << k << " leg " << i;
+      ASSERT_LE(std::abs(l.acceleration), a.max_acceleration) << k << " leg " << i;
+    }
+    ASSERT_TRUE(is_finite(out.pose)) << k;
+    const PoseVector q = pose_of(out.pose);
+    PoseVector dq;
+    for (int a = 0; a < kAxes; ++a) dq[a] = out.pose.axes[static_cast<std::size_t>(a)].velocity;
+    const LegVector L = test::leg_lengths_of(geometry, q), dL = test::leg_rates_of(geometry, q, dq);
+    for (int i = 0; i < kLegs; ++i) {
+      worst_length = std::max(worst_length, std::abs(L[i] - out.legs[i].length));
+      worst_rate = std::max(worst_rate, std::abs(dL[i] - out.legs[i].velocity));
+    }
+    if (cueing && !out.limited && has_input && is_finite(command)) {
+      ++cueing_unaltered;
+      ASSERT_TRUE(contains(box, out.pose, 0.0)) << k;
+      for (int a = 0; a < kAxes; ++a)
+        ASSERT_EQ(out.pose.axes[static_cast<std::size_t>(a)].position,
+                  command.axes[static_cast<std::size_t>(a)].position);
+    }
+    if (out.limited && !contains(box, out.pose, 1e-9)) ++altered_over_box;
+  }
+  EXPECT_LT(worst_length, 1e-6) << "m: the pose is not the one the legs take";
+  EXPECT_LT(worst_rate, 1e-6) << "m/s: the pose's rates are not those of the legs";
+  EXPECT_EQ(supervisor.envelope().hits().forward_kinematics_failures, 0u);
+  EXPECT_GT(cueing_unaltered, 1000u);  // the Cartesian part of the guarantee was exercised
+  // And the caveat is needed: braked or tracking legs do take the pose out of the box.
+  EXPECT_GT(altered_over_box, 0u);
+  std::printf("%s: %zu unaltered cueing outputs in the box; %zu altered outputs outside it\n",
+              GetParam().c_str(), cueing_unaltered, altered_over_box);
 }
 
 INSTANTIATE_TEST_SUITE_P(Both, Supervisor, ::testing::Values("generic-hexapod", "dim-hexapod"));

@@ -2,6 +2,8 @@
 // Runs the cueing chain over a whole drive and records every stage, with the perceived signals
 // of the vehicle, of the pre-processed reference and of the platform (DESIGN 4).
 
+#include <cstddef>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -50,8 +52,14 @@ struct TickRecord {
   VehicleSample input;  ///< as read, before validation
   ChainTick chain;
   SideSlipSignals side_slip;
-  HeadMotion vehicle_at_head;   ///< unscaled vehicle, at the driver's head
-  HeadMotion platform_at_head;  ///< from the final command (the legs' pose for a hexapod)
+  HeadMotion vehicle_at_head;  ///< unscaled vehicle, at the driver's head
+  /// The platform's motion, the one definition every output uses (trajectory.csv's platform_*
+  /// columns, platform_at_head and so the perceived platform signals, workspace_use, the plots):
+  /// the final command for a Cartesian platform; for a hexapod the pose the envelope's legs give
+  /// (forward kinematics, rates q' = J^-1 L' and accelerations from the leg states; the desired
+  /// command itself, bit for bit, on ticks the envelope left every leg alone).
+  PlatformCommand platform;
+  HeadMotion platform_at_head;  ///< from `platform`
   PerceivedMotion perceived_vehicle;
   PerceivedMotion perceived_reference;
   PerceivedMotion perceived_platform;
@@ -79,7 +87,15 @@ struct RunResult {
   SolverRecord solver;
 };
 
+/// Progress of a long run, for a terminal: `report(ticks_done, ticks_total)` every `every` ticks
+/// (and once at the end), outside the chain's own work.
+struct RunProgress {
+  std::function<void(std::size_t, std::size_t)> report;
+  std::size_t every = 100;
+};
+
 /// Runs the chain tick by tick over the drive. Throws std::invalid_argument on invalid settings.
-[[nodiscard]] RunResult run_offline(const Drive& drive, const RunSettings& settings);
+[[nodiscard]] RunResult run_offline(const Drive& drive, const RunSettings& settings,
+                                    const RunProgress* progress = nullptr);
 
 }  // namespace mpcue
