@@ -52,16 +52,19 @@ class MotionServer {
   /// One datagram as it arrives (any bytes). Real-time: no allocation, no exceptions.
   void receive(std::span<const std::uint8_t> datagram) noexcept;
 
-  /// One control period at server time `t`. Real-time. The packet's pose and legs are finite
-  /// and inside the platform's limits whatever was received.
+  /// One control period at server time `t`. Real-time. Whatever was received, the packet is
+  /// finite and keeps the guarantee of docs/platform.md ("What every output guarantees"): legs
+  /// inside their limits, a hexapod's pose that of its legs (inside the Cartesian box while
+  /// cueing and unaltered by the envelope); a Cartesian platform's pose inside its limits.
   const native::OutputPacket& tick(double t, bool deadline_missed = false) noexcept;
 
   /// Between two ticks, for a platform that wants packets faster than the control rate (`serve
   /// --output-rate`): the last tick's command carried `tau` s forward (0 <= tau <= the control
   /// period) with its own velocity and acceleration, p + v tau + a tau^2 / 2, v + a tau, never
   /// past the rest an axis or leg is braking to; legs clamped into their strokes and velocity
-  /// limits, the pose into the Cartesian box (a hexapod's only while cueing: its park pose lies
-  /// below the box). Same state and status as that tick, plus native::kExtrapolated. Real-time.
+  /// limits, the pose into the Cartesian box, except that a hexapod's pose is the forward
+  /// kinematics of its carried-forward legs. Same state and status as that tick, plus
+  /// native::kExtrapolated. Real-time.
   const native::OutputPacket& extrapolate(double t, double tau) noexcept;
 
   /// Operator commands (the control port): park and stay parked, resume cueing, emergency stop.
