@@ -89,6 +89,21 @@ void print_comparison(const std::vector<RunResult>& runs, const std::vector<RunM
          "the limits (always 0).\n";
 }
 
+// ", 99 rows with a repeated time stamp merged, resampled ..." for the drive's summary line.
+std::string drive_notes(const Drive& d) {
+  std::string notes;
+  if (d.repeated_time_samples)
+    notes += fmt::format(", {} rows with a repeated time stamp merged (the last kept)",
+                         d.repeated_time_samples);
+  if (d.non_finite_time_samples)
+    notes += fmt::format(", {} rows with a non-finite time dropped", d.non_finite_time_samples);
+  if (d.decimated)
+    notes += ", anti-alias filtered to the control rate";
+  else if (d.resampled)
+    notes += ", interpolated to the control rate";
+  return notes;
+}
+
 int run_command(const RunOptions& o) {
   RunConfiguration config =
       o.config.empty() ? default_configuration() : load_configuration(o.config);
@@ -99,7 +114,13 @@ int run_command(const RunOptions& o) {
   const Drive drive =
       o.input.empty()
           ? load_scenario_drive(o.scenario.empty() ? "double-s" : o.scenario, config.sample_time)
-          : load_log_drive(o.input, config.sample_time);
+          : load_log_drive(o.input, config.sample_time, config.input.max_gap);
+  // Replaced values change what is cued: say so, one line per column (docs/input-format.md).
+  for (const NonFiniteColumn& c : drive.non_finite_columns)
+    std::cerr << fmt::format(
+        "mpcue: warning: {}: column '{}' has {} non-finite values of {}, replaced by the last "
+        "finite value\n",
+        o.input, c.name, c.count, drive.source_samples);
 
   std::vector<std::string> algorithms = o.algorithms;
   if (algorithms.empty()) algorithms = {"washout", "mpc"};
@@ -122,13 +143,10 @@ int run_command(const RunOptions& o) {
   const std::filesystem::path out(o.out);
   const bool several = algorithms.size() * modes.size() > 1;
   if (!o.quiet)
-    std::cout << fmt::format(
-        "mpcue: drive '{}' ({} samples, {:.1f} s{}{}), platform '{}'\n", drive.name,
-        drive.samples.size(), drive.samples.size() * config.sample_time,
-        drive.dropped_samples
-            ? fmt::format(", {} repeated time stamps dropped", drive.dropped_samples)
-            : "",
-        drive.resampled ? ", resampled to the control period" : "", platform.name);
+    std::cout << fmt::format("mpcue: drive '{}' ({} samples, {:.1f} s{}), platform '{}'\n",
+                             drive.name, drive.samples.size(),
+                             drive.samples.size() * config.sample_time, drive_notes(drive),
+                             platform.name);
   std::vector<RunResult> runs;
   std::vector<RunMetrics> metrics;
   for (const std::string& algorithm : algorithms) {

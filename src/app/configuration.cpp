@@ -56,6 +56,8 @@ void bind_rotation(std::vector<Binding>& b, const std::string& section,
 std::vector<Binding> bindings(RunConfiguration& c) {
   std::vector<Binding> b;
   b.push_back({"run", "sample_time", &c.sample_time, "control period, s"});
+  b.push_back({"input", "max_gap", &c.input.max_gap,
+               "longest step between two time stamps of a log, s (a longer one is refused)"});
 
   InputLimits& in = c.input_limits;
   b.push_back({"input_limits", "max_specific_force_xy", &in.max_specific_force_xy,
@@ -176,6 +178,8 @@ void validate(const RunConfiguration& c, std::string_view source) {
   try {
     if (!(c.sample_time > 0.0 && c.sample_time <= 0.1))
       throw std::invalid_argument("run.sample_time must be in (0, 0.1] s");
+    if (!(c.input.max_gap >= c.sample_time && c.input.max_gap <= 60.0))
+      throw std::invalid_argument("input.max_gap must be in [run.sample_time, 60] s");
     if (c.evaluation.vestibular_model != "telban-cardullo" &&
         c.evaluation.vestibular_model != "reid-nahon")
       throw std::invalid_argument(

@@ -39,8 +39,9 @@ void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
     last_sequence_ = sample.sequence;
     has_sequence_ = true;
   }
-  pending_ = sample;
-  has_pending_ = true;
+  // Every accepted sample goes into the anti-alias filter; the tick takes its output (time and
+  // flags are the newest sample's).
+  intake_.add(sample.vehicle);
 }
 
 MotionState MotionServer::state() const noexcept {
@@ -53,10 +54,8 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
   const double T = chain_.sample_time();
   ++counters_.ticks;
   if (deadline_missed) ++counters_.deadline_misses;
-  if (has_pending_) {
-    last_sample_ = pending_.vehicle;
+  if (intake_.take(last_sample_)) {
     has_sample_ = true;
-    has_pending_ = false;
     input_age_ = 0.0;
   } else {
     ++counters_.ticks_without_input;

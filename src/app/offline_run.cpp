@@ -101,6 +101,10 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings) {
   result.settings = settings;
   result.dropped_samples = drive.dropped_samples;
   result.resampled = drive.resampled;
+  result.repeated_time_samples = drive.repeated_time_samples;
+  result.non_finite_time_samples = drive.non_finite_time_samples;
+  result.decimated = drive.decimated;
+  result.non_finite_columns = drive.non_finite_columns;
   result.ticks.reserve(drive.samples.size());
   for (std::size_t k = 0; k < drive.samples.size(); ++k) {
     const VehicleSample& sample = drive.samples[k];

@@ -157,8 +157,14 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
                      number(m.oversteer.platform_fy_vs_direct_lateral_correlation)},
                     {"platform_yaw_rate_vs_side_slip_rate_correlation",
                      number(m.oversteer.platform_yaw_rate_vs_side_slip_rate_correlation)}};
+  nlohmann::ordered_json by_column = nlohmann::ordered_json::object();
+  for (const NonFiniteColumn& c : run.non_finite_columns) by_column[c.name] = c.count;
   j["input"] = {{"dropped_samples", run.dropped_samples},
+                {"repeated_time_samples", run.repeated_time_samples},
+                {"non_finite_time_samples", run.non_finite_time_samples},
                 {"resampled", run.resampled},
+                {"anti_alias_filtered", run.decimated},
+                {"non_finite_in_log", by_column},
                 {"non_finite_values", m.input.non_finite_values},
                 {"clamped_values", m.input.clamped_values},
                 {"slew_limited_values", m.input.slew_limited_values}};

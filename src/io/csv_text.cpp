@@ -13,6 +13,13 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
+// A field in double quotes (a spreadsheet's quoted header) is the text inside them.
+std::string_view unquote(std::string_view field) {
+  if (field.size() >= 2 && field.front() == '"' && field.back() == '"')
+    return trim(field.substr(1, field.size() - 2));
+  return field;
+}
+
 }  // namespace
 
 bool CsvLineReader::next(CsvLine& line) {
@@ -37,10 +44,10 @@ void split_fields(std::string_view line, std::vector<std::string_view>& fields) 
   while (true) {
     const auto comma = line.find(',', start);
     if (comma == std::string_view::npos) {
-      fields.push_back(trim(line.substr(start)));
+      fields.push_back(unquote(trim(line.substr(start))));
       return;
     }
-    fields.push_back(trim(line.substr(start, comma - start)));
+    fields.push_back(unquote(trim(line.substr(start, comma - start))));
     start = comma + 1;
   }
 }

@@ -1,7 +1,8 @@
 #pragma once
 // Private helpers of the io stage for reading CSV text: lines, fields, numbers.
-// Deliberately small: no quoting (mpcue's files never need it), ',' separates fields, spaces and
-// tabs around a field are ignored, '#' starts a comment line, blank lines are skipped.
+// Deliberately small: ',' separates fields, spaces and tabs around a field are ignored, a field
+// in double quotes is the text inside them (no escaped quotes, no ',' inside: mpcue's files never
+// need them), '#' starts a comment line, blank lines are skipped.
 
 #include <cstddef>
 #include <string>
@@ -27,7 +28,7 @@ class CsvLineReader {
   std::size_t line_number_ = 0;
 };
 
-/// Splits on ',' and trims spaces and tabs from each field.
+/// Splits on ',', trims spaces and tabs from each field and removes enclosing double quotes.
 void split_fields(std::string_view line, std::vector<std::string_view>& fields);
 
 enum class NumberStatus { kOk, kNotANumber, kOutOfRange };

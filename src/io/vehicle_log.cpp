@@ -6,6 +6,7 @@
 #include <cmath>
 #include <optional>
 #include <stdexcept>
+#include <utility>
 
 #include <fmt/format.h>
 #include <fmt/ranges.h>
@@ -57,7 +58,7 @@ class FieldParser {
   FieldParser(std::string_view name, const CsvLine& line, VehicleLog& log)
       : name_(name), line_(line), log_(log) {}
 
-  double number(std::string_view field, std::string_view column) const {
+  double number(std::string_view field, std::string_view column, std::size_t& non_finite) const {
     if (field.empty()) fail(fmt::format("empty value in column {}", column));
     double value = 0.0;
     switch (io_detail::parse_number(field, value)) {
@@ -70,7 +71,10 @@ class FieldParser {
         fail(fmt::format("{} is out of the range of a double in column {}",
                          io_detail::quote_for_message(field), column));
     }
-    if (!std::isfinite(value)) ++log_.non_finite_values;
+    if (!std::isfinite(value)) {
+      ++log_.non_finite_values;
+      ++non_finite;
+    }
     return value;
   }
 
@@ -104,18 +108,32 @@ bool looks_like_torcs(const std::vector<std::string_view>& header) {
   return known >= 10;
 }
 
+// The TORCS columns the conversion needs for the required signals (f, omega, v): all but the
+// position, the heading and the angular accelerations.
+bool is_required_torcs_column(std::string_view column) {
+  constexpr std::array<std::string_view, 7> kOptional{"x", "y", "z", "yaw", "pdot", "qdot", "rdot"};
+  return std::find(kOptional.begin(), kOptional.end(), column) == kOptional.end();
+}
+
 void parse_torcs_rows(std::string_view name, CsvLineReader& reader, VehicleLog& log) {
   CsvLine line;
   std::vector<std::string_view> fields;
   std::array<double, kTorcsColumns.size()> values{};
+  std::array<std::size_t, kTorcsColumns.size()> non_finite{};
   while (reader.next(line)) {
     io_detail::split_fields(line.content, fields);
     check_field_count(name, line, kTorcsColumns.size(), fields.size());
     const FieldParser parser(name, line, log);
     for (std::size_t i = 0; i < values.size(); ++i) {
-      values[i] = parser.number(fields[i], kTorcsColumns[i]);
+      values[i] = parser.number(fields[i], kTorcsColumns[i], non_finite[i]);
     }
     log.samples.push_back(to_vehicle_sample(TorcsRecord::from_columns(values)));
+    log.line_numbers.push_back(line.number);
+  }
+  for (std::size_t i = 0; i < non_finite.size(); ++i) {
+    if (non_finite[i] == 0) continue;
+    log.non_finite_columns.push_back(
+        {std::string(kTorcsColumns[i]), non_finite[i], is_required_torcs_column(kTorcsColumns[i])});
   }
 }
 
@@ -149,6 +167,19 @@ ColumnIndex map_mpcue_header(std::string_view name, const CsvLine& header_line,
   }
   for (const Column c : kRequired) {
     if (!index[c]) {
+      // A spreadsheet's "CSV" in a locale with decimal commas, or a tab-separated export.
+      if (header.size() == 1) {
+        const std::string_view content = header_line.content;
+        const char* separator = content.find(';') != std::string_view::npos    ? "';'"
+                                : content.find('\t') != std::string_view::npos ? "tabs"
+                                                                               : nullptr;
+        if (separator) {
+          throw InputError(fmt::format(
+              "{}:{}: the header is separated by {}; mpcue reads ',' separated logs with '.' "
+              "decimals (docs/input-format.md)",
+              name, header_line.number, separator));
+        }
+      }
       if (looks_like_torcs(header)) {
         throw InputError(
             fmt::format("{}:{}: header looks like TORCS telemetry but is not exactly '{}'", name,
@@ -176,11 +207,14 @@ void parse_mpcue_rows(std::string_view name, CsvLineReader& reader, const Column
                       std::size_t field_count, VehicleLog& log) {
   CsvLine line;
   std::vector<std::string_view> fields;
+  std::array<std::size_t, kColumnCount> non_finite{};
   while (reader.next(line)) {
     io_detail::split_fields(line.content, fields);
     check_field_count(name, line, field_count, fields.size());
     const FieldParser parser(name, line, log);
-    const auto value = [&](Column c) { return parser.number(fields[*index[c]], kColumnNames[c]); };
+    const auto value = [&](Column c) {
+      return parser.number(fields[*index[c]], kColumnNames[c], non_finite[c]);
+    };
     const auto vector = [&](Column x) {
       return Eigen::Vector3d(value(x), value(Column(x + 1)), value(Column(x + 2)));
     };
@@ -203,6 +237,17 @@ void parse_mpcue_rows(std::string_view name, CsvLineReader& reader, const Column
       s.paused = field == "1";
     }
     log.samples.push_back(s);
+    log.line_numbers.push_back(line.number);
+  }
+  // In header order, as the user sees the file.
+  std::vector<std::pair<std::size_t, Column>> by_position;
+  for (int c = 0; c < kColumnCount; ++c) {
+    if (non_finite[c] != 0) by_position.emplace_back(*index[c], Column(c));
+  }
+  std::sort(by_position.begin(), by_position.end());
+  for (const auto& [position, c] : by_position) {
+    const bool required = std::find(kRequired.begin(), kRequired.end(), c) != kRequired.end();
+    log.non_finite_columns.push_back({std::string(kColumnNames[c]), non_finite[c], required});
   }
 }
 
@@ -217,6 +262,9 @@ void append_number(std::string& out, double value) {
 
 VehicleLog parse_vehicle_log(std::string_view text, std::string_view name_for_errors) {
   const std::string_view name = name_for_errors;
+  // A UTF-8 byte order mark, as spreadsheet programs write at the start of a "CSV UTF-8" file.
+  constexpr std::string_view kByteOrderMark = "\xEF\xBB\xBF";
+  if (text.starts_with(kByteOrderMark)) text.remove_prefix(kByteOrderMark.size());
   CsvLineReader reader(text);
   CsvLine header_line;
   if (!reader.next(header_line)) {
@@ -235,6 +283,19 @@ VehicleLog parse_vehicle_log(std::string_view text, std::string_view name_for_er
     parse_mpcue_rows(name, reader, index, header.size(), log);
   }
   return log;
+}
+
+void check_channel_coverage(const VehicleLog& log, std::string_view name) {
+  const std::size_t rows = log.samples.size();
+  for (const NonFiniteColumn& c : log.non_finite_columns) {
+    // More than half missing: what the cueing would follow is the replacement, not the drive.
+    if (c.required && 2 * c.count > rows) {
+      throw InputError(fmt::format(
+          "{}: required column '{}' has {} non-finite values in {} rows (more than half); "
+          "refusing the log",
+          name, c.name, c.count, rows));
+    }
+  }
 }
 
 VehicleLog read_vehicle_log(const std::filesystem::path& path) {

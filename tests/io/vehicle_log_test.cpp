@@ -92,7 +92,76 @@ TEST(VehicleLogRead, NonFiniteValuesAreKeptAndCounted) {
   EXPECT_EQ(log.non_finite_values, 4u);
 }
 
+TEST(VehicleLogRead, NonFiniteValuesAreCountedPerColumnInHeaderOrder) {
+  const auto log = parse_vehicle_log(
+      "v_y,t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,roll,pitch,yaw\n"
+      "0,0,0,nan,9.81,0,0,0,1,0,0,inf\n"
+      "nan,1,0,nan,9.81,0,0,0,1,0,0,0\n"
+      "0,2,0,0,9.81,0,0,0,1,0,0,0\n",
+      "log.csv");
+  ASSERT_EQ(log.non_finite_columns.size(), 3u);
+  EXPECT_EQ(log.non_finite_columns[0].name, "v_y");
+  EXPECT_EQ(log.non_finite_columns[0].count, 1u);
+  EXPECT_TRUE(log.non_finite_columns[0].required);
+  EXPECT_EQ(log.non_finite_columns[1].name, "f_y");
+  EXPECT_EQ(log.non_finite_columns[1].count, 2u);
+  EXPECT_EQ(log.non_finite_columns[2].name, "yaw");
+  EXPECT_FALSE(log.non_finite_columns[2].required);
+  EXPECT_EQ(log.line_numbers, (std::vector<std::size_t>{2, 3, 4}));
+  // Two of three f_y missing: more than half of a required channel, refused with its name.
+  try {
+    check_channel_coverage(log, "log.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "log.csv: required column 'f_y' has 2 non-finite values in 3 rows (more than "
+              "half); refusing the log");
+  }
+}
+
+TEST(VehicleLogRead, ChannelCoverageRefusesOnlyAMostlyMissingRequiredColumn) {
+  std::string half = kHeader, all = kHeader, optional = std::string(kHeader, 0, 45) + ",v_z\n";
+  for (int i = 0; i < 10; ++i) {
+    const std::string t = std::to_string(i);
+    half += t + (i % 2 ? ",0,nan,9.81,0,0,0,1,0\n" : ",0,0,9.81,0,0,0,1,0\n");
+    all += t + ",0,0,9.81,0,0,0,1,nan\n";
+    optional += t + ",0,0,9.81,0,0,0,1,0,nan\n";
+  }
+  EXPECT_NO_THROW(check_channel_coverage(parse_vehicle_log(half, "log.csv"), "log.csv"));
+  EXPECT_NO_THROW(check_channel_coverage(parse_vehicle_log(optional, "log.csv"), "log.csv"));
+  try {
+    check_channel_coverage(parse_vehicle_log(all, "log.csv"), "log.csv");
+    ADD_FAILURE() << "no error";
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()),
+              "log.csv: required column 'v_y' has 10 non-finite values in 10 rows (more than "
+              "half); refusing the log");
+  }
+}
+
+TEST(VehicleLogRead, SpreadsheetExportsWithAByteOrderMarkOrQuotedHeader) {
+  const std::string row = "0.5,1,2,9.81,0,0,0.1,20,0\n";
+  const auto bom = parse_vehicle_log("\xEF\xBB\xBF" + std::string(kHeader) + row, "log.csv");
+  ASSERT_EQ(bom.samples.size(), 1u);
+  EXPECT_EQ(bom.samples[0].t, 0.5);
+  const auto quoted = parse_vehicle_log(
+      "\xEF\xBB\xBF\"t\",\"f_x\",\"f_y\",\"f_z\",\"omega_x\",\"omega_y\",\"omega_z\","
+      "\"v_x\",\"v_y\", \" gear \"\n"
+      "\"0.5\",1,2,9.81,0,0,0.1,20,0,\"3\"\n",
+      "log.csv");
+  ASSERT_EQ(quoted.samples.size(), 1u);
+  EXPECT_EQ(quoted.samples[0].t, 0.5);
+  EXPECT_EQ(quoted.samples[0].angular_velocity.z(), 0.1);
+  EXPECT_EQ(quoted.ignored_columns, (std::vector<std::string>{"gear"}));
+}
+
 TEST(VehicleLogErrors, EveryMessageNamesFileLineAndProblem) {
+  expect_error("t;f_x;f_y;f_z;omega_x;omega_y;omega_z;v_x;v_y\n0;0;0;9,81;0;0;0;1;0\n",
+               "log.csv:1: the header is separated by ';'; mpcue reads ',' separated logs with "
+               "'.' decimals (docs/input-format.md)");
+  expect_error("# tabs\nt\tf_x\tf_y\tf_z\tomega_x\tomega_y\tomega_z\tv_x\tv_y\n",
+               "log.csv:2: the header is separated by tabs; mpcue reads ',' separated logs with "
+               "'.' decimals (docs/input-format.md)");
   expect_error("", "log.csv: empty file, expected a header row");
   expect_error("# only a comment\n\n\r\n", "log.csv: empty file, expected a header row");
   expect_error("t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_y\n0,0,0,0,0,0,0,0\n",

@@ -25,8 +25,14 @@ struct EvaluationSettings {
   double oversteer_threshold = 2.5;
 };
 
+/// [input]: how a log is read (drive.hpp).
+struct InputSettings {
+  double max_gap = 1.0;  ///< longest step between two time stamps, s; a longer one is refused
+};
+
 struct RunConfiguration {
   double sample_time = 0.01;  ///< control period, s
+  InputSettings input;
   InputLimits input_limits;
   PreprocessingParameters preprocessing;
   WashoutParameters washout;

@@ -4,7 +4,9 @@
 // keeps time and sends; everything that decides what the platform does is here, so that it is
 // tested tick by tick.
 //
-//   datagram -> telemetry adapter -> newest valid sample (duplicates, out-of-order dropped)
+//   datagram -> telemetry adapter -> valid samples (duplicates, out-of-order dropped) -> anti-
+//               alias filter (AntiAliasDecimator: a sender faster than the control rate does not
+//               alias; one packet per tick passes unchanged)
 //   tick     -> watchdog -> cueing chain -> (hexapod: start/park/stop machine, actuator envelope)
 //            -> output packet (docs/protocol.md)
 //
@@ -25,6 +27,7 @@
 #include "mpcue/io/native_protocol.hpp"
 #include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
+#include "mpcue/vehicle/anti_alias_decimator.hpp"
 
 namespace mpcue {
 
@@ -83,8 +86,7 @@ class MotionServer {
   ServerSettings settings_;
   MotionCueingChain chain_;
   std::optional<MotionSupervisor> supervisor_;  // hexapods only
-  TelemetrySample pending_;
-  bool has_pending_ = false;
+  AntiAliasDecimator intake_;                   // the valid samples since the last tick
   std::uint32_t last_sequence_ = 0;
   bool has_sequence_ = false;
   VehicleSample last_sample_;  // the newest valid sample used

@@ -66,7 +66,11 @@ struct RunResult {
   std::string drive_name;
   RunSettings settings;
   std::size_t dropped_samples = 0;
+  std::size_t repeated_time_samples = 0;
+  std::size_t non_finite_time_samples = 0;
   bool resampled = false;
+  bool decimated = false;
+  std::vector<NonFiniteColumn> non_finite_columns;  ///< of the log (Drive)
   std::vector<TickRecord> ticks;
   InputValidationCounters input_counters;
   LimitHits limit_hits;

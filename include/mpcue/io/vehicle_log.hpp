@@ -15,6 +15,13 @@
 
 namespace mpcue {
 
+/// A column with non-finite values (NaN, inf), for the caller to report.
+struct NonFiniteColumn {
+  std::string name;
+  std::size_t count = 0;  ///< non-finite values in the column
+  bool required = false;  ///< the chain needs the column (check_channel_coverage)
+};
+
 struct VehicleLog {
   enum class Format { kMpcue, kTorcs };
 
@@ -25,6 +32,10 @@ struct VehicleLog {
   /// NaN or infinite values read. They are kept, not rejected: the chain's input validation
   /// decides what to do with them, and this count lets the caller report them.
   std::size_t non_finite_values = 0;
+  /// The columns with at least one non-finite value, in header order, with their counts.
+  std::vector<NonFiniteColumn> non_finite_columns;
+  /// The file line (1-based, comments and blank lines counted) of each sample.
+  std::vector<std::size_t> line_numbers;
 };
 
 /// Reads a log file. Throws InputError if the file cannot be read or is malformed.
@@ -32,6 +43,12 @@ struct VehicleLog {
 
 /// Parses log text. `name_for_errors` is the file name used in error messages.
 [[nodiscard]] VehicleLog parse_vehicle_log(std::string_view text, std::string_view name_for_errors);
+
+/// Refuses a log in which a required channel is mostly missing: throws InputError naming the
+/// column and its count when more than half of a required column's values are non-finite
+/// (which includes a column that is entirely NaN). Fewer are left to the chain's input
+/// validation, which replaces each by the channel's last finite value.
+void check_channel_coverage(const VehicleLog& log, std::string_view name_for_errors);
 
 /// Formats samples in mpcue's schema. The optional column groups (alpha_*, roll/pitch/yaw) are
 /// written when the samples have them; they must then all have them (else
