@@ -16,6 +16,7 @@
 #include <string>
 #include <vector>
 
+#include "cli_runner.hpp"
 #include "mpcue/app/configuration.hpp"
 #include "mpcue/app/offline_run.hpp"
 #include "mpcue/app/platform_file.hpp"
@@ -124,6 +125,33 @@ TEST(DriveChannels, AnEntirelyNanRequiredChannelIsRefusedAFewAreReported) {
   ASSERT_EQ(d.non_finite_columns.size(), 1u);
   EXPECT_EQ(d.non_finite_columns[0].name, "f_y");
   EXPECT_EQ(d.non_finite_columns[0].count, 10u);
+}
+
+TEST(DriveChannels, TheRunSaysWhichColumnHadHowManyValuesReplaced) {
+  const auto dir = cli_test::fresh_dir("mpcue_drive_test", "replaced");
+  std::filesystem::create_directories(dir);
+  const std::string log = (dir / "few.csv").string();
+  {
+    std::ofstream f(log);
+    f << kHeader;
+    for (int i = 0; i < 200; ++i)
+      f << 0.01 * i << ",0," << (i % 10 == 0 ? "nan" : "1") << ",9.81,0,0,"
+        << (i == 7 ? "inf" : "0.1") << ",10,0\n";
+  }
+  const cli_test::Outcome o =
+      cli_test::run("run --input " + log + " --algorithm washout --preprocess baseline --out " +
+                    (dir / "out").string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("mpcue: warning: " + log +
+                          ": column 'f_y' has 20 non-finite values of 200, replaced by the last "
+                          "finite value\n"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("column 'omega_z' has 1 non-finite values of 200"), std::string::npos);
+  const nlohmann::json m = cli_test::read_json(dir / "out" / "metrics.json");
+  EXPECT_EQ(m["input"]["non_finite_in_log"]["f_y"], 20);
+  EXPECT_EQ(m["input"]["non_finite_in_log"]["omega_z"], 1);
+  EXPECT_EQ(m["input"]["non_finite_in_log"].size(), 2u);
 }
 
 bool same_bits(const VehicleSample& a, const VehicleSample& b) {
