@@ -263,6 +263,9 @@ int run_cli(int argc, char** argv) {
                         "accept telemetry only from this IPv4 host");
   serve_cmd->add_option("--control", serve_options.control,
                         "control port HOST:PORT (text datagrams: park, resume, stop, quit)");
+  serve_cmd->add_option("--control-source", serve_options.control_sources,
+                        "also obey control commands from these IPv4 hosts (always: 127.0.0.1; "
+                        "others are refused and counted)");
   serve_cmd
       ->add_option("--format", serve_options.server.format,
                    fmt::format("telemetry format: {}", fmt::join(telemetry_format_names(), ", ")))
@@ -285,6 +288,11 @@ int run_cli(int argc, char** argv) {
   serve_cmd
       ->add_option("--park-after", serve_options.server.park_after,
                    "s without valid telemetry before a hexapod parks")
+      ->capture_default_str();
+  serve_cmd
+      ->add_option("--pause-after", serve_options.server.pause_after,
+                   "s the simulator's paused flag must last before the platform washes out and "
+                   "a hexapod parks (shorter: cued as not paused), 0 .. --park-after")
       ->capture_default_str();
   serve_cmd->add_option("--duration", serve_options.duration,
                         "s, then park and exit (default: run until a signal)");

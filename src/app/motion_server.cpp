@@ -4,6 +4,8 @@
 #include <cmath>
 #include <stdexcept>
 
+#include <fmt/format.h>
+
 #include "mpcue/app/offline_run.hpp"
 
 namespace mpcue {
@@ -14,11 +16,18 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
       settings_(settings),
       chain_(config.input_limits, config.preprocessing,
              make_algorithm(algorithm, config, platform.limits), platform.limits,
-             config.sample_time) {
+             config.sample_time),
+      pause_(settings.pause_after, config.sample_time) {
   if (!(std::isfinite(settings.input_timeout) && settings.input_timeout > 0.0))
     throw std::invalid_argument("serve: input timeout must be finite and > 0 s");
   if (!(std::isfinite(settings.park_after) && settings.park_after >= settings.input_timeout))
     throw std::invalid_argument("serve: park_after must be finite and >= the input timeout");
+  // A pause is honoured no later than a loss of input would park.
+  if (!(std::isfinite(settings.pause_after) && settings.pause_after >= 0.0 &&
+        settings.pause_after <= settings.park_after))
+    throw std::invalid_argument(
+        fmt::format("serve: --pause-after must be in [0, {:g}] s (the park-after time), got {:g}",
+                    settings.park_after, settings.pause_after));
   if (platform.hexapod) {
     supervisor_.emplace(*platform.hexapod, config.sample_time);
     last_command_ = supervisor_->envelope().command();
@@ -31,13 +40,14 @@ void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
   counters_.decode.record(status);
   if (status != DecodeStatus::kOk) return;
   if (sample.has_sequence) {
-    // The newest wins: a duplicate or a late packet of an older sequence number is dropped.
-    if (has_sequence_ && !sequence_is_newer(sample.sequence, last_sequence_)) {
+    // The newest wins: a duplicate or a late packet of an older sequence number is dropped,
+    // unless the sender restarted.
+    const SequenceFilter::Verdict verdict = sequence_filter_.admit(sample.sequence);
+    if (verdict == SequenceFilter::Verdict::kStale) {
       ++counters_.stale_sequence;
       return;
     }
-    last_sequence_ = sample.sequence;
-    has_sequence_ = true;
+    if (verdict == SequenceFilter::Verdict::kResync) ++counters_.sequence_resyncs;
   }
   pending_ = sample;
   has_pending_ = true;
@@ -63,14 +73,18 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
     input_age_ += T;
   }
   const bool fresh = has_sample_ && input_age_ <= settings_.input_timeout;
-  if (!fresh && !stale_) ++counters_.watchdog_trips;  // fresh -> stale (not at start-up)
+  if (!fresh && !stale_) {  // fresh -> stale (not at start-up)
+    ++counters_.watchdog_trips;
+    sequence_filter_.expect_restart();  // a sender that went quiet may come back from 0
+  }
   stale_ = !fresh;
-  const bool paused = fresh && last_sample_.paused;
+  const bool paused = pause_.update(fresh && last_sample_.paused);
 
-  // What the chain sees: the newest sample, or, stale or held by the operator, that sample
-  // marked paused, which washes the cueing out to neutral.
+  // What the chain sees: the newest sample, or, paused (for pause_after), stale or held by the
+  // operator, that sample marked paused, which washes the cueing out to neutral. A flicker of
+  // the flag is cued as the motion its packets carry.
   VehicleSample input = last_sample_;
-  if (!fresh || parked_by_operator_ || stopped_) input.paused = true;
+  input.paused = paused || !fresh || parked_by_operator_ || stopped_;
 
   std::uint16_t status = 0;
   if (!fresh) status |= native::kInputStale;

@@ -27,6 +27,7 @@
 #include <string>
 #include <string_view>
 #include <thread>
+#include <vector>
 
 #include <fmt/format.h>
 
@@ -35,6 +36,12 @@
 
 namespace mpcue {
 namespace {
+
+// Control datagrams read per tick at most (the time budget, a quarter period, usually ends the
+// read first): a socket buffer of 1 MB holds about a thousand small datagrams.
+constexpr int kControlDatagramsPerTick = 4096;
+// s of failed sends, from start, after which an output no packet reaches is an error.
+constexpr double kSendGrace = 1.0;
 
 std::atomic<bool> g_signalled{false};
 extern "C" void on_signal(int) { g_signalled.store(true); }
@@ -88,34 +95,55 @@ class UdpSocket {
                                reinterpret_cast<sockaddr*>(&from), &len);
     return n < 0 ? -1 : static_cast<long>(n);
   }
-  void send(std::span<const std::uint8_t> bytes, const sockaddr_in& to) const {
-    (void)sendto(fd_, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&to),
-                 sizeof to);
+  /// 0 if the datagram went out, else the errno.
+  int send(std::span<const std::uint8_t> bytes, const sockaddr_in& to) const {
+    const ssize_t n = sendto(fd_, bytes.data(), bytes.size(), 0,
+                             reinterpret_cast<const sockaddr*>(&to), sizeof to);
+    return n < 0 ? errno : 0;
+  }
+  /// A receive buffer of about `bytes` (the kernel caps it at net.core.rmem_max).
+  void enlarge_receive_buffer(int bytes) const {
+    (void)setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &bytes, sizeof bytes);
   }
 
  private:
   int fd_;
 };
 
+// The loop's own counters, since start: output packets and control datagrams.
+struct LinkCounters {
+  std::uint64_t packets_sent = 0;
+  std::uint64_t send_errors = 0;  // sendto failed
+  int last_send_error = 0;        // its errno
+  std::uint64_t control_accepted = 0;
+  std::uint64_t control_refused = 0;  // from an address not allowed
+  std::uint64_t control_ignored = 0;  // from an allowed address, not a command
+};
+
 // What the status line and the JSON stream show: one window's loop figures (or the whole run's,
-// for the summary at exit) and the server's cumulative counters.
+// for the summary at exit) and the cumulative counters.
 struct StatusSnapshot {
   double t = 0.0;  // s since start
   LoopSummary loop;
   ServerCounters counters;
+  LinkCounters link;
   MotionState state = MotionState::kParked;
   bool input_stale = false;
 };
 
 std::string status_line(const StatusSnapshot& s) {
   const ServerCounters& c = s.counters;
+  const LinkCounters& l = s.link;
   return fmt::format(
       "t {:7.1f} s  rate {:6.1f} Hz  tick median {:6.1f} us max {:7.1f} us  period p50 {:5.2f} "
-      "p99 {:5.2f} max {:6.2f} ms  misses {}  packets {} ok {} rejected {} stale  state {}{}\n",
+      "p99 {:5.2f} max {:6.2f} ms  misses {}  packets {} ok {} rejected {} stale {} resync  "
+      "send errors {}{}{}  state {}{}\n",
       s.t, s.loop.rate, 1e6 * s.loop.compute_median, 1e6 * s.loop.compute_max,
       1e3 * s.loop.period_p50, 1e3 * s.loop.period_p99, 1e3 * s.loop.period_max, c.deadline_misses,
-      c.decode.accepted(), c.decode.rejected(), c.stale_sequence, to_string(s.state),
-      s.input_stale ? " (no input)" : "");
+      c.decode.accepted(), c.decode.rejected(), c.stale_sequence, c.sequence_resyncs, l.send_errors,
+      l.send_errors > 0 ? fmt::format(" ({})", std::strerror(l.last_send_error)) : "",
+      l.control_refused > 0 ? fmt::format("  control refused {}", l.control_refused) : "",
+      to_string(s.state), s.input_stale ? " (no input)" : "");
 }
 
 std::string status_json(const StatusSnapshot& s, bool summary) {
@@ -124,13 +152,16 @@ std::string status_json(const StatusSnapshot& s, bool summary) {
       "{{\"t\": {:.3f}, \"rate_hz\": {:.2f}, \"tick_us_median\": {:.2f}, \"tick_us_p99\": {:.2f}, "
       "\"tick_us_max\": {:.2f}, \"period_ms_p50\": {:.3f}, \"period_ms_p99\": {:.3f}, "
       "\"period_ms_max\": {:.3f}, \"ticks\": {}, \"deadline_misses\": {}, \"packets_ok\": {}, "
-      "\"packets_rejected\": {}, \"packets_stale\": {}, \"watchdog_trips\": {}, \"state\": \"{}\", "
-      "\"input_stale\": {}",
+      "\"packets_rejected\": {}, \"packets_stale\": {}, \"sequence_resyncs\": {}, "
+      "\"watchdog_trips\": {}, \"packets_sent\": {}, \"send_errors\": {}, "
+      "\"control_accepted\": {}, \"control_refused\": {}, \"control_ignored\": {}, "
+      "\"state\": \"{}\", \"input_stale\": {}",
       s.t, s.loop.rate, 1e6 * s.loop.compute_median, 1e6 * s.loop.compute_p99,
       1e6 * s.loop.compute_max, 1e3 * s.loop.period_p50, 1e3 * s.loop.period_p99,
       1e3 * s.loop.period_max, s.loop.ticks, c.deadline_misses, c.decode.accepted(),
-      c.decode.rejected(), c.stale_sequence, c.watchdog_trips, to_string(s.state),
-      s.input_stale ? "true" : "false");
+      c.decode.rejected(), c.stale_sequence, c.sequence_resyncs, c.watchdog_trips,
+      s.link.packets_sent, s.link.send_errors, s.link.control_accepted, s.link.control_refused,
+      s.link.control_ignored, to_string(s.state), s.input_stale ? "true" : "false");
   if (summary)
     j += fmt::format(", \"summary\": true, \"deadline_miss_rate\": {:.6f}",
                      s.loop.deadline_miss_rate());
@@ -257,6 +288,13 @@ int serve(const ServeOptions& o) {
   if (!o.control.empty()) control_endpoint = parse_endpoint(o.control);
   std::optional<UdpSocket> control;
   if (control_endpoint) control.emplace(&*control_endpoint);
+  // A flood between two ticks must not fill the control socket and drop a stop.
+  if (control) control->enlarge_receive_buffer(1 << 20);
+  if (!control && !o.control_sources.empty())
+    throw std::invalid_argument("serve: --control-source needs --control");
+  std::vector<in_addr_t> control_allowed{to_address({"127.0.0.1", 1}).sin_addr.s_addr};
+  for (const std::string& host : o.control_sources)
+    control_allowed.push_back(to_address({host, 1}).sin_addr.s_addr);
   const sockaddr_in destination = to_address(send_to);
   std::ofstream json_file;
   std::ostream* json = nullptr;
@@ -286,11 +324,21 @@ int serve(const ServeOptions& o) {
   reporter.emplace(!o.quiet, json);  // before --realtime: the reporter stays a normal thread
   if (o.realtime) enter_real_time(o.realtime_priority);
   const double start = monotonic_s();
-  const auto snapshot = [&server, start](double now, const LoopSummary& loop) {
+  LinkCounters link;
+  const auto send = [&output, &destination, &link](std::span<const std::uint8_t> bytes) {
+    if (const int err = output.send(bytes, destination); err != 0) {
+      ++link.send_errors;
+      link.last_send_error = err;
+    } else {
+      ++link.packets_sent;
+    }
+  };
+  const auto snapshot = [&server, &link, start](double now, const LoopSummary& loop) {
     StatusSnapshot s;
     s.t = now - start;
     s.loop = loop;
     s.counters = server.counters();
+    s.link = link;
     s.state = server.state();
     s.input_stale = server.input_stale();
     return s;
@@ -308,7 +356,7 @@ int serve(const ServeOptions& o) {
       const double tau = wake - last_wake;
       if (tau < T) {
         native::encode_output(server.extrapolate(wake - start, tau), packet);
-        output.send(packet, destination);
+        send(packet);
       }
       slot = (slot + 1) % per_tick;
       next += T_out;
@@ -325,15 +373,38 @@ int serve(const ServeOptions& o) {
           buffer.data(), std::min<std::size_t>(static_cast<std::size_t>(n), buffer.size())));
     }
     if (control) {
-      for (int i = 0; i < 16; ++i) {
+      // Every waiting datagram, so that no flood holds a command back to a later tick: far
+      // more than the socket buffer holds between two ticks, within a quarter period. Of the
+      // commands of one tick a stop wins over all else, a park over a resume.
+      bool stop = false, park = false, resume = false;
+      const double budget_end = wake + 0.25 * T;
+      for (int i = 0; i < kControlDatagramsPerTick; ++i) {
+        if (i % 64 == 63 && monotonic_s() > budget_end) break;
         const long n = control->receive(buffer, from);
         if (n < 0) break;
+        if (std::find(control_allowed.begin(), control_allowed.end(), from.sin_addr.s_addr) ==
+            control_allowed.end()) {
+          ++link.control_refused;
+          continue;
+        }
         const ControlCommand command = parse_control_command(std::span<const std::uint8_t>(
             buffer.data(), std::min<std::size_t>(static_cast<std::size_t>(n), buffer.size())));
-        if (command == ControlCommand::kPark) server.request_park();
-        if (command == ControlCommand::kResume) server.request_resume();
-        if (command == ControlCommand::kEmergencyStop) server.emergency_stop();
+        if (command == ControlCommand::kNone) {
+          ++link.control_ignored;
+          continue;
+        }
+        ++link.control_accepted;
+        stop = stop || command == ControlCommand::kEmergencyStop;
+        park = park || command == ControlCommand::kPark;
+        resume = resume || command == ControlCommand::kResume;
         if (command == ControlCommand::kQuit) g_signalled.store(true);
+      }
+      if (stop) {
+        server.emergency_stop();
+      } else if (park) {
+        server.request_park();
+      } else if (resume) {
+        server.request_resume();
       }
     }
     if ((g_signalled.load() || (o.duration > 0.0 && wake - start >= o.duration)) && !quitting) {
@@ -345,7 +416,9 @@ int serve(const ServeOptions& o) {
     const native::OutputPacket& out = server.tick(wake - start, missed);
     const double compute = monotonic_s() - t0;
     native::encode_output(out, packet);
-    output.send(packet, destination);
+    send(packet);
+    // Nothing reaches the platform: an error, not a silent run.
+    if (link.packets_sent == 0 && wake - start >= kSendGrace) break;
 
     const double period = last_wake < 0.0 ? -1.0 : wake - last_wake;
     window.record(period, compute, missed);
@@ -373,8 +446,12 @@ int serve(const ServeOptions& o) {
   }
   reporter.reset();  // its last line is written before the summary
   const StatusSnapshot summary = snapshot(wake, run.summary(wake - start));
-  if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(summary);
   if (json) *json << status_json(summary, true) << std::flush;
+  if (link.packets_sent == 0 && link.send_errors > 0)
+    throw std::runtime_error(fmt::format(
+        "serve: no output packet could be sent to {}:{}: {} (all {} sends failed)", send_to.host,
+        send_to.port, std::strerror(link.last_send_error), link.send_errors));
+  if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(summary);
   return 0;
 }
 

@@ -1,7 +1,8 @@
 // The deterministic core of `mpcue serve`, tick by tick: the cue follows the telemetry with the
-// right sign, duplicates and late packets are dropped, garbage never moves the platform outside
-// its limits, the watchdog washes out and parks, the paused flag parks, the emergency stop
-// stops, and neither receive() nor tick() allocates.
+// right sign, duplicates and late packets are dropped (a restarted sender is followed again),
+// garbage never moves the platform outside its limits, the watchdog washes out and parks, a
+// lasting paused flag parks (a flicker does not), the emergency stop stops, and neither
+// receive() nor tick() allocates.
 #include "mpcue/app/motion_server.hpp"
 
 #include <gtest/gtest.h>
@@ -142,7 +143,7 @@ TEST(MotionServer, PausedFlagParksAndOperatorCommandsAreObeyed) {
   };
   run(400, false);
   ASSERT_EQ(s.state(), MotionState::kCueing);
-  run(2, true);
+  run(51, true);  // a pause held past pause_after (0.5 s)
   EXPECT_EQ(s.state(), MotionState::kParking);
   run(400, true);
   EXPECT_EQ(s.state(), MotionState::kParked);  // stays parked while paused
@@ -348,6 +349,172 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
     EXPECT_LT(extrapolated_step, 0.3 * held_step)
         << "held " << held_step << " m, extrapolated " << extrapolated_step << " m";
   }
+}
+
+}  // namespace
+}  // namespace mpcue
+
+namespace mpcue {
+namespace {
+
+// Issue 9, item 4: one paused packet (a menu flicker) must not park a rig. Every output of a
+// stream with one paused packet equals that of the same stream without it: the chain saw the
+// flicker's motion as cueing. A pause held just under --pause-after (0.5 s) is still a flicker;
+// one held longer parks a hexapod.
+TEST(MotionServer, APausedFlickerLeavesTheCueingAsItWasAndAHeldPauseParks) {
+  for (const std::string name : {"generic-hexapod", "generic-mid"}) {
+    SCOPED_TRACE(name);
+    MotionServer steady = server(name), flicker = server(name);
+    const ServerSettings settings;
+    const int flicker_at = 450, short_pause_at = 600;
+    const int short_pause = static_cast<int>(std::lround(settings.pause_after / 0.01)) - 1;
+    for (int k = 0; k < 800; ++k) {
+      const VehicleSample v = turning_left(0.01 * k, 3.0 * std::sin(0.02 * k));
+      VehicleSample w = v;
+      w.paused = k == flicker_at || (k >= short_pause_at && k < short_pause_at + short_pause);
+      steady.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+      flicker.receive(packet(static_cast<std::uint32_t>(k + 1), w));
+      const native::OutputPacket a = on_the_wire(steady.tick(0.01 * k));
+      const native::OutputPacket b = on_the_wire(flicker.tick(0.01 * k));
+      ASSERT_EQ(a.state, b.state) << "tick " << k;
+      ASSERT_EQ(a.status, b.status) << "tick " << k;
+      for (std::size_t i = 0; i < a.pose.axes.size(); ++i)
+        ASSERT_EQ(a.pose.axes[i].position, b.pose.axes[i].position) << "tick " << k;
+      for (int leg = 0; leg < kLegs; ++leg)
+        ASSERT_EQ(a.leg_lengths[leg], b.leg_lengths[leg]) << "tick " << k;
+    }
+    EXPECT_EQ(flicker.state(), MotionState::kCueing);
+  }
+  // A pause that lasts: parked after pause_after, not before.
+  MotionServer s = server("generic-hexapod");
+  int k = 0;
+  const auto run = [&](int ticks, bool paused) {
+    for (int i = 0; i < ticks; ++i, ++k) {
+      VehicleSample v = turning_left(0.01 * k);
+      v.paused = paused;
+      s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+      (void)s.tick(0.01 * k);
+    }
+  };
+  run(400, false);
+  ASSERT_EQ(s.state(), MotionState::kCueing);
+  run(49, true);  // 0.49 s
+  EXPECT_EQ(s.state(), MotionState::kCueing);
+  run(2, true);  // 0.51 s
+  EXPECT_EQ(s.state(), MotionState::kParking);
+}
+
+TEST(MotionServer, PauseAfterIsConfigurableAndZeroParksAtOnce) {
+  ServerSettings settings;
+  settings.pause_after = 0.0;
+  MotionServer s(default_configuration(), "washout", resolve_platform_description("dim-hexapod"),
+                 settings);
+  int k = 0;
+  for (; k < 400; ++k) {
+    s.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+    (void)s.tick(0.01 * k);
+  }
+  ASSERT_EQ(s.state(), MotionState::kCueing);
+  VehicleSample v = turning_left(0.01 * k);
+  v.paused = true;
+  s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+  EXPECT_TRUE(s.tick(0.01 * k).status & native::kInputPaused);
+  EXPECT_EQ(s.state(), MotionState::kParking);
+  for (const double bad : {-0.1, std::nan(""), 6.0}) {  // negative, not a number, beyond park_after
+    settings.pause_after = bad;
+    EXPECT_THROW(MotionServer(default_configuration(), "washout",
+                              resolve_platform_description("generic-mid"), settings),
+                 std::invalid_argument)
+        << bad;
+  }
+}
+
+// Issue 9, item 7: a simulator that restarts counts from 1 again. Far behind the old sequence
+// it is followed at once; a little behind (a quick restart) once the watchdog has tripped.
+TEST(MotionServer, ARestartedSimulatorIsFollowedAgain) {
+  MotionServer s = server("generic-mid");
+  int k = 0;
+  const auto stream = [&](std::uint32_t first, int ticks) {
+    for (int i = 0; i < ticks; ++i, ++k) {
+      s.receive(packet(first + static_cast<std::uint32_t>(i), turning_left(0.01 * k)));
+      (void)s.tick(0.01 * k);
+    }
+  };
+  const auto silence = [&](int ticks) {
+    for (int i = 0; i < ticks; ++i, ++k) (void)s.tick(0.01 * k);
+  };
+  stream(1, 3000);  // 30 s: sequence 3000
+  ASSERT_FALSE(s.input_stale());
+  stream(1, 10);  // restarted at once from 1: 2999 behind
+  EXPECT_EQ(s.counters().stale_sequence, 0u);
+  EXPECT_EQ(s.counters().sequence_resyncs, 1u);
+  EXPECT_FALSE(s.input_stale());
+  stream(11, 300);  // it goes on from there
+  EXPECT_EQ(s.counters().stale_sequence, 0u);
+  // Stopped for 2 s (the watchdog trips), restarted from 1, only 310 behind: taken at once.
+  silence(200);
+  ASSERT_TRUE(s.input_stale());
+  stream(1, 2);
+  EXPECT_EQ(s.counters().stale_sequence, 0u);
+  EXPECT_EQ(s.counters().sequence_resyncs, 2u);
+  EXPECT_FALSE(s.input_stale());
+  stream(3, 300);
+  // Restarted without a gap, 300 behind: dropped as late until the watchdog trips, then
+  // followed; fresh again within the input timeout and a tick.
+  const std::uint64_t dropped_before = s.counters().stale_sequence;
+  const int timeout_ticks = static_cast<int>(std::lround(ServerSettings{}.input_timeout / 0.01));
+  int fresh_after = -1;
+  for (int i = 0; i < 3 * timeout_ticks && fresh_after < 0; ++i, ++k) {
+    s.receive(packet(static_cast<std::uint32_t>(1 + i), turning_left(0.01 * k)));
+    (void)s.tick(0.01 * k);
+    if (i > 0 && !s.input_stale() && s.counters().sequence_resyncs == 3u) fresh_after = i;
+  }
+  EXPECT_GE(fresh_after, 0) << "still deaf after " << 3 * timeout_ticks << " ticks";
+  EXPECT_LE(fresh_after, timeout_ticks + 2);
+  EXPECT_GT(s.counters().stale_sequence, dropped_before);
+}
+
+TEST(SequenceFilter, DropsLatePacketsAndFollowsARestart) {
+  SequenceFilter f(1000);
+  using V = SequenceFilter::Verdict;
+  EXPECT_EQ(f.admit(5000), V::kAccept);  // the first
+  EXPECT_EQ(f.admit(5000), V::kStale);   // duplicate
+  EXPECT_EQ(f.admit(4000), V::kStale);   // 1000 behind: late
+  EXPECT_EQ(f.admit(5001), V::kAccept);
+  EXPECT_EQ(f.admit(7000), V::kAccept);  // a loss: forward jumps are newer
+  EXPECT_EQ(f.admit(5999), V::kResync);  // 1001 behind: a restart
+  EXPECT_EQ(f.admit(6000), V::kAccept);
+  EXPECT_EQ(f.admit(5990), V::kStale);
+  f.expect_restart();
+  EXPECT_EQ(f.admit(5990), V::kResync);  // anything after the watchdog
+  EXPECT_EQ(f.admit(5990), V::kStale);   // and only the next one
+  f.expect_restart();
+  EXPECT_EQ(f.admit(5991), V::kAccept);  // newer anyway: not a resync
+  EXPECT_EQ(f.admit(5990), V::kStale);   // the watchdog's arming was used up
+  // The 32-bit wrap is order, not a restart.
+  SequenceFilter w(1000);
+  EXPECT_EQ(w.admit(0xFFFFFFFEu), V::kAccept);
+  EXPECT_EQ(w.admit(0xFFFFFFFFu), V::kAccept);
+  EXPECT_EQ(w.admit(0u), V::kAccept);
+  EXPECT_EQ(w.admit(0xFFFFFFFFu), V::kStale);
+  EXPECT_EQ(w.admit(0xFFFFF000u), V::kResync);  // 4097 behind across the wrap
+}
+
+TEST(PauseDebounce, APauseCountsOnlyOnceItHasLastedPauseAfter) {
+  PauseDebounce d(0.5, 0.01);
+  for (int i = 1; i < 50; ++i) EXPECT_FALSE(d.update(true)) << i;  // 0.49 s
+  EXPECT_TRUE(d.update(true));                                     // 0.50 s
+  EXPECT_TRUE(d.update(true));
+  EXPECT_FALSE(d.update(false));  // over at once
+  EXPECT_FALSE(d.update(true));   // and counted again from the start
+  PauseDebounce at_once(0.0, 0.01);
+  EXPECT_TRUE(at_once.update(true));
+  EXPECT_FALSE(at_once.update(false));
+  // The sum of many periods does not miss the threshold by rounding (0.1 s at 1 kHz).
+  PauseDebounce fine(0.1, 0.001);
+  int ticks = 1;
+  while (!fine.update(true) && ticks < 1000) ++ticks;
+  EXPECT_EQ(ticks, 100);
 }
 
 }  // namespace

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include <fmt/format.h>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <chrono>
@@ -142,6 +143,8 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   EXPECT_NEAR(last["deadline_miss_rate"].get<double>(),
               last["deadline_misses"].get<double>() / last["ticks"].get<double>(), 1e-6);
   EXPECT_LT(last["deadline_miss_rate"].get<double>(), 0.1);
+  EXPECT_EQ(last["send_errors"].get<int>(), 0);
+  EXPECT_EQ(last["sequence_resyncs"].get<int>(), 0);
 }
 
 // --output-rate 500: five packets per control period, four of them carried forward between
@@ -186,6 +189,88 @@ TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
   EXPECT_NEAR(share, 0.8, 0.05);
 }
 
+// Issue 9, item 6: 30 000 garbage datagrams a second on the control port (from the allowed
+// address) do not delay a `stop`: the output packets show it within a tick or two of sending
+// (the slack is what is on the wire). A `resume` from another address (127.0.0.2) is refused
+// and counted: the stopped rig stays stopped.
+TEST(Serve, StopActsWithinATickUnderAControlFloodAndForeignCommandsAreRefused) {
+  const int base = 28000 + static_cast<int>(getpid() % 10000);
+  const int telemetry_port = base, output_port = base + 1, control_port = base + 2;
+  const int receiver = udp_socket(output_port);
+  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
+  const int operator_socket = udp_socket(0);  // 127.0.0.1, the allowed address
+  const int foreign = loopback::udp_socket_from("127.0.0.2");
+  if (foreign < 0) GTEST_SKIP() << "cannot bind a socket to 127.0.0.2";
+  const std::filesystem::path status =
+      std::filesystem::path(testing::TempDir()) / "mpcue_serve_control_status.jsonl";
+  std::filesystem::remove(status);
+  std::vector<native::OutputPacket> outputs;
+  std::uint32_t sent_at = 0, before_quit = 0;
+  {
+    const cli_test::BackgroundCommand server(fmt::format(
+        "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --control 127.0.0.1:{} --algorithm "
+        "washout --platform generic-hexapod --duration 10 --quiet --status-json {}",
+        MPCUE_CLI_PATH, telemetry_port, output_port, control_port, status.string()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // the server binds
+    std::mt19937 rng(3);
+    std::array<std::uint8_t, 64> junk{};
+    const auto flood = [&](int periods) {  // 300 datagrams every 10 ms
+      for (int p = 0; p < periods; ++p) {
+        for (int i = 0; i < 300; ++i) {
+          for (auto& b : junk) b = static_cast<std::uint8_t>(rng());
+          send_to(operator_socket, control_port, junk);
+        }
+        drain(receiver, outputs);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    };
+    flood(50);
+    drain(receiver, outputs);
+    sent_at = static_cast<std::uint32_t>(last_sequence_seen(outputs));
+    loopback::send_text(operator_socket, control_port, "stop");
+    flood(30);
+    loopback::send_text(foreign, control_port, "resume");
+    loopback::send_text(foreign, control_port, "quit");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    drain(receiver, outputs);
+    before_quit = static_cast<std::uint32_t>(last_sequence_seen(outputs));
+    loopback::send_text(operator_socket, control_port, "quit");
+    receive_until_exit(server, receiver, outputs);
+  }
+  close(foreign);
+  close(operator_socket);
+  close(receiver);
+  ASSERT_GT(sent_at, 0u);
+  std::uint32_t first_stopped = 0;
+  for (const native::OutputPacket& p : outputs) {
+    const bool stopped = p.state == MotionState::kEmergencyStop || p.state == MotionState::kStopped;
+    if (first_stopped == 0 && stopped) first_stopped = p.sequence;
+    if (first_stopped > 0 && p.sequence <= before_quit) {
+      EXPECT_TRUE(stopped) << "packet " << p.sequence << ": " << to_string(p.state);
+    }
+  }
+  ASSERT_GT(first_stopped, 0u) << "the stop never acted";
+  EXPECT_LE(first_stopped, sent_at + 3) << "stop sent after packet " << sent_at;
+  std::ifstream in(status);
+  nlohmann::json last;
+  for (std::string l; std::getline(in, l);) last = nlohmann::json::parse(l);
+  EXPECT_TRUE(last.value("summary", false)) << last.dump();
+  EXPECT_EQ(last["control_refused"].get<int>(), 2);  // the foreign resume and quit
+  EXPECT_GT(last["control_ignored"].get<int>(), 10000);
+}
+
+// Issue 9, item 10: a destination no packet can reach (broadcast without permission: every
+// sendto fails) is an error with one line, not a silent run that exits 0.
+TEST(Serve, OutputThatCannotBeSentIsAnError) {
+  const int port = 38000 + static_cast<int>(getpid() % 2000);
+  const cli_test::Outcome run = cli_test::run(fmt::format(
+      "serve --listen 127.0.0.1:{} --send 255.255.255.255:5602 --duration 3 --quiet", port));
+  EXPECT_NE(run.exit_code, 0) << run.output;
+  EXPECT_NE(run.output.find("error"), std::string::npos) << run.output;
+  EXPECT_NE(run.output.find("255.255.255.255:5602"), std::string::npos) << run.output;
+  EXPECT_EQ(std::count(run.output.begin(), run.output.end(), '\n'), 1) << run.output;
+}
+
 TEST(Serve, ControlDatagramsAreParsedWithoutSurprises) {
   const auto parse = [](std::string_view text) {
     return parse_control_command(std::span<const std::uint8_t>(
@@ -223,7 +308,9 @@ TEST(Serve, RealtimeSchedulingRunsOrRefusesClearly) {
 TEST(Serve, BadOptionsGiveAClearError) {
   for (const std::string args :
        {"--listen nowhere", "--listen 127.0.0.1:99999", "--rate 0", "--format carrier-pigeon",
-        "--platform no-such-rig", "--output-rate 150", "--output-rate 4000"}) {
+        "--platform no-such-rig", "--output-rate 150", "--output-rate 4000", "--pause-after -1",
+        "--pause-after 9", "--control-source 127.0.0.2",
+        "--control 127.0.0.1:45999 --control-source nowhere"}) {
     const cli_test::Outcome run = cli_test::run("serve --duration 0.1 " + args);
     EXPECT_NE(run.exit_code, 0) << args;
     EXPECT_NE(run.output.find("error"), std::string::npos) << args << ": " << run.output;

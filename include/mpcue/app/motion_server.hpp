@@ -4,14 +4,17 @@
 // keeps time and sends; everything that decides what the platform does is here, so that it is
 // tested tick by tick.
 //
-//   datagram -> telemetry adapter -> newest valid sample (duplicates, out-of-order dropped)
+//   datagram -> telemetry adapter -> newest valid sample (duplicates, out-of-order dropped;
+//               a restarted sender followed again)
 //   tick     -> watchdog -> cueing chain -> (hexapod: start/park/stop machine, actuator envelope)
 //            -> output packet (docs/protocol.md)
 //
 // Watchdog: no valid input for `input_timeout` -> the chain is fed the last sample marked
 // paused, so the cueing algorithm washes the platform out to neutral; a hexapod then parks
-// after `park_after`. A sample with the simulator's paused flag parks a hexapod at once. Input
-// resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again.
+// after `park_after`. The simulator's paused flag, once it has lasted `pause_after`, washes out
+// and parks a hexapod; shorter (a menu flicker), the samples are cued as if not paused. Input
+// resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again. A
+// sender that restarts its sequence is followed again (SequenceFilter, input_guards.hpp).
 
 #include <cstdint>
 #include <memory>
@@ -20,6 +23,7 @@
 #include <string>
 
 #include "mpcue/app/configuration.hpp"
+#include "mpcue/app/input_guards.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/io/native_protocol.hpp"
@@ -32,12 +36,16 @@ struct ServerSettings {
   std::string format = "mpcue";  ///< telemetry_format_names()
   double input_timeout = 0.5;    ///< s without a valid sample: wash out to neutral
   double park_after = 5.0;       ///< s without a valid sample: a hexapod parks
+  /// s the simulator's paused flag must persist before it counts (0 .. park_after); shorter,
+  /// the samples are cued as if not paused (a menu flicker does not park a rig)
+  double pause_after = 0.5;
 };
 
 struct ServerCounters {
-  DecodeCounters decode;             ///< every datagram, by decode status
-  std::uint64_t stale_sequence = 0;  ///< valid but a duplicate or older than the last one
-  std::uint64_t ticks = 0;           ///< control periods
+  DecodeCounters decode;               ///< every datagram, by decode status
+  std::uint64_t stale_sequence = 0;    ///< valid but a duplicate or older than the last one
+  std::uint64_t sequence_resyncs = 0;  ///< the sender restarted: its sequence followed again
+  std::uint64_t ticks = 0;             ///< control periods
   std::uint64_t ticks_without_input = 0;
   std::uint64_t watchdog_trips = 0;   ///< times the input went stale
   std::uint64_t deadline_misses = 0;  ///< ticks the loop reported late
@@ -85,9 +93,9 @@ class MotionServer {
   std::optional<MotionSupervisor> supervisor_;  // hexapods only
   TelemetrySample pending_;
   bool has_pending_ = false;
-  std::uint32_t last_sequence_ = 0;
-  bool has_sequence_ = false;
-  VehicleSample last_sample_;  // the newest valid sample used
+  SequenceFilter sequence_filter_;  // newest wins; follows a restarted sender
+  PauseDebounce pause_;             // the paused flag counts once it has lasted pause_after
+  VehicleSample last_sample_;       // the newest valid sample used
   bool has_sample_ = false;
   double input_age_ = 0.0;  // s since the newest valid sample
   bool stale_ = true;

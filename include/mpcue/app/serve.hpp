@@ -1,12 +1,15 @@
 #pragma once
 // `mpcue serve`: the real-time loop around MotionServer (motion_server.hpp). UDP in (the
 // simulator's telemetry, newest wins), a fixed-rate tick on an absolute monotonic clock, UDP out
-// (native output packets), a text control port, a status line once a second and the same as
-// JSON lines, a clean park on SIGINT/SIGTERM. docs/protocol.md describes the packets.
+// (native output packets), a text control port (commands from 127.0.0.1 or --control-source
+// only; every waiting datagram read each tick, a stop winning), a status line once a second and
+// the same as JSON lines, a clean park on SIGINT/SIGTERM, an error when no output packet can be
+// sent. docs/protocol.md describes the packets.
 
 #include <cstdint>
 #include <span>
 #include <string>
+#include <vector>
 
 #include "mpcue/app/motion_server.hpp"
 
@@ -17,6 +20,8 @@ struct ServeOptions {
   std::string send = "127.0.0.1:5602";    ///< where output packets go
   std::string source;                     ///< accept telemetry only from this host (empty: any)
   std::string control;  ///< control port ADDR:PORT (empty: none): "park", "resume", "stop", "quit"
+  /// hosts whose control commands are obeyed besides 127.0.0.1 (others: refused, counted)
+  std::vector<std::string> control_sources;
   std::string algorithm = "mpc";
   std::string platform = "generic-mid";
   std::string config;          ///< TOML file (empty: defaults)
