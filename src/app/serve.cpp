@@ -266,6 +266,23 @@ ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noe
   return ControlCommand::kNone;
 }
 
+ControlCommand prevailing_command(ControlCommand held, ControlCommand next) noexcept {
+  const auto rank = [](ControlCommand c) {
+    switch (c) {
+      case ControlCommand::kEmergencyStop:
+        return 3;
+      case ControlCommand::kPark:
+        return 2;
+      case ControlCommand::kResume:
+        return 1;
+      default:
+        return 0;
+    }
+  };
+  const ControlCommand winner = rank(next) > rank(held) ? next : held;
+  return rank(winner) > 0 ? winner : ControlCommand::kNone;
+}
+
 int serve(const ServeOptions& o) {
   RunConfiguration config =
       o.config.empty() ? default_configuration() : load_configuration(o.config);
@@ -376,7 +393,7 @@ int serve(const ServeOptions& o) {
       // Every waiting datagram, so that no flood holds a command back to a later tick: far
       // more than the socket buffer holds between two ticks, within a quarter period. Of the
       // commands of one tick a stop wins over all else, a park over a resume.
-      bool stop = false, park = false, resume = false;
+      ControlCommand motion = ControlCommand::kNone;
       const double budget_end = wake + 0.25 * T;
       for (int i = 0; i < kControlDatagramsPerTick; ++i) {
         if (i % 64 == 63 && monotonic_s() > budget_end) break;
@@ -394,18 +411,12 @@ int serve(const ServeOptions& o) {
           continue;
         }
         ++link.control_accepted;
-        stop = stop || command == ControlCommand::kEmergencyStop;
-        park = park || command == ControlCommand::kPark;
-        resume = resume || command == ControlCommand::kResume;
+        motion = prevailing_command(motion, command);
         if (command == ControlCommand::kQuit) g_signalled.store(true);
       }
-      if (stop) {
-        server.emergency_stop();
-      } else if (park) {
-        server.request_park();
-      } else if (resume) {
-        server.request_resume();
-      }
+      if (motion == ControlCommand::kEmergencyStop) server.emergency_stop();
+      if (motion == ControlCommand::kPark) server.request_park();
+      if (motion == ControlCommand::kResume) server.request_resume();
     }
     if ((g_signalled.load() || (o.duration > 0.0 && wake - start >= o.duration)) && !quitting) {
       quitting = true;

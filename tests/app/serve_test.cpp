@@ -286,6 +286,33 @@ TEST(Serve, ControlDatagramsAreParsedWithoutSurprises) {
   EXPECT_EQ(parse(with_nul), ControlCommand::kNone);
 }
 
+// Of the commands read in one tick, a stop wins whatever came with it and in whatever order; a
+// park wins over a resume; a quit or garbage changes nothing.
+TEST(Serve, AStopWinsOverEveryOtherCommandOfTheSameTick) {
+  using C = ControlCommand;
+  const std::array<C, 5> all{C::kNone, C::kResume, C::kPark, C::kEmergencyStop, C::kQuit};
+  for (const C a : all) {
+    for (const C b : all) {
+      const C ab = prevailing_command(a, b), ba = prevailing_command(b, a);
+      EXPECT_EQ(ab, ba);
+      if (a == C::kEmergencyStop || b == C::kEmergencyStop) {
+        EXPECT_EQ(ab, C::kEmergencyStop);
+      } else if (a == C::kPark || b == C::kPark) {
+        EXPECT_EQ(ab, C::kPark);
+      } else if (a == C::kResume || b == C::kResume) {
+        EXPECT_EQ(ab, C::kResume);
+      } else {
+        EXPECT_EQ(ab, C::kNone);
+      }
+    }
+  }
+  // A whole tick's worth: stop first, then a hundred resumes.
+  C tick = C::kNone;
+  tick = prevailing_command(tick, C::kEmergencyStop);
+  for (int i = 0; i < 100; ++i) tick = prevailing_command(tick, C::kResume);
+  EXPECT_EQ(tick, C::kEmergencyStop);
+}
+
 // --realtime either runs (root or CAP_SYS_NICE, as here) or stops before any motion with an
 // error that says what to do; it never runs silently without it.
 TEST(Serve, RealtimeSchedulingRunsOrRefusesClearly) {

@@ -44,6 +44,11 @@ int serve(const ServeOptions& options);
 enum class ControlCommand { kNone, kPark, kResume, kEmergencyStop, kQuit };
 [[nodiscard]] ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noexcept;
 
+/// Of two motion commands received in the same tick, the one that is obeyed, in either order:
+/// a stop wins over everything, a park over a resume; kQuit and kNone give kNone (a quit is
+/// obeyed besides). Real-time safe.
+[[nodiscard]] ControlCommand prevailing_command(ControlCommand held, ControlCommand next) noexcept;
+
 /// "HOST:PORT" (IPv4 dotted quad or "localhost") -> host and port; throws std::invalid_argument.
 struct Endpoint {
   std::string host;
