@@ -4,16 +4,19 @@
 // keeps time and sends; everything that decides what the platform does is here, so that it is
 // tested tick by tick.
 //
-//   datagram -> telemetry adapter -> valid samples (duplicates, out-of-order dropped) -> anti-
-//               alias filter (AntiAliasDecimator: a sender faster than the control rate does not
-//               alias; one packet per tick passes unchanged)
+//   datagram -> telemetry adapter -> valid samples (duplicates, out-of-order dropped; a
+//               restarted sender followed again) -> anti-alias filter (AntiAliasDecimator: a
+//               sender faster than the control rate does not alias; one packet per tick passes
+//               unchanged)
 //   tick     -> watchdog -> cueing chain -> (hexapod: start/park/stop machine, actuator envelope)
 //            -> output packet (docs/protocol.md)
 //
 // Watchdog: no valid input for `input_timeout` -> the chain is fed the last sample marked
 // paused, so the cueing algorithm washes the platform out to neutral; a hexapod then parks
-// after `park_after`. A sample with the simulator's paused flag parks a hexapod at once. Input
-// resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again.
+// after `park_after`. The simulator's paused flag, once it has lasted `pause_after`, washes out
+// and parks a hexapod; shorter (a menu flicker), the samples are cued as if not paused. Input
+// resuming (not paused) resumes: a parked hexapod ramps to neutral and cueing starts again. A
+// sender that restarts its sequence is followed again (SequenceFilter, input_guards.hpp).
 
 #include <cstdint>
 #include <memory>
@@ -22,6 +25,7 @@
 #include <string>
 
 #include "mpcue/app/configuration.hpp"
+#include "mpcue/app/input_guards.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/io/native_protocol.hpp"
@@ -35,12 +39,16 @@ struct ServerSettings {
   std::string format = "mpcue";  ///< telemetry_format_names()
   double input_timeout = 0.5;    ///< s without a valid sample: wash out to neutral
   double park_after = 5.0;       ///< s without a valid sample: a hexapod parks
+  /// s the simulator's paused flag must persist before it counts (0 .. park_after); shorter,
+  /// the samples are cued as if not paused (a menu flicker does not park a rig)
+  double pause_after = 0.5;
 };
 
 struct ServerCounters {
-  DecodeCounters decode;             ///< every datagram, by decode status
-  std::uint64_t stale_sequence = 0;  ///< valid but a duplicate or older than the last one
-  std::uint64_t ticks = 0;           ///< control periods
+  DecodeCounters decode;               ///< every datagram, by decode status
+  std::uint64_t stale_sequence = 0;    ///< valid but a duplicate or older than the last one
+  std::uint64_t sequence_resyncs = 0;  ///< the sender restarted: its sequence followed again
+  std::uint64_t ticks = 0;             ///< control periods
   std::uint64_t ticks_without_input = 0;
   std::uint64_t watchdog_trips = 0;   ///< times the input went stale
   std::uint64_t deadline_misses = 0;  ///< ticks the loop reported late
@@ -89,10 +97,10 @@ class MotionServer {
   ServerSettings settings_;
   MotionCueingChain chain_;
   std::optional<MotionSupervisor> supervisor_;  // hexapods only
-  AntiAliasDecimator intake_;                   // the valid samples since the last tick
-  std::uint32_t last_sequence_ = 0;
-  bool has_sequence_ = false;
-  VehicleSample last_sample_;  // the newest valid sample used
+  AntiAliasDecimator intake_;       // the valid samples since the last tick
+  SequenceFilter sequence_filter_;  // newest wins; follows a restarted sender
+  PauseDebounce pause_;             // the paused flag counts once it has lasted pause_after
+  VehicleSample last_sample_;       // the newest valid sample used
   bool has_sample_ = false;
   double input_age_ = 0.0;  // s since the newest valid sample
   bool stale_ = true;
