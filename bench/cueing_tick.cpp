@@ -23,7 +23,7 @@ namespace {
 
 constexpr double kDt = 0.01;
 constexpr int kDriveTicks = 1001;   // double-s at 10 ms
-constexpr int kTorcsTicks = 10000;  // the shared TORCS lap at 10 ms
+constexpr int kTorcsTicks = 10000;  // the repository's TORCS lap (data/) at 10 ms
 constexpr int kPasses = 5;
 
 double thread_cpu_us() {
@@ -99,11 +99,11 @@ BENCHMARK(BM_MpcTick)
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kDriveTicks);
 
-// The TORCS lap of ../shared/data (first kTorcsTicks samples), default block, warm.
+// The TORCS lap of data/ (first kTorcsTicks samples), default block, warm.
 const std::vector<mpcue::VehicleSample>& torcs_lap() {
   static const std::vector<mpcue::VehicleSample> samples = [] {
     const std::filesystem::path path =
-        std::filesystem::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
+        std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
     std::vector<mpcue::VehicleSample> s;
     if (std::filesystem::exists(path)) s = mpcue::read_vehicle_log(path).samples;
     if (s.size() < static_cast<std::size_t>(kTorcsTicks))

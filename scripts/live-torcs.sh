@@ -12,7 +12,7 @@ cd "$(dirname "$0")/.."
 track=${1:-road/forza}
 shift || true
 out=${MPCUE_LIVE_OUT:-/tmp/mpcue-live-torcs}
-recorder=../shared/tools/torcs/record.sh
+recorder=tools/torcs/record.sh
 [ -x /usr/games/torcs ] || { echo "TORCS is not installed: apt-get install torcs" >&2; exit 2; }
 [ -f "$recorder" ] || { echo "the TORCS recorder $recorder is missing" >&2; exit 2; }
 ./scripts/install-deps.sh

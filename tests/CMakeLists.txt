@@ -20,7 +20,8 @@ foreach(stage IN LISTS MPCUE_STAGES)
     target_compile_definitions(test_${stage} PRIVATE
       MPCUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       MPCUE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      MPCUE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+      MPCUE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+      MPCUE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
       MPCUE_PYTHON="/usr/bin/python3")
     if(stage STREQUAL "app")

@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """The MPC against the fair washout, per reference prediction, as a Markdown table.
 
-    /usr/bin/python3 tools/mpc_report.py build/mpcue ../shared/data/torcs_forza_berniw_100hz.csv
+    /usr/bin/python3 tools/mpc_report.py build/mpcue data/torcs_forza_berniw_100hz.csv
 
 For the double-s scenario and the given logs: tracking RMSE (platform perceived vs perceived
 pre-processed reference) of f_y, omega_z and f_x with the side-slip pre-processing, as the

@@ -1,10 +1,10 @@
 #!/usr/bin/python3
 """Tunes the classical washout into a fair baseline: per channel, the setting with the best
 tracking (reference_rmse of the perceived signal) among those that stay inside the platform
-limits on every shipped scenario and the shared TORCS log, with both pre-processing variants,
-without a single final-limiter intervention.
+limits on every shipped scenario and the recorded TORCS lap (data/), with both pre-processing
+variants, without a single final-limiter intervention.
 
-    /usr/bin/python3 tools/tune_washout.py build/mpcue ../shared/data/torcs_forza_berniw_100hz.csv
+    /usr/bin/python3 tools/tune_washout.py build/mpcue data/torcs_forza_berniw_100hz.csv
 
 Prints the chosen [washout.*] values; copy them into the defaults (src/cueing, then
 `build/mpcue config --out config/default.toml`). Coordinate search over small grids, so it takes

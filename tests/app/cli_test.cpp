@@ -101,8 +101,8 @@ TEST(Cli, SideSlipFeatureFollowsTheDirectLateralAccelerationBetter) {
 }
 
 TEST(Cli, TorcsLogRunsWithoutViolationOrNonFiniteValue) {
-  const fs::path log = fs::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+  const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const fs::path out = fresh_dir("torcs");
   const Outcome o = run("run --input " + log.string() +
                         " --algorithm washout --preprocess side-slip --out " + out.string());
@@ -168,8 +168,8 @@ TEST(Cli, MpcTracksBetterThanTheFairWashoutOnDoubleS) {
 }
 
 TEST(Cli, MpcTracksBetterThanTheFairWashoutOnTheTorcsLap) {
-  const fs::path log = fs::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+  const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
   expect_mpc_beats_washout("--input " + log.string(), "torcs");
 }
 

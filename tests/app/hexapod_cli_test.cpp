@@ -84,8 +84,8 @@ TEST_P(HexapodRun, DoubleSWithLegsInsideTheActuatorLimits) {
 }
 
 TEST_P(HexapodRun, TorcsLogWithLegsInsideTheActuatorLimits) {
-  const fs::path log = fs::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!fs::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+  const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const fs::path out = fresh_dir("torcs_" + GetParam());
   const Outcome o = run("run --input " + log.string() +
                         " --algorithm washout --preprocess side-slip --platform " + GetParam() +

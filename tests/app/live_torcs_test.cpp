@@ -1,6 +1,6 @@
 // End to end with a real simulator: TORCS (Debian's `torcs`, 1.3.7) races one lap of road/forza
 // with its berniw robot, paced to wall-clock time, and streams its live telemetry (TLM_UDP of
-// shared/tools/torcs/record.sh) straight into `mpcue serve --format torcs`; this test is the
+// tools/torcs/record.sh) straight into `mpcue serve --format torcs`; this test is the
 // platform controller that receives the output packets. It checks the rate and the jitter, every
 // packet finite, every leg inside its stroke, the pose inside the Cartesian box while cueing, the
 // platform's motion against the telemetry (physical signs: the platform sways left in left turns,
@@ -66,9 +66,9 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
   if (!fs::exists(kTorcs))
     GTEST_SKIP() << "TORCS is not installed, so the live end-to-end test cannot run: install it "
                     "with `apt-get install torcs` (scripts/install-deps.sh --with-torcs)";
-  const fs::path record = fs::path(MPCUE_SHARED_DIR) / "tools" / "torcs" / "record.sh";
-  if (!fs::exists(record))
-    GTEST_SKIP() << "the TORCS recorder " << record << " is missing (shared/tools/torcs)";
+  // The recorder ships with the repository: missing, it is a broken checkout, not a reason to skip.
+  const fs::path record = fs::path(MPCUE_TOOLS_DIR) / "torcs" / "record.sh";
+  ASSERT_TRUE(fs::exists(record)) << "the TORCS recorder " << record << " is missing";
   const char* track_env = std::getenv("MPCUE_LIVE_TORCS_TRACK");
   const std::string track = track_env ? track_env : "road/forza";
   const std::string platform = "generic-hexapod";

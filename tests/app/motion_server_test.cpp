@@ -200,14 +200,14 @@ namespace mpcue {
 namespace {
 
 TEST(MotionServer, SoakTenMinutesOfRealTelemetryWithLossBurstsAndGarbage) {
-  // Ten simulated minutes at 100 Hz (60 000 ticks) of the shared TORCS lap, looped, sent as
-  // native packets through the MPC on a hexapod, with packet loss, bursts (several packets in
+  // Ten simulated minutes at 100 Hz (60 000 ticks) of the recorded TORCS lap (data/), looped, sent
+  // as native packets through the MPC on a hexapod, with packet loss, bursts (several packets in
   // one period: the newest wins), reordering, garbage and gaps that trip the watchdog. Every
   // output must be finite with its legs inside their strokes, and while cueing its pose inside
   // the box.
   const std::filesystem::path log =
-      std::filesystem::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!std::filesystem::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(std::filesystem::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const std::vector<VehicleSample> lap = read_vehicle_log(log).samples;
   ASSERT_GT(lap.size(), 1000u);
   const PlatformDescription platform = resolve_platform_description("generic-hexapod");
@@ -284,8 +284,8 @@ namespace {
 // fraction of the step between ticks that a controller holding each command would see.
 TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTheSteps) {
   const std::filesystem::path log =
-      std::filesystem::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!std::filesystem::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(std::filesystem::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const std::vector<VehicleSample> lap = read_vehicle_log(log).samples;
   for (const std::string platform_name : {"generic-mid", "generic-hexapod"}) {
     SCOPED_TRACE(platform_name);

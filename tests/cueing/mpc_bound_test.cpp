@@ -147,8 +147,8 @@ TEST(MpcBound, WholeDriveOptimumBoundsTheLateralTrackingOnDoubleS) {
 
 TEST(MpcBound, WholeDriveOptimumBoundsTheLateralTrackingOnTheTorcsLap) {
   const std::filesystem::path log =
-      std::filesystem::path(MPCUE_SHARED_DIR) / "data" / "torcs_forza_berniw_100hz.csv";
-  if (!std::filesystem::exists(log)) GTEST_SKIP() << "no shared TORCS log at " << log;
+      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(std::filesystem::exists(log)) << "the repository's TORCS lap is missing: " << log;
   expect_bounded("torcs", read_vehicle_log(log).samples);
 }
 

@@ -60,11 +60,11 @@ std::size_t count_colour(const RgbImage& image, Rgb c) {
   return n;
 }
 
-// A figure like the paper's Figs. 5-7 from the shared TORCS lap: measured signals and two
+// A figure like the paper's Figs. 5-7 from the recorded TORCS lap (data/): measured signals and two
 // made-up "cued" versions per panel, one dashed.
 Figure lap_figure() {
   const VehicleLog log =
-      read_vehicle_log(std::string(MPCUE_SHARED_DIR) + "/data/torcs_forza_berniw_100hz.csv");
+      read_vehicle_log(std::string(MPCUE_DATA_DIR) + "/torcs_forza_berniw_100hz.csv");
   PlotSeries ay{"vehicle", {}, {}, kPalette[0]}, ay_cue{"MPC cue", {}, {}, kPalette[1]};
   PlotSeries ay_classic{"classical washout", {}, {}, kPalette[2], true};
   PlotSeries r{"vehicle", {}, {}, kPalette[0]}, r_cue{"MPC cue", {}, {}, kPalette[1]};

@@ -115,11 +115,11 @@ TEST(TorcsTelemetry, RejectsMalformedDatagrams) {
   EXPECT_EQ(decode_torcs_telemetry(spike.bytes().data, s), DecodeStatus::kAbsurd);
 }
 
-// The shared recorded lap, each row sent as the live datagram: the sample keeps the physics
+// The recorded lap (data/), each row sent as the live datagram: the sample keeps the physics
 // of the lap (eq. 12 of the paper: lateral specific force ~ v_x r in steady cornering).
 TEST(TorcsTelemetry, RecordedLapAsLiveDatagramsKeepsItsPhysics) {
-  std::ifstream in(std::string(MPCUE_SHARED_DIR) + "/data/torcs_forza_berniw_100hz.csv");
-  ASSERT_TRUE(in) << "shared TORCS lap missing";
+  std::ifstream in(std::string(MPCUE_DATA_DIR) + "/torcs_forza_berniw_100hz.csv");
+  ASSERT_TRUE(in) << "the repository's TORCS lap (data/) is missing";
   std::string line;
   std::getline(in, line);  // header
   const auto adapter = make_telemetry_adapter("torcs");

@@ -1,4 +1,4 @@
-// TORCS telemetry: the conventions TORCS uses, checked on the shared recorded lap from the raw
+// TORCS telemetry: the conventions TORCS uses, checked on the recorded lap (data/) from the raw
 // columns alone (kinematics, no mpcue code), then the conversion to mpcue's samples, checked
 // against closed forms and physical sign tests.
 
@@ -20,7 +20,7 @@
 namespace mpcue {
 namespace {
 
-const std::string kLapPath = std::string(MPCUE_SHARED_DIR) + "/data/torcs_forza_berniw_100hz.csv";
+const std::string kLapPath = std::string(MPCUE_DATA_DIR) + "/torcs_forza_berniw_100hz.csv";
 
 // The lap's raw columns, read with the standard library only (independent of the io stage).
 struct RawLap {
@@ -269,8 +269,8 @@ TEST(TorcsConversion, LevelAtRestIsOneGUp) {
   EXPECT_DOUBLE_EQ(s.attitude.z(), 1.2);
 }
 
-// DESIGN 2: nose up (pitch < 0) presses the driver into the seat back, f_x > 0; right side down
-// (roll > 0) presses the driver to the right, f_y > 0.
+// docs/design.md §2: nose up (pitch < 0) presses the driver into the seat back, f_x > 0; right side
+// down (roll > 0) presses the driver to the right, f_y > 0.
 TEST(TorcsConversion, TiltedAtRestFeelsGravityAlongTheBody) {
   const double a = 0.1;
   const VehicleSample nose_up = to_vehicle_sample(at_rest(0, -a, 0.3));
