@@ -1,4 +1,4 @@
-// The TORCS recorder's live datagram (shared/tools/torcs, TLM_UDP): the CSV columns as 19
+// The TORCS recorder's live datagram (tools/torcs, TLM_UDP): the CSV columns as 19
 // little-endian float32. The conversion to a VehicleSample is the recorded logs' one
 // (to_vehicle_sample(TorcsRecord), torcs.hpp), so live and recorded input cue identically.
 

@@ -24,11 +24,12 @@ TransferFunction first_order_lag_den(double tau) { return {{1.0}, {tau, 1.0}}; }
 
 PerceptionThresholds PerceptionThresholds::benson() {
   PerceptionThresholds t;
-  // Benson, Spencer, Stott 1986: direction detection, 3 s cosine-bell, p = 0.67 (literature 3b).
+  // Benson, Spencer, Stott 1986: direction detection, 3 s cosine-bell, p = 0.67 (docs/literature.md
+  // §3b).
   t.specific_force = {0.063, 0.057, 0.154};
-  // Benson, Hutt, Brown 1989: direction detection, 3.3 s, p = 0.75 (literature 3b).
+  // Benson, Hutt, Brown 1989: direction detection, 3.3 s, p = 0.75 (docs/literature.md §3b).
   t.angular_velocity = Eigen::Vector3d(2.04, 2.07, 1.5) * kDegToRad;
-  // Groen & Bles 2004: tilt-rate threshold for tilt coordination (literature 3b).
+  // Groen & Bles 2004: tilt-rate threshold for tilt coordination (docs/literature.md §3b).
   t.tilt_rate = 3.0 * kDegToRad;
   return t;
 }
@@ -36,7 +37,8 @@ PerceptionThresholds PerceptionThresholds::benson() {
 VestibularParameters VestibularParameters::telban_cardullo() {
   VestibularParameters p;
   p.name = "telban-cardullo";
-  // MATMPC examples/DiM.m, [C] in literature 3a item 1; matches Telban & Cardullo 2005 [U].
+  // MATMPC examples/DiM.m, [C] in docs/literature.md §3a item 1; matches Telban & Cardullo 2005
+  // [U].
   p.canals.fill({.tau_l = 5.73, .tau_a = 80.0, .tau_s = 0.0});
   p.otoliths.fill({.gain = 0.4, .tau_a = 10.0, .tau_l = 5.0, .tau_s = 0.016});
   return p;
@@ -45,7 +47,7 @@ VestibularParameters VestibularParameters::telban_cardullo() {
 VestibularParameters VestibularParameters::reid_nahon() {
   VestibularParameters p;
   p.name = "reid-nahon";
-  // Reid & Nahon 1985 (UTIAS 296/307), [U] in literature 3a item 3.
+  // Reid & Nahon 1985 (UTIAS 296/307), [U] in docs/literature.md §3a item 3.
   p.canals = {SemicircularCanalParameters{.tau_l = 6.1, .tau_a = 30.0, .tau_s = 0.1},
               SemicircularCanalParameters{.tau_l = 5.3, .tau_a = 30.0, .tau_s = 0.1},
               SemicircularCanalParameters{.tau_l = 10.2, .tau_a = 30.0, .tau_s = 0.1}};

@@ -12,7 +12,7 @@ namespace {
 
 constexpr double deg(double d) { return d * std::numbers::pi / 180.0; }
 
-// Velocities and accelerations shared by both presets (literature.md section 7, generic Stewart
+// Velocities and accelerations shared by both presets (docs/literature.md §7, generic Stewart
 // hexapod, indicative): linear velocity 0.5-1 m/s, angular velocity 30-40 deg/s, linear
 // acceleration 0.6-1 g, angular acceleration 200-300 deg/s^2.
 constexpr double kLinearVelocity = 0.7;              // m/s (x, y)
@@ -49,7 +49,7 @@ PlatformLimits generic_mid_limits() {
 }
 
 PlatformLimits dim_hexapod_limits() {
-  // MATMPC examples/DiM.m single-axis excursions (literature.md section 7, [C/D]); heave and
+  // MATMPC examples/DiM.m single-axis excursions (docs/literature.md §7, [C/D]); heave and
   // pitch signs as in that code's frames.
   return make("dim-hexapod", {-0.260, -0.232, -0.236, -deg(17.6), -deg(20.1), -deg(19.1)},
               {0.257, 0.232, 0.211, deg(17.6), deg(17.8), deg(19.1)});
@@ -100,7 +100,7 @@ HexapodGeometry generic_hexapod_geometry() {
 
 HexapodGeometry dim_hexapod_geometry() {
   // MATMPC examples/DiM.m legs; the joint circles, angles and head height fitted (least squares
-  // on relative errors) to the single-axis excursions of literature.md section 7. The fit lands
+  // on relative errors) to the single-axis excursions of docs/literature.md §7. The fit lands
   // on crossed legs: the base joint at -7.2 deg goes to the platform joint at +17.7 deg.
   return make_hexapod("dim-hexapod", 1.444, {-7.2, 7.2, 112.8, 127.2, 232.8, 247.2}, 0.775,
                       {17.7, -17.7, 137.7, 102.3, 257.7, 222.3}, 0.547, 1.045, 1.375, 1.21, -0.22);

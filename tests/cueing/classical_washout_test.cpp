@@ -1,4 +1,4 @@
-// Classical washout against closed forms and physical sign tests (DESIGN 2, 3.5).
+// Classical washout against closed forms and physical sign tests (docs/design.md §2, §3.5).
 #include "mpcue/cueing/classical_washout.hpp"
 
 #include <gtest/gtest.h>
@@ -61,8 +61,8 @@ TEST(ClassicalWashout, SustainedStepLeavesNoResidualOffset) {
 }
 
 TEST(ClassicalWashout, SustainedForwardAccelerationIsCuedNoseUp) {
-  // DESIGN 2: f_x > 0 is cued by theta < 0 so gravity presses the driver into the seat back;
-  // in steady state the gravity component -g sin(theta) equals the sustained specific force.
+  // docs/design.md §2: f_x > 0 is cued by theta < 0 so gravity presses the driver into the seat
+  // back; in steady state the gravity component -g sin(theta) equals the sustained specific force.
   ClassicalWashout washout(WashoutParameters{}, kDt);
   PlatformCommand cmd;
   for (int k = 0; k < 3000; ++k) cmd = washout.step(force(1.0, 0.0));

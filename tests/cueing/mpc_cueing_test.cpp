@@ -80,7 +80,8 @@ PlatformCommand run_constant(MpcCueing& mpc, const CueingReference& ref, int tic
 
 TEST(MpcCueing, SustainedForwardAccelerationIsCuedNoseUp) {
   // Tilt coordination emerges from the optimisation: a sustained f_x > 0 is reproduced by the
-  // gravity component of a nose-up tilt (theta < 0, DESIGN 2), within the 3 deg/s tilt rate.
+  // gravity component of a nose-up tilt (theta < 0, docs/design.md §2), within the 3 deg/s tilt
+  // rate.
   MpcCueing mpc(short_horizon(), platform_preset("generic-mid"), kDt);
   CueingReference ref;
   ref.specific_force = {1.0, 0.0, 0.0};

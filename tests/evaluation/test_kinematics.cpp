@@ -1,5 +1,5 @@
-// Head kinematics of platform and vehicle: physical sign tests (DESIGN 2), magnitudes, and the
-// Euler-rate map checked against a numerical derivative of the rotation matrix.
+// Head kinematics of platform and vehicle: physical sign tests (docs/design.md §2), magnitudes, and
+// the Euler-rate map checked against a numerical derivative of the rotation matrix.
 
 #include <gtest/gtest.h>
 
@@ -65,7 +65,8 @@ TEST(Kinematics, PlatformAtRestFeelsNothing) {
 }
 
 TEST(Kinematics, NoseUpTiltCuesForwardAcceleration) {
-  // DESIGN 2: pitch < 0 is nose up; gravity presses the driver into the seat back: f_x > 0.
+  // docs/design.md §2: pitch < 0 is nose up; gravity presses the driver into the seat back: f_x >
+  // 0.
   const double pitch = -0.1;
   const HeadMotion m = platform_motion_at_head(static_tilt(0.0, pitch));
   EXPECT_GT(m.specific_force.x(), 0.0);
@@ -75,8 +76,8 @@ TEST(Kinematics, NoseUpTiltCuesForwardAcceleration) {
 }
 
 TEST(Kinematics, RightSideDownRollCuesLeftTurn) {
-  // DESIGN 2: roll > 0 lowers the right side; the driver is pressed to the right as in a left
-  // turn: f_y > 0.
+  // docs/design.md §2: roll > 0 lowers the right side; the driver is pressed to the right as in a
+  // left turn: f_y > 0.
   const double roll = 0.12;
   const HeadMotion m = platform_motion_at_head(static_tilt(roll, 0.0));
   EXPECT_GT(m.specific_force.y(), 0.0);

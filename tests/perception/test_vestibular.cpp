@@ -1,4 +1,4 @@
-// Vestibular models against the published / derived values of literature.md 3a, the analytic
+// Vestibular models against the published / derived values of docs/literature.md §3a, the analytic
 // transfer functions written out by hand, and closed-form step responses.
 
 #include <gtest/gtest.h>
@@ -100,7 +100,7 @@ TEST(Vestibular, DcGains) {
 }
 
 TEST(Vestibular, TelbanCardulloMatchesLiteratureMagnitudes) {
-  // literature.md 3a item 1, [D]: values printed to two or three digits.
+  // docs/literature.md §3a item 1, [D]: values printed to two or three digits.
   const VestibularParameters p = VestibularParameters::telban_cardullo();
   const TransferFunction scc = semicircular_canal(p, 2);
   EXPECT_NEAR(std::abs(scc.frequency_response(0.1)), 0.49, 0.005);
@@ -139,7 +139,7 @@ TEST(Vestibular, TransferFunctionsMatchAnalyticFormulas) {
 
 TEST(Vestibular, StateSpaceMatchesLiteratureRealisationAndPoles) {
   const VestibularParameters p = VestibularParameters::telban_cardullo();
-  // literature.md 3a item 1 [D] (MATLAB tf2ss form).
+  // docs/literature.md §3a item 1 [D] (MATLAB tf2ss form).
   const ContinuousStateSpace scc = semicircular_canal_state_space(p, 0);
   ASSERT_EQ(scc.states(), 2);
   EXPECT_NEAR(scc.A(0, 0), -0.187020, 1e-6);

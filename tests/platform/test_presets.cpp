@@ -1,4 +1,4 @@
-// Presets against the numbers of literature.md section 7 (typed in degrees here, converted
+// Presets against the numbers of docs/literature.md §7 (typed in degrees here, converted
 // independently), validation and lookup error messages, contains().
 
 #include <gtest/gtest.h>
@@ -42,8 +42,8 @@ TEST(PlatformPresets, GenericMidInsideIndicativeRangesAndDimSized) {
   const PlatformLimits d = dim_hexapod_limits();
   EXPECT_EQ(g.name, "generic-mid");
   EXPECT_NO_THROW(validate(g));
-  // literature.md 7, generic hexapod (indicative): surge/sway +-0.25-0.5 m, heave +-0.2-0.35 m,
-  // yaw +-20-30 deg. Roll/pitch are deliberately below the indicative +-20-30 deg (and the DiM's
+  // docs/literature.md §7, generic hexapod (indicative): surge/sway +-0.25-0.5 m, heave +-0.2-0.35
+  // m, yaw +-20-30 deg. Roll/pitch are deliberately below the indicative +-20-30 deg (and the DiM's
   // single-axis +-17.6 deg) so that the box stays reachable with other axes displaced.
   const double lo_range[kAxes] = {0.25, 0.25, 0.20, 15 * kDeg, 15 * kDeg, 20 * kDeg};
   const double hi_range[kAxes] = {0.5, 0.5, 0.35, 20 * kDeg, 20 * kDeg, 30 * kDeg};
@@ -56,7 +56,7 @@ TEST(PlatformPresets, GenericMidInsideIndicativeRangesAndDimSized) {
     EXPECT_NEAR(g.axes[i].max_position, d.axes[i].max_position, 0.3 * d.axes[i].max_position);
     EXPECT_NEAR(g.axes[i].min_position, d.axes[i].min_position, -0.3 * d.axes[i].min_position);
     const bool linear = i < 3;
-    // literature.md 7: 0.5-1 m/s, 30-40 deg/s, 0.6-1 g, 200-300 deg/s^2.
+    // docs/literature.md §7: 0.5-1 m/s, 30-40 deg/s, 0.6-1 g, 200-300 deg/s^2.
     if (linear) {
       EXPECT_GE(g.axes[i].max_velocity, 0.5);
       EXPECT_LE(g.axes[i].max_velocity, 1.0);

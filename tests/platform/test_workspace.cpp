@@ -58,7 +58,7 @@ TEST(Workspace, EveryRangeEndsWithALegAtItsStroke) {
 }
 
 TEST(Workspace, DimHexapodApproximatesTheLiteratureExcursions) {
-  // literature.md section 7 (MATMPC examples/DiM.m): the fitted geometry within 4 % per end.
+  // docs/literature.md §7 (MATMPC examples/DiM.m): the fitted geometry within 4 % per end.
   const WorkspaceRanges r = single_axis_ranges(HexapodKinematics(dim_hexapod_geometry()));
   const std::array<AxisRange, kAxes> literature{{{-0.260, 0.257},
                                                  {-0.232, 0.232},

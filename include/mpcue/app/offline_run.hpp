@@ -1,6 +1,6 @@
 #pragma once
 // Runs the cueing chain over a whole drive and records every stage, with the perceived signals
-// of the vehicle, of the pre-processed reference and of the platform (DESIGN 4).
+// of the vehicle, of the pre-processed reference and of the platform (docs/design.md §4).
 
 #include <memory>
 #include <optional>

@@ -1,6 +1,6 @@
 #pragma once
 // What a run leaves behind: trajectory.csv, metrics.json and plots in the style of the paper's
-// Figs. 5-7, and the metrics themselves (DESIGN 4).
+// Figs. 5-7, and the metrics themselves (docs/design.md §4).
 
 #include <array>
 #include <filesystem>

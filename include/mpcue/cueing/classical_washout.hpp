@@ -1,5 +1,5 @@
 #pragma once
-// Classical washout (DESIGN 3.5, Reid & Nahon structure), done correctly:
+// Classical washout (docs/design.md §3.5, Reid & Nahon structure), done correctly:
 //  - translation: third-order high-pass then double integration, realised as ONE strictly proper
 //    transfer function from specific force to position, X/F = s / ((s^2 + 2 zeta w s + w^2)(s +
 //    w_b)), discretised exactly (ZOH). It has no pole at the origin, so a sustained step of
@@ -10,7 +10,7 @@
 //    perception threshold) and tilt-acceleration limits;
 //  - rotation: high-pass of the angular rate integrated to an angle, again as one transfer function
 //    A/Omega = HP(s)/s / (tau s + 1) with no pole at the origin.
-// Signs (DESIGN 2): a sustained f_x > 0 is cued nose up (theta < 0); f_y > 0 by phi > 0.
+// Signs (docs/design.md §2): a sustained f_x > 0 is cued nose up (theta < 0); f_y > 0 by phi > 0.
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/signals/lti.hpp"

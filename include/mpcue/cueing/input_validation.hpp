@@ -1,6 +1,6 @@
 #pragma once
-// Input validation and limiting (DESIGN 3.1): the first stage of the chain. Real telemetry has
-// spikes (a TORCS kerb strike gives +-60 m/s^2), dropped values and garbage; nothing non-finite
+// Input validation and limiting (docs/design.md §3.1): the first stage of the chain. Real telemetry
+// has spikes (a TORCS kerb strike gives +-60 m/s^2), dropped values and garbage; nothing non-finite
 // and nothing implausible may reach the cueing algorithm.
 
 #include <cstdint>

@@ -1,8 +1,8 @@
 #pragma once
-// The cueing chain of one tick (DESIGN 3): vehicle sample -> input validation and limiting ->
-// pre-processing -> cueing algorithm -> final limiter (safety envelope) -> platform command.
-// The same object runs offline on a log and online on a stream; only the source and the sink
-// differ. This is the library call a simulator makes every control period.
+// The cueing chain of one tick (docs/design.md §3): vehicle sample -> input validation and limiting
+// -> pre-processing -> cueing algorithm -> final limiter (safety envelope) -> platform command. The
+// same object runs offline on a log and online on a stream; only the source and the sink differ.
+// This is the library call a simulator makes every control period.
 
 #include <memory>
 #include <vector>

@@ -1,6 +1,6 @@
 #pragma once
-// Model-predictive motion cueing (DESIGN 3.4, paper eqs. 8-11): every tick, four decoupled QPs
-// (longitudinal/pitch, lateral/roll, vertical, yaw) track the reference's *perceived* motion
+// Model-predictive motion cueing (docs/design.md §3.4, paper eqs. 8-11): every tick, four decoupled
+// QPs (longitudinal/pitch, lateral/roll, vertical, yaw) track the reference's *perceived* motion
 // over a horizon while the platform's position, velocity, angle, angular-rate (tilt-rate) and
 // acceleration limits hold as hard constraints. Solved by mpcue's Riccati interior-point solver,
 // warm-started from the shifted previous solution. If a QP is not solved, the subsystem follows

@@ -2,9 +2,9 @@
 // The MPC's prediction models (paper eqs. 8-11, after Beghi 2012 and Bruschetta 2017): the system
 // Sigma_V of platform integrators, otoliths and semicircular canals, split into four decoupled LTI
 // subsystems. In the two coupled ones the otolith senses the tilt's gravity component (small
-// angle: f_x = a_x - g theta, f_y = a_y + g phi, DESIGN 2), so tilt coordination emerges from the
-// optimisation. Inputs are platform linear and angular accelerations (the angular rate is a
-// state, so tilt-rate limits are state bounds and angular-acceleration limits input bounds).
+// angle: f_x = a_x - g theta, f_y = a_y + g phi, docs/design.md §2), so tilt coordination emerges
+// from the optimisation. Inputs are platform linear and angular accelerations (the angular rate is
+// a state, so tilt-rate limits are state bounds and angular-acceleration limits input bounds).
 //
 // State layout (continuous and ZOH-discrete at the control period):
 //   longitudinal/pitch, lateral/roll: [position, velocity, angle, rate, otolith..., canal...]

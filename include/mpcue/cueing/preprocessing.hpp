@@ -1,7 +1,8 @@
 #pragma once
-// Pre-processing (DESIGN 3.2, paper eqs. 12-14 and Table 1): turns a validated vehicle sample into
-// the reference the cueing algorithm tracks, by scaling and filtering, and, with the side-slip
-// feature, by splitting the lateral acceleration and the yaw rate into their side-slip parts.
+// Pre-processing (docs/design.md §3.2, paper eqs. 12-14 and Table 1): turns a validated vehicle
+// sample into the reference the cueing algorithm tracks, by scaling and filtering, and, with the
+// side-slip feature, by splitting the lateral acceleration and the yaw rate into their side-slip
+// parts.
 
 #include <span>
 #include <string_view>

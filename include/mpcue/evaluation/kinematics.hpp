@@ -1,8 +1,8 @@
 #pragma once
-// What the driver's head experiences (DESIGN 4): specific force and angular velocity at the head,
-// in head (body) axes, for the platform (from a command) and for the vehicle (from a sample at its
-// reference point). Both are the inputs of the same vestibular models, so the specific force is
-// reported with the 1 g removed from z (DESIGN 2): at rest it is zero.
+// What the driver's head experiences (docs/design.md §4): specific force and angular velocity at
+// the head, in head (body) axes, for the platform (from a command) and for the vehicle (from a
+// sample at its reference point). Both are the inputs of the same vestibular models, so the
+// specific force is reported with the 1 g removed from z (docs/design.md §2): at rest it is zero.
 //
 // Real-time safe: fixed-size Eigen types only, no allocation, no exceptions.
 

@@ -1,7 +1,8 @@
 #pragma once
-// Objective metrics of a cueing run (DESIGN 4, literature.md 6), on equal-length series sampled
-// at a fixed sample time. Offline code: a length mismatch throws std::invalid_argument; empty
-// series give 0 everywhere. Definitions: docs/perception.md, "Metrics".
+// Objective metrics of a cueing run (docs/design.md §4, docs/literature.md §6), on equal-length
+// series sampled at a fixed sample time. Offline code: a length mismatch throws
+// std::invalid_argument; empty series give 0 everywhere. Definitions: docs/perception.md,
+// "Metrics".
 
 #include <array>
 #include <span>

@@ -1,5 +1,5 @@
 #pragma once
-// TORCS telemetry (shared/tools/torcs) and its conversion to a VehicleSample.
+// TORCS telemetry (tools/torcs) and its conversion to a VehicleSample.
 //
 // What TORCS's simuv2 engine reports, verified on a recorded lap (tests/io/torcs_test.cpp,
 // docs/input-format.md):

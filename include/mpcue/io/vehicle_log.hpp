@@ -2,7 +2,7 @@
 // Reading and writing logs of vehicle motion (set-up code: allocates, throws InputError).
 // Two formats, told apart by the header row (docs/input-format.md):
 //  - mpcue's own CSV schema (named columns in any order, SI, ISO 8855 body axes, specific force);
-//  - the TORCS telemetry CSV written by shared/tools/torcs (converted at the edge, torcs.hpp).
+//  - the TORCS telemetry CSV written by tools/torcs (converted at the edge, torcs.hpp).
 
 #include <cstddef>
 #include <filesystem>

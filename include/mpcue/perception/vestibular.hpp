@@ -1,8 +1,8 @@
 #pragma once
-// Vestibular models (DESIGN 3.3): per rotational axis a semicircular canal (angular velocity ->
-// perceived angular velocity), per translational axis an otolith (specific force -> perceived
-// specific force). Inputs are body-axis signals at the driver's head; specific force with the
-// 1 g removed from z (DESIGN 2). Sources and tags: docs/perception.md.
+// Vestibular models (docs/design.md §3.3): per rotational axis a semicircular canal (angular
+// velocity -> perceived angular velocity), per translational axis an otolith (specific force ->
+// perceived specific force). Inputs are body-axis signals at the driver's head; specific force with
+// the 1 g removed from z (docs/design.md §2). Sources and tags: docs/perception.md.
 //
 // Set-up code (parameter sets, transfer functions, state space, the VestibularSystem constructor)
 // may allocate and throw std::invalid_argument; VestibularSystem::step never allocates.

@@ -11,13 +11,13 @@
 
 namespace mpcue {
 
-/// "generic-mid": a mid-size driving-simulator Stewart hexapod (literature.md section 7,
+/// "generic-mid": a mid-size driving-simulator Stewart hexapod (docs/literature.md §7,
 /// indicative ranges; the size of the DiM hexapod stage), roll/pitch kept to +-15 deg so that
 /// the box stays reachable in combined motion.
 [[nodiscard]] PlatformLimits generic_mid_limits();
 
 /// "dim-hexapod": the single-axis excursions of the DiM hexapod stage modelled in MATMPC
-/// examples/DiM.m (literature.md section 7), velocities and accelerations as generic-mid.
+/// examples/DiM.m (docs/literature.md §7), velocities and accelerations as generic-mid.
 [[nodiscard]] PlatformLimits dim_hexapod_limits();
 
 /// "generic-hexapod": the Cartesian box of generic_hexapod_geometry(), derived from it: 90 % of
@@ -45,7 +45,7 @@ namespace mpcue {
 [[nodiscard]] HexapodGeometry generic_hexapod_geometry();
 /// "dim-hexapod": a DiM-like hexapod with the MATMPC examples/DiM.m legs (1.045-1.375 m,
 /// neutral 1.21 m) and joint circles fitted so that its single-axis excursions approximate
-/// those of literature.md section 7 (docs/platform.md gives the fit and what it reaches).
+/// those of docs/literature.md §7 (docs/platform.md gives the fit and what it reaches).
 [[nodiscard]] HexapodGeometry dim_hexapod_geometry();
 /// Names with a hexapod geometry: "generic-hexapod", "dim-hexapod".
 [[nodiscard]] std::vector<std::string> hexapod_preset_names();

@@ -1,6 +1,6 @@
 #pragma once
 // Structure-exploiting QP solver for the linear-quadratic optimal control problems of the MPC
-// motion cueing algorithm (DESIGN.md section 3.4; one QP per decoupled subsystem per tick).
+// motion cueing algorithm (docs/design.md §3.4; one QP per decoupled subsystem per tick).
 //
 //   minimise  sum_{k=0}^{N-1} [ 1/2 x_k' Q x_k + x_k' S u_k + 1/2 u_k' R u_k + q_k' x_k + r_k' u_k
 //   ]

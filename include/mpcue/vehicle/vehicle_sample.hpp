@@ -1,6 +1,6 @@
 #pragma once
-// One sample of the vehicle's motion: what the cueing chain consumes every tick (DESIGN 3.1).
-// SI units, ISO 8855 body axes (x forward, y left, z up), at the vehicle's reference point
+// One sample of the vehicle's motion: what the cueing chain consumes every tick (docs/design.md
+// §3.1). SI units, ISO 8855 body axes (x forward, y left, z up), at the vehicle's reference point
 // (the centre of gravity for the built-in model and for TORCS).
 
 #include <Eigen/Core>
