@@ -43,11 +43,11 @@ std::vector<fs::path> project_text_files() {
   return files;
 }
 
-std::string relative(const fs::path& p) { return fs::relative(p, kRoot).generic_string(); }
+std::string in_repository(const fs::path& p) { return fs::relative(p, kRoot).generic_string(); }
 
 TEST(Repository, NothingRefersToAFolderOutsideTheClone) {
   // Written so that this file does not match itself: the parent folder, its compile definition,
-  // its sub-folders and its design notes cited as "DESIGN n" or "DESIGN.md".
+  // its sub-folders and its design notes, cited by their old name in capitals (now docs/design.md).
   const std::regex outside(
       R"(\.\./shared|MPCUE_SHARED[_]DIR|shared/(data|tools|reference|seed)\b|DESIGN\.md|\bDESIGN [0-9])");
   const std::vector<fs::path> files = project_text_files();
@@ -58,8 +58,11 @@ TEST(Repository, NothingRefersToAFolderOutsideTheClone) {
     std::ifstream in(p);
     std::string line;
     for (int n = 1; std::getline(in, line); ++n) {
-      if (std::regex_search(line, outside)) {
-        hits << relative(p) << ':' << n << ": " << line << '\n';
+      // std::regex is slow: only lines with one of the words are searched.
+      const bool candidate = line.find("shared") != line.npos || line.find("SHARED") != line.npos ||
+                             line.find("DESIGN") != line.npos;
+      if (candidate && std::regex_search(line, outside)) {
+        hits << in_repository(p) << ':' << n << ": " << line << '\n';
         ++count;
       }
     }
@@ -109,7 +112,7 @@ TEST(Repository, EveryRepositoryPathTheDocsNameExists) {
         const auto anchor = path.find('#');
         if (anchor != std::string::npos) path.resize(anchor);
         if (!fs::exists(kRoot / path)) {
-          missing << relative(doc) << ':' << n << ": " << path << '\n';
+          missing << in_repository(doc) << ':' << n << ": " << path << '\n';
           ++count;
         }
       }
