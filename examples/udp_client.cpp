@@ -2,7 +2,10 @@
 // a slalom, synthesised) at a fixed rate to the server and prints the output packets it gets
 // back. POSIX sockets, no dependencies besides mpcue_io.
 //
-//   udp_client [--send 127.0.0.1:5600] [--listen 127.0.0.1:5601] [--rate 100] [--seconds 5]
+//   udp_client [--send 127.0.0.1:5601] [--listen 127.0.0.1:5602] [--rate 100] [--seconds 5]
+//
+// The defaults are `mpcue serve`'s own (it listens on 5601 and sends to 5602), so that
+// `build/mpcue serve` and `build/examples/udp_client` talk to each other with no option.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -23,40 +26,77 @@
 
 namespace {
 
+constexpr const char* kUsage =
+    "usage: udp_client [--send HOST:PORT] [--listen HOST:PORT] [--rate HZ] [--seconds S]\n"
+    "Sends mpcue native input packets (a synthesised 20 m/s slalom) and prints every 50th\n"
+    "output packet the server sends back, then the counts by status (docs/protocol.md).\n"
+    "  --send HOST:PORT    where the server listens for input (default 127.0.0.1:5601,\n"
+    "                      `mpcue serve --listen`'s default)\n"
+    "  --listen HOST:PORT  where this client receives output (default 127.0.0.1:5602,\n"
+    "                      `mpcue serve --send`'s default)\n"
+    "  --rate HZ           input packets per second, 1 to 10000 (default 100)\n"
+    "  --seconds S         how long to send, 0 to 86400 (default 5)\n"
+    "  --help              this text\n";
+
+// A number in [lo, hi] or a one-line error naming the option (exit 2).
+double parse_number(const std::string& key, const std::string& text, double lo, double hi) {
+  char* end = nullptr;
+  const double v = std::strtod(text.c_str(), &end);
+  if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
+    std::fprintf(stderr, "udp_client: %s must be a number in [%g, %g], got '%s'\n", key.c_str(), lo,
+                 hi, text.c_str());
+    std::exit(2);
+  }
+  return v;
+}
+
 sockaddr_in parse_address(const std::string& text) {
   const auto colon = text.rfind(':');
   sockaddr_in a{};
   a.sin_family = AF_INET;
   if (colon == std::string::npos ||
       inet_pton(AF_INET, text.substr(0, colon).c_str(), &a.sin_addr) != 1) {
-    std::fprintf(stderr, "bad address '%s' (want IPv4:PORT)\n", text.c_str());
+    std::fprintf(stderr, "udp_client: bad address '%s' (want IPv4:PORT)\n", text.c_str());
     std::exit(2);
   }
-  a.sin_port = htons(static_cast<std::uint16_t>(std::stoi(text.substr(colon + 1))));
+  const double port = parse_number("the port of '" + text + "'", text.substr(colon + 1), 1, 65535);
+  a.sin_port = htons(static_cast<std::uint16_t>(port));
   return a;
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string send_to = "127.0.0.1:5600", listen_on = "127.0.0.1:5601";
+  std::string send_to = "127.0.0.1:5601", listen_on = "127.0.0.1:5602";
   double rate = 100.0, seconds = 5.0;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    const std::string key = argv[i], value = argv[i + 1];
+  for (int i = 1; i < argc; i += 2) {
+    const std::string key = argv[i];
+    if (key == "--help" || key == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    }
+    if (i + 1 >= argc) {
+      std::fprintf(stderr, "udp_client: %s needs a value (--help for the options)\n", key.c_str());
+      return 2;
+    }
+    const std::string value = argv[i + 1];
     if (key == "--send") {
       send_to = value;
     } else if (key == "--listen") {
       listen_on = value;
     } else if (key == "--rate") {
-      rate = std::stod(value);
+      rate = parse_number(key, value, 1.0, 10000.0);
     } else if (key == "--seconds") {
-      seconds = std::stod(value);
+      seconds = parse_number(key, value, 0.0, 86400.0);
     } else {
-      std::fprintf(stderr, "unknown option %s\n", key.c_str());
+      std::fprintf(stderr, "udp_client: unknown option %s (--help for the options)\n", key.c_str());
       return 2;
     }
   }
   const sockaddr_in server = parse_address(send_to), local = parse_address(listen_on);
+  std::printf("udp_client: input to %s, output expected on %s, %g Hz for %g s\n", send_to.c_str(),
+              listen_on.c_str(), rate, seconds);
+  std::fflush(stdout);
   const int sock = socket(AF_INET, SOCK_DGRAM, 0);
   if (sock < 0 || bind(sock, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
     std::perror("socket/bind");

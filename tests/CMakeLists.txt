@@ -38,9 +38,14 @@ foreach(stage IN LISTS MPCUE_STAGES)
   endif()
 endforeach()
 
-# The app tests run the CLI itself.
+# The app tests run the CLI itself, and the example client against `mpcue serve`.
 if(TARGET test_app)
   add_dependencies(test_app mpcue)
+  if(MPCUE_BUILD_EXAMPLES)
+    add_dependencies(test_app udp_client)
+    target_compile_definitions(test_app PRIVATE
+      MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
+  endif()
 endif()
 # The MPC model is checked against the evaluation chain's kinematics (independent code).
 if(TARGET test_cueing)
