@@ -22,10 +22,11 @@ struct OversteerMetrics {
   double window_s = 0.0;   ///< total duration of the windows
   int events = 0;          ///< number of separate windows
   /// Pearson correlation of the platform's f_y (at the head, unperceived) with the vehicle's v_y'
-  /// inside the windows; NaN when there are no windows.
+  /// inside the windows; NaN when there are no windows or a signal is constant in them (the
+  /// correlation is undefined; metrics.json writes null).
   double platform_fy_vs_direct_lateral_correlation = 0.0;
   /// Pearson correlation of the platform's yaw rate with -beta' (the side-slip rate term of
-  /// eq. 14) inside the same windows.
+  /// eq. 14) inside the same windows; NaN as above.
   double platform_yaw_rate_vs_side_slip_rate_correlation = 0.0;
 };
 
