@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <numbers>
 
 #include "mpcue/app/configuration.hpp"
 #include "mpcue/app/drive.hpp"
@@ -319,12 +320,39 @@ int run_cli(int argc, char** argv) {
         std::cout << platform_to_toml(resolve_platform_description(show_platform));
         return 0;
       }
+      // One line per preset: its kind and main travel (the Cartesian box the cueing algorithms
+      // use, m and deg; for a hexapod also its legs' stroke), so a rig can be picked by size.
+      const auto range = [](const AxisLimits& a, double scale, int digits) {
+        const double lo = a.min_position * scale, hi = a.max_position * scale;
+        if (std::abs(lo + hi) <= 0.5 * std::pow(10.0, -digits))
+          return fmt::format("±{:.{}f}", hi, digits);
+        return fmt::format("{:+.{}f}/{:+.{}f}", lo, digits, hi, digits);
+      };
       const auto hexapods = hexapod_preset_names();
-      for (const std::string& name : all_platform_preset_names())
-        std::cout << fmt::format("{:<18}{}\n", name,
-                                 std::find(hexapods.begin(), hexapods.end(), name) != hexapods.end()
-                                     ? "hexapod: actuator limits and Cartesian box"
-                                     : "Cartesian box");
+      for (const std::string& name : all_platform_preset_names()) {
+        const PlatformLimits box = platform_preset(name);
+        const bool hexapod = std::find(hexapods.begin(), hexapods.end(), name) != hexapods.end();
+        std::string line = fmt::format("{:<15} {:<8} ", name, hexapod ? "hexapod" : "box");
+        for (int a = 0; a < 3; ++a)
+          line += fmt::format("{} {} ", kAxisNames[static_cast<std::size_t>(a)],
+                              range(box.axes[static_cast<std::size_t>(a)], 1.0, 3));
+        line += "m, ";
+        for (int a = 3; a < kAxes; ++a)
+          line += fmt::format(
+              "{} {} ", kAxisNames[static_cast<std::size_t>(a)],
+              range(box.axes[static_cast<std::size_t>(a)], 180.0 / std::numbers::pi, 1));
+        line += "deg";
+        if (hexapod) {
+          const HexapodGeometry g = hexapod_preset(name);
+          double shortest = g.actuators[0].min_length, longest = g.actuators[0].max_length;
+          for (const ActuatorLimits& leg : g.actuators) {
+            shortest = std::min(shortest, leg.min_length);
+            longest = std::max(longest, leg.max_length);
+          }
+          line += fmt::format(", legs {:.3f}-{:.3f} m", shortest, longest);
+        }
+        std::cout << line << '\n';
+      }
       return 0;
     }
     if (*workspace_cmd) {
