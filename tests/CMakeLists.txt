@@ -20,7 +20,8 @@ foreach(stage IN LISTS MPCUE_STAGES)
     target_compile_definitions(test_${stage} PRIVATE
       MPCUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       MPCUE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-      MPCUE_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+      MPCUE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
+      MPCUE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
       MPCUE_PYTHON="/usr/bin/python3")
     if(stage STREQUAL "app")
@@ -37,9 +38,14 @@ foreach(stage IN LISTS MPCUE_STAGES)
   endif()
 endforeach()
 
-# The app tests run the CLI itself.
+# The app tests run the CLI itself, and the example client against `mpcue serve`.
 if(TARGET test_app)
   add_dependencies(test_app mpcue)
+  if(MPCUE_BUILD_EXAMPLES)
+    add_dependencies(test_app udp_client)
+    target_compile_definitions(test_app PRIVATE
+      MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
+  endif()
 endif()
 # The MPC model is checked against the evaluation chain's kinematics (independent code).
 if(TARGET test_cueing)
