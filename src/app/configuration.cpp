@@ -82,6 +82,16 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "k_vy (Table 1: 0.5), side-slip only"});
   b.push_back({"preprocessing", "side_slip_rate_gain", &p.k_side_slip_rate,
                "k_beta (Table 1: 1), side-slip only"});
+  b.push_back({"preprocessing", "side_slip_washout_time", &p.side_slip_washout_time,
+               "washout of v_y' and beta': a sustained one decays with this, s [0.05, 10]"});
+  b.push_back({"preprocessing", "max_direct_lateral_acceleration",
+               &p.max_direct_lateral_acceleration, "bound of the cued v_y', m/s^2 (0, 50]"});
+  b.push_back({"preprocessing", "max_side_slip_rate", &p.max_side_slip_rate,
+               "bound of the cued beta', rad/s (0, 10]"});
+  b.push_back({"preprocessing", "side_slip_fade_angle_low", &p.side_slip_fade_angle_low,
+               "implied side-slip angle where the side-slip terms start to fade, rad"});
+  b.push_back({"preprocessing", "side_slip_fade_angle_high", &p.side_slip_fade_angle_high,
+               "implied side-slip angle beyond which they are off, rad (low < high <= 1.5)"});
   bind_channel(b, "preprocessing.lateral", p.lateral, "a_y (baseline; Table 1: 0.5, HP 0.5 Hz)");
   bind_channel(b, "preprocessing.yaw_rate", p.yaw_rate,
                "yaw rate (baseline; Table 1: 1, HP 0.5 Hz)");

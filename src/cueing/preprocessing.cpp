@@ -106,12 +106,59 @@ Preprocessor::Preprocessor(const PreprocessingParameters& p, double sample_time)
       initial_channels_(channels_) {
   if (!(p.fade_speed_low >= 0.0 && p.fade_speed_high > p.fade_speed_low))
     throw std::invalid_argument("fade speeds must satisfy 0 <= fade_speed_low < fade_speed_high");
+  // Valid ranges of the plausibility settings (docs/preprocessing.md). A washout much shorter
+  // than a side-slip transient would cue nothing; much longer, a lasting mismatch for seconds.
+  if (!(p.side_slip_washout_time >= 0.05 && p.side_slip_washout_time <= 10.0))
+    throw std::invalid_argument("preprocessing.side_slip_washout_time must be in [0.05, 10] s");
+  if (!(p.max_direct_lateral_acceleration > 0.0 && p.max_direct_lateral_acceleration <= 50.0))
+    throw std::invalid_argument(
+        "preprocessing.max_direct_lateral_acceleration must be in (0, 50] m/s^2");
+  if (!(p.max_side_slip_rate > 0.0 && p.max_side_slip_rate <= 10.0))
+    throw std::invalid_argument("preprocessing.max_side_slip_rate must be in (0, 10] rad/s");
+  if (!(p.side_slip_fade_angle_low > 0.0 &&
+        p.side_slip_fade_angle_high > p.side_slip_fade_angle_low &&
+        p.side_slip_fade_angle_high <= 1.5))
+    throw std::invalid_argument(
+        "preprocessing.side_slip_fade_angle_low and side_slip_fade_angle_high must satisfy "
+        "0 < low < high <= 1.5 rad");
+  washout_decay_ = std::exp(-sample_time / p.side_slip_washout_time);
 }
 
 void Preprocessor::reset() noexcept {
   channels_ = initial_channels_;
   side_slip_ = {};
+  plausible_ = {};
+  implied_lateral_velocity_ = 0.0;
+  implied_side_slip_angle_ = 0.0;
   last_inputs_ = {};
+}
+
+void Preprocessor::update_plausible_side_slip() noexcept {
+  const PreprocessingParameters& p = parameters_;
+  const double w = side_slip_.weight;  // low-speed fade first: beta' is meaningless at standstill
+  const double vy_dot = w * side_slip_.direct_lateral_acceleration;
+  const double beta_dot = w * side_slip_.side_slip_rate;
+  // First-order washout tau s / (tau s + 1), exact (ZOH): the output is the derivative of the
+  // leaky integral (the implied v_y, beta), so a sustained v_y' decays with tau while a
+  // transient passes; the leaky integral of beta' is the side-slip angle the signals imply.
+  const double tau = p.side_slip_washout_time;
+  const double washed_vy_dot = vy_dot - implied_lateral_velocity_ / tau;
+  const double washed_beta_dot = beta_dot - implied_side_slip_angle_ / tau;
+  const double gain = tau * (1.0 - washout_decay_);
+  implied_lateral_velocity_ = washout_decay_ * implied_lateral_velocity_ + gain * vy_dot;
+  implied_side_slip_angle_ = washout_decay_ * implied_side_slip_angle_ + gain * beta_dot;
+  // A car's |beta| stays small except in a spin: beyond the band the "side slip" is a mismatch
+  // of the inputs (or a spin no platform can show), and the classical path takes over.
+  const double span = p.side_slip_fade_angle_high - p.side_slip_fade_angle_low;
+  const double x = std::clamp(
+      (std::abs(implied_side_slip_angle_) - p.side_slip_fade_angle_low) / span, 0.0, 1.0);
+  plausible_.weight = 1.0 - x * x * (3.0 - 2.0 * x);
+  plausible_.implied_side_slip_angle = implied_side_slip_angle_;
+  plausible_.direct_lateral_acceleration =
+      plausible_.weight * std::clamp(washed_vy_dot, -p.max_direct_lateral_acceleration,
+                                     p.max_direct_lateral_acceleration);
+  plausible_.side_slip_rate =
+      plausible_.weight * std::clamp(washed_beta_dot, -p.max_side_slip_rate, p.max_side_slip_rate);
 }
 
 Preprocessor::ChannelInputs Preprocessor::channel_inputs(const VehicleSample& in) const noexcept {
@@ -126,13 +173,16 @@ Preprocessor::ChannelInputs Preprocessor::channel_inputs(const VehicleSample& in
     c.lateral = a_y;
     c.yaw = r;
   } else {
-    // Eq. 14, with the side-slip parts faded out at low speed: at weight 0 the centrifugal
-    // channel carries the whole a_y and the course-rate channel the whole r (the classical path).
-    const double w = side_slip_.weight;
-    c.lateral = w * side_slip_.centrifugal_acceleration + (1.0 - w) * a_y;
-    c.yaw = w * side_slip_.course_rate + (1.0 - w) * r;
-    c.direct_lateral = parameters_.k_direct_lateral * w * side_slip_.direct_lateral_acceleration;
-    c.side_slip_rate = parameters_.k_side_slip_rate * w * side_slip_.side_slip_rate;
+    // Eq. 14 with the plausible side-slip parts v_y'* and beta'*: what is not plausible side slip
+    // (low speed, a lasting mismatch, an implied |beta| no car reaches) stays in the centrifugal
+    // and course-rate channels, so at v_y'* = beta'* = 0 they carry the whole a_y and r (the
+    // classical path).
+    const double vy_dot = plausible_.direct_lateral_acceleration;
+    const double beta_dot = plausible_.side_slip_rate;
+    c.lateral = a_y - vy_dot;  // eq. 12: v_x r plus what is not cued as v_y'
+    c.yaw = r + beta_dot;      // eq. 13: nu' = r + beta'
+    c.direct_lateral = parameters_.k_direct_lateral * vy_dot;
+    c.side_slip_rate = parameters_.k_side_slip_rate * beta_dot;
   }
   return c;
 }
@@ -159,6 +209,7 @@ CueingReference Preprocessor::step(const VehicleSample& s) noexcept {
   const VehicleSample zero{};
   const VehicleSample& in = s.paused ? zero : s;
   side_slip_ = side_slip_decomposition(in, parameters_.fade_speed_low, parameters_.fade_speed_high);
+  if (parameters_.mode == PreprocessingMode::kSideSlip) update_plausible_side_slip();
   last_inputs_ = channel_inputs(in);
   CueingReference ref = apply(channels_, last_inputs_, 1.0);
   ref.t = s.t;

@@ -5,7 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <cmath>
+#include <random>
+#include <string>
 
 #include "mpcue/cueing/input_validation.hpp"
 
@@ -131,15 +134,148 @@ TEST(Preprocessing, BaselineHighPassesTheLateralAcceleration) {
   }
 }
 
-TEST(Preprocessing, SideSlipPassesTheDirectLateralAccelerationUnfiltered) {
-  // A sustained pure v_y' (no yaw): its share k_vy v_y' is not high-passed away.
+TEST(Preprocessing, SideSlipPassesADirectLateralTransientButWashesASustainedOneOut) {
+  // A pure v_y' (no yaw) of 1 m/s^2: at its onset k_vy v_y' passes unfiltered (eq. 14), but a
+  // car's v_y is bounded, so a v_y' held for tens of seconds is no side slip and decays.
   Preprocessor pre(PreprocessingParameters::side_slip(), kDt);
   VehicleSample s;
   s.velocity = {20.0, 0.0, 0.0};
   s.specific_force = {0.0, 1.0, kGravity};
-  CueingReference ref;
-  for (int k = 0; k < 1000; ++k) ref = pre.step(s);
-  EXPECT_NEAR(ref.specific_force.y(), 0.5 * 1.0, 1e-9);
+  CueingReference ref = pre.step(s);
+  EXPECT_NEAR(ref.specific_force.y(), 0.5 * 1.0, 1e-12);
+  for (int k = 1; k < 3000; ++k) ref = pre.step(s);
+  EXPECT_LT(std::abs(ref.specific_force.y()), 0.01);
+  EXPECT_LT(std::abs(ref.angular_velocity.z()), 0.005);
+}
+
+TEST(Preprocessing, ImpliedSideSlipAngleIsTheWashedIntegralOfTheSideSlipRate) {
+  // A constant beta' = u integrated with the washout's leak: tau u (1 - e^(-t/tau)) at the
+  // sample times (zero-order hold, exact), whatever the fade does to what is cued.
+  const PreprocessingParameters p = PreprocessingParameters::side_slip();
+  Preprocessor pre(p, kDt);
+  VehicleSample s;
+  s.velocity = {20.0, 0.0, 0.0};
+  s.specific_force = {0.0, 1.2, kGravity};  // v_y' = 1.2, beta' = v_y' / v_x = 0.06 rad/s
+  const double u = 1.2 / 20.0;
+  const double tau = p.side_slip_washout_time;
+  for (int k = 1; k <= 2000; ++k) {
+    (void)pre.step(s);
+    EXPECT_NEAR(pre.plausible_side_slip().implied_side_slip_angle,
+                tau * u * (1.0 - std::exp(-k * kDt / tau)), 1e-9);
+  }
+}
+
+TEST(Preprocessing, ImplausibleSideSlipFadesToTheClassicalPath) {
+  // A steady left turn sent with the yaw rate's sign flipped: v_y' = a_y - v_x r = 12 m/s^2 for
+  // good. Once the implied side-slip angle passes side_slip_fade_angle_high the side-slip terms
+  // are off and the reference is exactly the baseline's (Table 1 uses the same gains and
+  // high-passes for both paths).
+  PreprocessingParameters p = PreprocessingParameters::side_slip();
+  Preprocessor slip(p, kDt);
+  Preprocessor base(PreprocessingParameters::baseline(), kDt);
+  VehicleSample s;
+  s.velocity = {20.0, 0.0, 0.0};
+  s.specific_force = {0.0, 6.0, kGravity};
+  s.angular_velocity = {0.0, 0.0, -0.3};
+  bool faded = false;
+  for (int k = 0; k < 2000; ++k) {
+    const CueingReference rs = slip.step(s);
+    const CueingReference rb = base.step(s);
+    const PlausibleSideSlip& q = slip.plausible_side_slip();
+    if (std::abs(q.implied_side_slip_angle) < p.side_slip_fade_angle_low) {
+      EXPECT_EQ(q.weight, 1.0);
+    }
+    if (std::abs(q.implied_side_slip_angle) > p.side_slip_fade_angle_high) {
+      faded = true;
+      EXPECT_EQ(q.weight, 0.0);
+      EXPECT_EQ(q.direct_lateral_acceleration, 0.0);
+      EXPECT_EQ(q.side_slip_rate, 0.0);
+    }
+    // Bounded at every tick.
+    EXPECT_LE(std::abs(q.direct_lateral_acceleration), p.max_direct_lateral_acceleration);
+    EXPECT_LE(std::abs(q.side_slip_rate), p.max_side_slip_rate);
+    if (k > 1000) {  // long after the fade: the classical path, within its filters' memory
+      EXPECT_NEAR(rs.specific_force.y(), rb.specific_force.y(), 1e-6);
+      EXPECT_NEAR(rs.angular_velocity.z(), rb.angular_velocity.z(), 1e-6);
+    }
+  }
+  EXPECT_TRUE(faded);
+}
+
+TEST(Preprocessing, SideSlipTermsStayBoundedForAnyInput) {
+  const PreprocessingParameters p = PreprocessingParameters::side_slip();
+  Preprocessor pre(p, kDt);
+  std::mt19937_64 rng(7);
+  std::normal_distribution<double> n(0.0, 1.0);
+  for (int k = 0; k < 20000; ++k) {
+    VehicleSample s;
+    s.specific_force = {10.0 * n(rng), 30.0 * n(rng), kGravity + 5.0 * n(rng)};
+    s.angular_velocity = {0.3 * n(rng), 0.3 * n(rng), 2.0 * n(rng)};
+    s.velocity = {30.0 * n(rng), 10.0 * n(rng), 0.0};
+    const CueingReference ref = pre.step(s);
+    const PlausibleSideSlip& q = pre.plausible_side_slip();
+    ASSERT_LE(std::abs(q.direct_lateral_acceleration), p.max_direct_lateral_acceleration);
+    ASSERT_LE(std::abs(q.side_slip_rate), p.max_side_slip_rate);
+    ASSERT_TRUE(std::isfinite(ref.specific_force.y()) && std::isfinite(ref.angular_velocity.z()));
+  }
+}
+
+TEST(Preprocessing, OversteerTransientGivesAYawCueIntoTheTurn) {
+  // A left turn (r > 0) whose rear steps out for 0.5 s: v_y goes negative (the velocity points
+  // right of the heading, beta' < 0) while the car yaws faster into the turn. Eq. 14's -k_beta
+  // beta' adds yaw rate into the turn (positive) and k_vy v_y' a lateral cue to the right
+  // (negative), against the baseline path fed with the same drive.
+  Preprocessor slip(PreprocessingParameters::side_slip(), kDt);
+  Preprocessor base(PreprocessingParameters::baseline(), kDt);
+  const double vx = 20.0, r0 = 0.25;
+  double max_yaw_gain = 0.0, min_lateral_gain = 0.0, max_beta_rate = 0.0;
+  for (int k = 0; k < 1500; ++k) {
+    const double t = k * kDt;
+    // v_y = -1.5 sin^2(pi (t - 10) / 1) on [10, 10.5] then held: beta about -0.075 rad.
+    const double phase = std::clamp((t - 10.0) / 1.0, 0.0, 0.5);
+    const double vy = -1.5 * std::pow(std::sin(M_PI * phase), 2);
+    const double vy_dot = t > 10.0 && t < 10.5 ? -1.5 * M_PI * std::sin(2 * M_PI * phase) : 0.0;
+    const double r = r0 + (t > 10.0 && t < 10.5 ? -vy_dot / vx : 0.0);  // the nose swings in
+    VehicleSample s;
+    s.velocity = {vx, vy, 0.0};
+    s.angular_velocity = {0.0, 0.0, r};
+    s.specific_force = {-vy * r, vy_dot + vx * r, kGravity};  // v_x' = 0
+    const CueingReference rs = slip.step(s);
+    const CueingReference rb = base.step(s);
+    if (t > 10.0 && t < 10.5) {
+      max_yaw_gain = std::max(max_yaw_gain, rs.angular_velocity.z() - rb.angular_velocity.z());
+      min_lateral_gain = std::min(min_lateral_gain, rs.specific_force.y() - rb.specific_force.y());
+      max_beta_rate = std::max(max_beta_rate, std::abs(slip.side_slip().side_slip_rate));
+    }
+  }
+  EXPECT_GT(max_yaw_gain, 0.3 * max_beta_rate);
+  EXPECT_LT(min_lateral_gain, -0.5);
+  // A real oversteer is plausible: nothing faded.
+  EXPECT_EQ(slip.plausible_side_slip().weight, 1.0);
+}
+
+TEST(Preprocessing, RefusesPlausibilitySettingsOutsideTheirRangesNamingTheKey) {
+  const auto message = [](PreprocessingParameters p) {
+    try {
+      Preprocessor pre(p, kDt);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  PreprocessingParameters p = PreprocessingParameters::side_slip();
+  p.side_slip_washout_time = 0.0;
+  EXPECT_NE(message(p).find("side_slip_washout_time"), std::string::npos);
+  p = PreprocessingParameters::side_slip();
+  p.max_direct_lateral_acceleration = -1.0;
+  EXPECT_NE(message(p).find("max_direct_lateral_acceleration"), std::string::npos);
+  p = PreprocessingParameters::side_slip();
+  p.max_side_slip_rate = NAN;
+  EXPECT_NE(message(p).find("max_side_slip_rate"), std::string::npos);
+  p = PreprocessingParameters::side_slip();
+  p.side_slip_fade_angle_high = p.side_slip_fade_angle_low;
+  EXPECT_NE(message(p).find("side_slip_fade_angle"), std::string::npos);
+  EXPECT_EQ(message(PreprocessingParameters::side_slip()), "");
 }
 
 TEST(Preprocessing, PausedAndRestGiveZeroReference) {

@@ -28,6 +28,19 @@ struct SideSlipSignals {
   double weight = 0.0;
 };
 
+/// The share of v_y' and beta' that the side-slip path cues (Preprocessor): washed out, bounded
+/// and faded when implausible. The rest stays in the scaled, high-passed channels (eq. 12:
+/// a_y - v_y'*, eq. 13: nu'* = r + beta'*), so with unit gains and no filters a_y and r are still
+/// reproduced exactly.
+struct PlausibleSideSlip {
+  double direct_lateral_acceleration = 0.0;  ///< v_y'*, m/s^2
+  double side_slip_rate = 0.0;               ///< beta'*, rad/s
+  /// beta' integrated with the washout's leak: the side-slip angle the signals imply, rad.
+  double implied_side_slip_angle = 0.0;
+  /// 1 while the implied angle is plausible, 0 beyond side_slip_fade_angle_high.
+  double weight = 1.0;
+};
+
 /// Eqs. 12-13. Kinematic acceleration a = f + g_body, using the attitude when the sample has one
 /// (a banked or sloped road), else assuming flat ground. The fade weight is a smoothstep of the
 /// planar speed between fade_speed_low and fade_speed_high.
@@ -55,6 +68,18 @@ struct PreprocessingParameters {
   /// Below fade_speed_low the side-slip path fades into the baseline path (m/s).
   double fade_speed_low = 3.0;
   double fade_speed_high = 6.0;
+  // Plausibility of the side-slip transients (docs/preprocessing.md). A car's v_y and beta are
+  // bounded, so v_y' and beta' are transients; a lasting mismatch between a_y and v_x r (a wrong
+  // yaw-rate sign, a banked road sent without attitude) is not side slip and must not be cued.
+  /// Washout (first-order high-pass) time constant of v_y' and beta', s: a sustained v_y' decays.
+  double side_slip_washout_time = 3.0;
+  /// Bounds of the washed v_y' (m/s^2) and beta' (rad/s): a little above the shipped drives'.
+  double max_direct_lateral_acceleration = 6.0;
+  double max_side_slip_rate = 0.5;
+  /// The implied side-slip angle (beta' integrated over the washout time) beyond which a car
+  /// cannot be: the side-slip terms fade out between these two, rad.
+  double side_slip_fade_angle_low = 0.08;
+  double side_slip_fade_angle_high = 0.15;
   // Other axes: scaling and filtering as in the MPC MCA literature.
   ChannelShaping longitudinal{0.5, 0.0, 5.0};  ///< low-pass takes the ABS pulsing (~12 Hz) out
   ChannelShaping vertical{0.5, 0.5, 5.0};      ///< on f_z - g
@@ -89,6 +114,8 @@ class Preprocessor {
   [[nodiscard]] CueingReference step(const VehicleSample& sample) noexcept;
   void reset() noexcept;
   [[nodiscard]] const SideSlipSignals& side_slip() const noexcept { return side_slip_; }
+  /// What the side-slip path cued at the last step() (zero in baseline mode).
+  [[nodiscard]] const PlausibleSideSlip& plausible_side_slip() const noexcept { return plausible_; }
   [[nodiscard]] const PreprocessingParameters& parameters() const noexcept { return parameters_; }
   /// Predicts the references of the next ticks from the vehicle's state at the last step(): the
   /// vehicle's motion persists (held inputs through the filters: the centrifugal part and the
@@ -105,11 +132,13 @@ class Preprocessor {
   /// What each channel's filter receives for one sample (eq. 14 split into its parts).
   struct ChannelInputs {
     double longitudinal = 0.0, vertical = 0.0, roll_rate = 0.0, pitch_rate = 0.0;
-    double lateral = 0.0;         ///< a_y (baseline) or the faded centrifugal part (side slip)
-    double yaw = 0.0;             ///< r (baseline) or the faded course rate (side slip)
-    double direct_lateral = 0.0;  ///< k_vy w v_y' (side slip; passes unfiltered)
-    double side_slip_rate = 0.0;  ///< k_beta w beta' (side slip; passes unfiltered)
+    double lateral = 0.0;         ///< a_y (baseline) or a_y - v_y'* (side slip)
+    double yaw = 0.0;             ///< r (baseline) or nu'* = r + beta'* (side slip)
+    double direct_lateral = 0.0;  ///< k_vy v_y'* (side slip; not high-passed again)
+    double side_slip_rate = 0.0;  ///< k_beta beta'* (side slip; not high-passed again)
   };
+  /// Washes out, bounds and fades this tick's v_y' and beta' (side_slip_ must be current).
+  void update_plausible_side_slip() noexcept;
   [[nodiscard]] ChannelInputs channel_inputs(const VehicleSample& in) const noexcept;
   CueingReference apply(Channels& channels, const ChannelInputs& inputs,
                         double transient_scale) const noexcept;
@@ -120,6 +149,11 @@ class Preprocessor {
   Channels initial_channels_;
   ChannelInputs last_inputs_;
   SideSlipSignals side_slip_;
+  PlausibleSideSlip plausible_;
+  // Washout states: the leaky integrals of the speed-faded v_y' (m/s) and beta' (rad).
+  double implied_lateral_velocity_ = 0.0;
+  double implied_side_slip_angle_ = 0.0;
+  double washout_decay_ = 0.0;  ///< exp(-T / side_slip_washout_time)
 };
 
 }  // namespace mpcue
