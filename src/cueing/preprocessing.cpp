@@ -105,7 +105,8 @@ Preprocessor::Preprocessor(const PreprocessingParameters& p, double sample_time)
           ShapedChannel(p.centrifugal, sample_time),  ShapedChannel(p.course_rate, sample_time)},
       initial_channels_(channels_) {
   if (!(p.fade_speed_low >= 0.0 && p.fade_speed_high > p.fade_speed_low))
-    throw std::invalid_argument("fade speeds must satisfy 0 <= fade_speed_low < fade_speed_high");
+    throw std::invalid_argument(
+        "preprocessing.fade_speed_low and fade_speed_high must satisfy 0 <= low < high m/s");
   // Valid ranges of the plausibility settings (docs/preprocessing.md). A washout much shorter
   // than a side-slip transient would cue nothing; much longer, a lasting mismatch for seconds.
   if (!(p.side_slip_washout_time >= 0.05 && p.side_slip_washout_time <= 10.0))
