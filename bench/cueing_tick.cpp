@@ -48,8 +48,8 @@ void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSamp
     return;
   }
   mpcue::MpcParameters p;
-  p.horizon = static_cast<int>(state.range(0));
-  p.block = static_cast<int>(state.range(1));
+  p.horizon_time = static_cast<double>(state.range(0)) * kDt;  // ranges in control periods
+  p.block_time = static_cast<double>(state.range(1)) * kDt;
   const bool cold = state.range(2) == 0;
   auto algorithm =
       std::make_unique<mpcue::MpcCueing>(p, mpcue::platform_preset("generic-mid"), kDt);

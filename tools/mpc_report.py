@@ -32,7 +32,7 @@ for name, args in drives:
     # The oracle also without move blocking: with the true future known, a plan of every period
     # uses it better (offline evaluation, where speed does not matter).
     for pred, block in [("hold", 0), ("decay", 0), ("vehicle", 0), ("oracle", 0), ("oracle", 1)]:
-        extra = f'[mpc]\nprediction = "{pred}"\n' + (f"block = {block}\n" if block else "")
+        extra = f'[mpc]\nprediction = "{pred}"\n' + (f"block_time = {0.01 * block}\n" if block else "")
         m = run(args, "mpc", extra)
         pred = pred + (f", block {block}" if block else "")
         mc, s = m["channels"], m["solver"]

@@ -24,6 +24,10 @@
 namespace mpcue {
 namespace {
 
+// Exit codes (README, "Command line"): 0 done, 1 an error in a file, a setting or while running,
+// 2 a command-line usage error, 3 a command left the platform limits (a bug).
+constexpr int kUsageError = 2;
+
 struct RunOptions {
   std::string scenario;
   std::string input;
@@ -36,6 +40,39 @@ struct RunOptions {
   int dump_every = 100;
   bool quiet = false;
 };
+
+// A command-line number checked against its valid range (check_setting, the same rules as the
+// configuration's keys): a usage error (exit code 2) outside it, a warning when implausible.
+CLI::Validator setting_range(std::string option, const SettingRange& range) {
+  return CLI::Validator(
+      [option, range](std::string& text) -> std::string {
+        double v = 0.0;
+        try {
+          std::size_t used = 0;
+          v = std::stod(text, &used);
+          if (used != text.size()) return "'" + text + "' is not a number";
+        } catch (const std::exception&) {
+          return "'" + text + "' is not a number";
+        }
+        std::vector<std::string> warnings;
+        try {
+          check_setting("", "", v, range, 0.0, &warnings);
+        } catch (const ConfigError& e) {
+          return e.what();  // CLI11 puts the option's name in front
+        }
+        for (const std::string& w : warnings)
+          std::cerr << "mpcue: warning: " << option << " " << w << "\n";
+        return "";
+      },
+      "");
+}
+
+// CLI11's message for a usage error, on one line (the README promises one line).
+std::string one_line(std::string text) {
+  std::replace(text.begin(), text.end(), '\n', ' ');
+  while (!text.empty() && text.back() == ' ') text.pop_back();
+  return text;
+}
 
 std::string variant_name(const std::string& algorithm, PreprocessingMode mode) {
   return fmt::format("{}-{}", algorithm, to_string(mode));
@@ -224,7 +261,7 @@ int run_cli(int argc, char** argv) {
       "MPC: write the QPs of every K-th tick and of the slowest tick into this directory "
       "(solver dump format, docs/solver.md)");
   run_cmd->add_option("--dump-every", run.dump_every, "K for --dump-qp (0: only the slowest tick)")
-      ->check(CLI::NonNegativeNumber)
+      ->check(setting_range("--dump-every", {.min = 0.0, .max = 1e9, .unit = "ticks"}))
       ->capture_default_str();
   run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing but errors");
 
@@ -267,7 +304,9 @@ int run_cli(int argc, char** argv) {
       ->add_option("--format", serve_options.server.format,
                    fmt::format("telemetry format: {}", fmt::join(telemetry_format_names(), ", ")))
       ->capture_default_str();
-  serve_cmd->add_option("--rate", serve_options.rate, "control rate, Hz")->capture_default_str();
+  serve_cmd->add_option("--rate", serve_options.rate, "control rate, Hz, in [10, 2000]")
+      ->check(setting_range("--rate", {.min = 10.0, .max = 2000.0, .unit = "Hz"}))
+      ->capture_default_str();
   serve_cmd->add_option("--output-rate", serve_options.output_rate,
                         "output packets per second, a whole multiple of --rate (e.g. 1000): "
                         "between control ticks the last command is carried forward with its "
@@ -280,11 +319,30 @@ int run_cli(int argc, char** argv) {
       ->check(CLI::ExistingFile);
   serve_cmd
       ->add_option("--input-timeout", serve_options.server.input_timeout,
-                   "s without valid telemetry before washing out to neutral")
+                   "s without valid telemetry before washing out to neutral, in (0, 60]")
+      ->check(setting_range("--input-timeout",
+                            {.min = 0.0,
+                             .max = 60.0,
+                             .min_open = true,
+                             .warn_min = 0.02,
+                             .warn_max = 2.0,
+                             .warn_why = "the rig washes out on every jitter, or keeps cueing "
+                                         "stale telemetry for seconds",
+                             .unit = "s"}))
       ->capture_default_str();
   serve_cmd
       ->add_option("--park-after", serve_options.server.park_after,
-                   "s without valid telemetry before a hexapod parks")
+                   "s without valid telemetry before a hexapod parks, in (0, 3600] and at "
+                   "least --input-timeout")
+      ->check(setting_range("--park-after",
+                            {.min = 0.0,
+                             .max = 3600.0,
+                             .min_open = true,
+                             .warn_min = 0.5,
+                             .warn_max = 120.0,
+                             .warn_why = "the rig parks on a short hiccup, or stays raised "
+                                         "minutes after the simulator stopped",
+                             .unit = "s"}))
       ->capture_default_str();
   serve_cmd->add_option("--duration", serve_options.duration,
                         "s, then park and exit (default: run until a signal)");
@@ -305,8 +363,16 @@ int run_cli(int argc, char** argv) {
 
   try {
     app.parse(argc, argv);
-  } catch (const CLI::ParseError& e) {
+  } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    // One line and one exit code for every usage error (CLI11's own are 105-114).
+    std::cerr << "mpcue: " << one_line(e.what()) << " (see mpcue --help)\n";
+    return kUsageError;
   }
   try {
     if (*scenarios_cmd) {
@@ -345,7 +411,7 @@ int run_cli(int argc, char** argv) {
     }
     return run_command(run);
   } catch (const std::exception& e) {
-    std::cerr << "mpcue: error: " << e.what() << "\n";
+    std::cerr << "mpcue: error: " << one_line(e.what()) << "\n";
     return 1;
   }
 }

@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <functional>
+#include <iostream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,65 +24,157 @@ struct Binding {
   std::string key;
   Target target;
   std::string comment;
+  SettingRange range{};  // default: any finite value
 };
+
+using R = SettingRange;
+constexpr double kInf = SettingRange::kInf;
+
+// The ranges shared by many keys. Valid ranges refuse what cannot be meant (a negative limit, a
+// cut-off above the Nyquist frequency 1/(2T)); plausible ranges warn about what runs but is
+// almost certainly a mistake (weights of 1e12: ill-conditioned QPs, solver fallbacks).
+const R kGain{.min = 0.0,
+              .max = 10.0,
+              .warn_max = 2.0,
+              .warn_why = "more than doubles the vehicle's motion",
+              .unit = ""};
+const R kHighPassHz{.min = 0.0,
+                    .min_open = true,
+                    .zero_is_off = true,
+                    .nyquist = 0.5,
+                    .warn_max = 5.0,
+                    .warn_why = "a high-pass this high removes nearly all of the motion",
+                    .unit = "Hz"};
+const R kLowPassHz{.min = 0.0,
+                   .min_open = true,
+                   .zero_is_off = true,
+                   .nyquist = 0.5,
+                   .warn_min = 0.2,
+                   .warn_why = "a low-pass this low lags the cue by over 0.8 s",
+                   .unit = "Hz"};
+const R kCornerRadS{.min = 0.0,
+                    .min_open = true,
+                    .nyquist = M_PI,
+                    .warn_min = 0.01,
+                    .warn_max = 30.0,
+                    .warn_why = "far from any washout corner in use",
+                    .unit = "rad/s"};
+const R kDamping{.min = 0.0,
+                 .max = 10.0,
+                 .min_open = true,
+                 .warn_min = 0.1,
+                 .warn_max = 3.0,
+                 .warn_why = "barely damped or heavily over-damped",
+                 .unit = ""};
+const R kWeight{.min = 0.0,
+                .max = 1e8,
+                .warn_max = 1e4,
+                .warn_why = "ill-conditioned QPs: expect solver fallbacks",
+                .unit = ""};
+const R kTiltRate{.min = 0.0,
+                  .max = 1.0,
+                  .min_open = true,
+                  .warn_max = 0.1,
+                  .warn_why =
+                      "above the tilt-rate perception threshold (about 3 deg/s = "
+                      "0.052 rad/s): the tilt is felt as rotation",
+                  .unit = "rad/s"};
 
 void bind_channel(std::vector<Binding>& b, const std::string& section, ChannelShaping& c,
                   const std::string& what) {
-  b.push_back({section, "gain", &c.gain, "gain on " + what});
-  b.push_back(
-      {section, "high_pass_hz", &c.high_pass_hz, "first-order high-pass cut-off, Hz (0 = off)"});
-  b.push_back(
-      {section, "low_pass_hz", &c.low_pass_hz, "first-order low-pass cut-off, Hz (0 = off)"});
+  b.push_back({section, "gain", &c.gain, "gain on " + what, kGain});
+  b.push_back({section, "high_pass_hz", &c.high_pass_hz,
+               "first-order high-pass cut-off, Hz (0 = off)", kHighPassHz});
+  b.push_back({section, "low_pass_hz", &c.low_pass_hz, "first-order low-pass cut-off, Hz (0 = off)",
+               kLowPassHz});
 }
 
 void bind_translation(std::vector<Binding>& b, const std::string& section,
                       WashoutParameters::Translation& t) {
-  b.push_back({section, "gain", &t.gain, "gain on the reference specific force"});
-  b.push_back({section, "omega_n", &t.omega_n, "second-order high-pass corner, rad/s"});
-  b.push_back({section, "zeta", &t.zeta, "second-order high-pass damping"});
+  b.push_back({section, "gain", &t.gain, "gain on the reference specific force", kGain});
   b.push_back(
-      {section, "omega_b", &t.omega_b, "first-order high-pass corner (third order in all), rad/s"});
+      {section, "omega_n", &t.omega_n, "second-order high-pass corner, rad/s", kCornerRadS});
+  b.push_back({section, "zeta", &t.zeta, "second-order high-pass damping", kDamping});
+  b.push_back({section, "omega_b", &t.omega_b,
+               "first-order high-pass corner (third order in all), rad/s", kCornerRadS});
 }
 
 void bind_rotation(std::vector<Binding>& b, const std::string& section,
                    WashoutParameters::Rotation& r) {
-  b.push_back({section, "gain", &r.gain, "gain on the reference angular rate"});
-  b.push_back({section, "omega_n", &r.omega_n, "second-order high-pass corner, rad/s"});
-  b.push_back({section, "zeta", &r.zeta, "second-order high-pass damping"});
+  b.push_back({section, "gain", &r.gain, "gain on the reference angular rate", kGain});
   b.push_back(
-      {section, "smoothing_time", &r.smoothing_time, "first-order smoothing of the rate, s"});
+      {section, "omega_n", &r.omega_n, "second-order high-pass corner, rad/s", kCornerRadS});
+  b.push_back({section, "zeta", &r.zeta, "second-order high-pass damping", kDamping});
+  b.push_back({section, "smoothing_time", &r.smoothing_time, "first-order smoothing of the rate, s",
+               R{.min = 0.0,
+                 .max = 10.0,
+                 .min_open = true,
+                 .warn_max = 0.5,
+                 .warn_why = "smoothing this slow delays every rotation cue",
+                 .unit = "s"}});
 }
 
 // The one table of every parameter: its TOML place, its storage, its meaning.
 std::vector<Binding> bindings(RunConfiguration& c) {
   std::vector<Binding> b;
-  b.push_back({"run", "sample_time", &c.sample_time, "control period, s"});
+  b.push_back({"run", "sample_time", &c.sample_time, "control period, s",
+               R{.min = 1e-4,
+                 .max = 0.1,
+                 .warn_min = 5e-4,
+                 .warn_max = 0.05,
+                 .warn_why = "control rates outside 20-2000 Hz: an offline run at 10 kHz takes "
+                             "100x the ticks of 100 Hz, and below 20 Hz the cue is coarse",
+                 .unit = "s"}});
 
   InputLimits& in = c.input_limits;
+  // A clamp must be > 0 (0 or less would swap its bounds); one below what cars do clips the
+  // drive itself.
+  const auto clamp_range = [](double max, double warn_min, std::string_view unit) {
+    return R{.min = 0.0,
+             .max = max,
+             .min_open = true,
+             .warn_min = warn_min,
+             .warn_why = "clips ordinary driving",
+             .unit = unit};
+  };
+  const auto slew_range = [](double max, double warn_min, std::string_view unit) {
+    return R{.min = 0.0,
+             .max = max,
+             .min_open = true,
+             .zero_is_off = true,
+             .warn_min = warn_min,
+             .warn_why = "slows real transients",
+             .unit = unit};
+  };
   b.push_back({"input_limits", "max_specific_force_xy", &in.max_specific_force_xy,
-               "|f_x|, |f_y| clamp, m/s^2"});
-  b.push_back(
-      {"input_limits", "max_specific_force_z", &in.max_specific_force_z, "|f_z - g| clamp, m/s^2"});
-  b.push_back(
-      {"input_limits", "max_angular_velocity", &in.max_angular_velocity, "per axis, rad/s"});
-  b.push_back({"input_limits", "max_speed", &in.max_speed, "per axis of body velocity, m/s"});
+               "|f_x|, |f_y| clamp, m/s^2", clamp_range(1000.0, 10.0, "m/s^2")});
+  b.push_back({"input_limits", "max_specific_force_z", &in.max_specific_force_z,
+               "|f_z - g| clamp, m/s^2", clamp_range(1000.0, 5.0, "m/s^2")});
+  b.push_back({"input_limits", "max_angular_velocity", &in.max_angular_velocity, "per axis, rad/s",
+               clamp_range(100.0, 0.5, "rad/s")});
+  b.push_back({"input_limits", "max_speed", &in.max_speed, "per axis of body velocity, m/s",
+               clamp_range(1000.0, 20.0, "m/s")});
   b.push_back({"input_limits", "max_angular_acceleration", &in.max_angular_acceleration,
-               "per axis, rad/s^2"});
-  b.push_back(
-      {"input_limits", "max_jerk", &in.max_jerk, "slew limit on specific force, m/s^3 (0 = off)"});
+               "per axis, rad/s^2", clamp_range(1e4, 5.0, "rad/s^2")});
+  b.push_back({"input_limits", "max_jerk", &in.max_jerk,
+               "slew limit on specific force, m/s^3 (0 = off)", slew_range(1e6, 50.0, "m/s^3")});
   b.push_back({"input_limits", "max_angular_acceleration_rate", &in.max_angular_acceleration_rate,
-               "slew limit on angular velocity, rad/s^2 (0 = off)"});
+               "slew limit on angular velocity, rad/s^2 (0 = off)",
+               slew_range(1e5, 5.0, "rad/s^2")});
 
   PreprocessingParameters& p = c.preprocessing;
   b.push_back(
       {"preprocessing", "mode", &p.mode, "\"baseline\" or \"side-slip\" (--preprocess overrides)"});
+  const R fade_speed{.min = 0.0, .max = 100.0, .unit = "m/s"};
   b.push_back({"preprocessing", "fade_speed_low", &p.fade_speed_low,
-               "below this planar speed the side-slip path is off (classical path), m/s"});
-  b.push_back({"preprocessing", "fade_speed_high", &p.fade_speed_high, "above it fully on, m/s"});
+               "below this planar speed the side-slip path is off (classical path), m/s",
+               fade_speed});
+  b.push_back({"preprocessing", "fade_speed_high", &p.fade_speed_high,
+               "above it fully on (above fade_speed_low), m/s", fade_speed});
   b.push_back({"preprocessing", "direct_lateral_gain", &p.k_direct_lateral,
-               "k_vy (Table 1: 0.5), side-slip only"});
+               "k_vy (Table 1: 0.5), side-slip only", kGain});
   b.push_back({"preprocessing", "side_slip_rate_gain", &p.k_side_slip_rate,
-               "k_beta (Table 1: 1), side-slip only"});
+               "k_beta (Table 1: 1), side-slip only", kGain});
   bind_channel(b, "preprocessing.lateral", p.lateral, "a_y (baseline; Table 1: 0.5, HP 0.5 Hz)");
   bind_channel(b, "preprocessing.yaw_rate", p.yaw_rate,
                "yaw rate (baseline; Table 1: 1, HP 0.5 Hz)");
@@ -102,67 +195,126 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   bind_rotation(b, "washout.pitch", w.pitch);
   bind_rotation(b, "washout.yaw", w.yaw);
   b.push_back({"washout.tilt", "longitudinal_gain", &w.tilt.longitudinal_gain,
-               "gain on the sustained f_x (pitch)"});
-  b.push_back(
-      {"washout.tilt", "lateral_gain", &w.tilt.lateral_gain, "gain on the sustained f_y (roll)"});
-  b.push_back({"washout.tilt", "omega_n", &w.tilt.omega_n, "second-order low-pass corner, rad/s"});
-  b.push_back({"washout.tilt", "zeta", &w.tilt.zeta, "second-order low-pass damping"});
-  b.push_back({"washout.tilt", "max_angle", &w.tilt.max_angle, "rad"});
+               "gain on the sustained f_x (pitch)", kGain});
+  b.push_back({"washout.tilt", "lateral_gain", &w.tilt.lateral_gain,
+               "gain on the sustained f_y (roll)", kGain});
+  b.push_back({"washout.tilt", "omega_n", &w.tilt.omega_n, "second-order low-pass corner, rad/s",
+               kCornerRadS});
+  b.push_back({"washout.tilt", "zeta", &w.tilt.zeta, "second-order low-pass damping", kDamping});
+  b.push_back({"washout.tilt", "max_angle", &w.tilt.max_angle, "rad",
+               R{.min = 0.0,
+                 .max = 1.5,
+                 .min_open = true,
+                 .max_open = true,
+                 .warn_max = 0.35,
+                 .warn_why = "beyond 20 deg the tilt no longer passes for acceleration",
+                 .unit = "rad"}});
   b.push_back({"washout.tilt", "max_rate", &w.tilt.max_rate,
-               "rad/s (3 deg/s: below the tilt-rate threshold)"});
-  b.push_back({"washout.tilt", "max_acceleration", &w.tilt.max_acceleration, "rad/s^2"});
+               "rad/s (3 deg/s: below the tilt-rate threshold)", kTiltRate});
+  b.push_back({"washout.tilt", "max_acceleration", &w.tilt.max_acceleration, "rad/s^2",
+               R{.min = 0.0, .max = 100.0, .min_open = true, .unit = "rad/s^2"}});
 
   MpcParameters& m = c.mpc;
-  b.push_back({"mpc", "horizon", &m.horizon, "prediction horizon, control periods"});
-  b.push_back({"mpc", "block", &m.block,
-               "move blocking: control periods per QP stage (divides the horizon; 1 = none)"});
+  b.push_back({"mpc", "horizon_time", &m.horizon_time,
+               "prediction horizon, s (the same at any control rate)",
+               R{.min = 0.0,
+                 .max = 10.0,
+                 .min_open = true,
+                 .warn_min = 0.3,
+                 .warn_max = 3.0,
+                 .warn_why = "the washout's 1 s works; shorter is timid near the limits, longer "
+                             "costs per tick",
+                 .unit = "s"}});
+  b.push_back({"mpc", "block_time", &m.block_time,
+               "move blocking: inputs held this long per QP stage, s (rounded to whole control "
+               "periods; 0 = none)",
+               R{.min = 0.0,
+                 .max = 5.0,
+                 .warn_max = 0.2,
+                 .warn_why = "coarse stages track fast cues poorly",
+                 .unit = "s"}});
   b.push_back({"mpc", "prediction", &m.prediction,
                "reference over the horizon: \"hold\", \"decay\", \"vehicle\" or \"oracle\" "
                "(offline upper bound)"});
-  b.push_back({"mpc", "decay_time", &m.decay_time, "time constant of the \"decay\" prediction, s"});
+  b.push_back({"mpc", "decay_time", &m.decay_time, "time constant of the \"decay\" prediction, s",
+               R{.min = 0.0, .max = 100.0, .min_open = true, .warn_min = 0.02, .unit = "s"}});
   b.push_back({"mpc", "transient_time", &m.transient_time,
-               "\"vehicle\" prediction: decay time of the side-slip transients v_y', beta', s"});
+               "\"vehicle\" prediction: decay time of the side-slip transients v_y', beta', s",
+               R{.min = 0.0, .max = 100.0, .unit = "s"}});
   b.push_back(
       {"mpc", "vestibular_model", &m.vestibular_model, "\"telban-cardullo\" or \"reid-nahon\""});
   b.push_back({"mpc", "terminal_scale", &m.terminal_scale,
-               "terminal cost = this x the infinite-horizon cost-to-go"});
-  b.push_back(
-      {"mpc", "max_tilt_rate", &m.max_tilt_rate, "roll and pitch rate limit, rad/s (3 deg/s)"});
+               "terminal cost = this x the infinite-horizon cost-to-go",
+               R{.min = 0.0, .max = 1e4, .warn_max = 100.0, .unit = ""}});
+  b.push_back({"mpc", "max_tilt_rate", &m.max_tilt_rate,
+               "roll and pitch rate limit, rad/s (3 deg/s)", kTiltRate});
   b.push_back({"mpc", "limit_margin", &m.limit_margin,
-               "constraints use the platform limits shrunk by this share"});
-  b.push_back({"mpc", "max_iterations", &m.max_iterations, "QP iteration cap"});
-  b.push_back({"mpc", "tolerance", &m.tolerance, "QP primal/dual residual tolerance"});
-  b.push_back({"mpc", "time_budget_s", &m.time_budget_s, "wall-clock budget per QP, s (0 = none)"});
+               "constraints use the platform limits shrunk by this share",
+               R{.min = 0.0,
+                 .max = 0.5,
+                 .max_open = true,
+                 .warn_max = 0.2,
+                 .warn_why = "gives away much of the workspace",
+                 .unit = ""}});
+  b.push_back({"mpc", "max_iterations", &m.max_iterations, "QP iteration cap",
+               R{.min = 1.0,
+                 .max = 1000.0,
+                 .warn_min = 5.0,
+                 .warn_why = "too few to solve the QPs: expect fallbacks",
+                 .unit = ""}});
+  b.push_back({"mpc", "tolerance", &m.tolerance, "QP primal/dual residual tolerance",
+               R{.min = 0.0,
+                 .max = 0.1,
+                 .min_open = true,
+                 .warn_min = 1e-10,
+                 .warn_max = 1e-3,
+                 .unit = ""}});
+  b.push_back({"mpc", "time_budget_s", &m.time_budget_s, "wall-clock budget per QP, s (0 = none)",
+               R{.min = 0.0, .max = 1.0, .unit = "s"}});
   b.push_back({"mpc", "correctors", &m.correctors,
-               "Gondzio centrality correctors per QP iteration (0 = plain Mehrotra)"});
+               "Gondzio centrality correctors per QP iteration (0 = plain Mehrotra)",
+               R{.min = 0.0, .max = 10.0, .unit = ""}});
   b.push_back({"mpc", "warm_restart_iterations", &m.warm_restart_iterations,
-               "a warm-started QP unsolved after this many iterations restarts cold (0 = never)"});
+               "a warm-started QP unsolved after this many iterations restarts cold (0 = never)",
+               R{.min = 0.0, .max = 1000.0, .unit = ""}});
   for (auto [name, w] :
        {std::pair{"mpc.longitudinal", &m.longitudinal}, std::pair{"mpc.lateral", &m.lateral},
         std::pair{"mpc.vertical", &m.vertical}, std::pair{"mpc.yaw", &m.yaw}}) {
     const std::string section = name;
     b.push_back({section, "perceived_force", &w->perceived_force,
-                 "weight on the perceived specific-force error, (m/s^2)^-2"});
+                 "weight on the perceived specific-force error, (m/s^2)^-2", kWeight});
     b.push_back({section, "perceived_rate", &w->perceived_rate,
-                 "weight on the perceived angular-rate error, (rad/s)^-2"});
-    b.push_back({section, "position", &w->position, "washout weight on platform position, m^-2"});
+                 "weight on the perceived angular-rate error, (rad/s)^-2", kWeight});
     b.push_back(
-        {section, "velocity", &w->velocity, "washout weight on platform velocity, (m/s)^-2"});
-    b.push_back({section, "angle", &w->angle, "washout weight on platform angle, rad^-2"});
-    b.push_back({section, "rate", &w->rate, "weight on platform angular rate, (rad/s)^-2"});
+        {section, "position", &w->position, "washout weight on platform position, m^-2", kWeight});
+    b.push_back({section, "velocity", &w->velocity, "washout weight on platform velocity, (m/s)^-2",
+                 kWeight});
+    b.push_back({section, "angle", &w->angle, "washout weight on platform angle, rad^-2", kWeight});
     b.push_back(
-        {section, "linear_input", &w->linear_input, "weight on linear acceleration, (m/s^2)^-2"});
+        {section, "rate", &w->rate, "weight on platform angular rate, (rad/s)^-2", kWeight});
+    b.push_back({section, "linear_input", &w->linear_input,
+                 "weight on linear acceleration, (m/s^2)^-2", kWeight});
     b.push_back({section, "angular_input", &w->angular_input,
-                 "weight on angular acceleration, (rad/s^2)^-2"});
+                 "weight on angular acceleration, (rad/s^2)^-2", kWeight});
   }
 
   EvaluationSettings& e = c.evaluation;
   b.push_back({"evaluation", "vestibular_model", &e.vestibular_model,
                "\"telban-cardullo\" or \"reid-nahon\""});
   b.push_back({"evaluation", "head_offset", &e.head_offset,
-               "driver's head from the vehicle's reference point, body axes [x, y, z], m"});
-  b.push_back(
-      {"evaluation", "max_delay_s", &e.max_delay_s, "largest lag searched by the delay metric, s"});
+               "driver's head from the vehicle's reference point, body axes [x, y, z], m",
+               R{.min = -10.0,
+                 .max = 10.0,
+                 .warn_min = -3.0,
+                 .warn_max = 3.0,
+                 .warn_why = "farther from the reference point than a car is long",
+                 .unit = "m"}});
+  b.push_back({"evaluation", "max_delay_s", &e.max_delay_s,
+               "largest lag searched by the delay metric, s",
+               R{.min = 0.0, .max = 60.0, .min_open = true, .unit = "s"}});
+  b.push_back({"evaluation", "oversteer_threshold", &e.oversteer_threshold,
+               "oversteer windows: where |v_y'| exceeds this, widened by 0.2 s each side, m/s^2",
+               R{.min = 0.0, .max = 100.0, .min_open = true, .unit = "m/s^2"}});
   return b;
 }
 
@@ -172,21 +324,128 @@ std::string format_double(double v) {
   return s;
 }
 
-void validate(const RunConfiguration& c, std::string_view source) {
+std::string format_number(double v) { return fmt::format("{:.6g}", v); }
+
+// "(0, 50) Hz" or "0 (off) or (0, 50) Hz": the valid range at this control period.
+std::string describe_valid(const SettingRange& r, double sample_time) {
+  double max = r.max;
+  bool max_open = r.max_open;
+  if (r.nyquist > 0.0 && sample_time > 0.0 && r.nyquist / sample_time <= max) {
+    max = r.nyquist / sample_time;
+    max_open = true;
+  }
+  std::string text;
+  if (r.zero_is_off) text = "0 (off) or ";
+  if (r.min == -kInf && max == kInf) {
+    text += "any finite value";
+  } else if (max == kInf) {
+    text += fmt::format("{} {}", r.min_open ? ">" : ">=", format_number(r.min));
+  } else if (r.min == -kInf) {
+    text += fmt::format("{} {}", max_open ? "<" : "<=", format_number(max));
+  } else {
+    text += fmt::format("{}{}, {}{}", r.min_open ? "(" : "[", format_number(r.min),
+                        format_number(max), max_open ? ")" : "]");
+  }
+  if (!r.unit.empty()) text += fmt::format(" {}", r.unit);
+  if (r.nyquist > 0.0)
+    text += fmt::format(" (below the Nyquist frequency at the {} s control period)",
+                        format_number(sample_time));
+  return text;
+}
+
+std::string describe_plausible(const SettingRange& r) {
+  if (r.warn_min == -kInf && r.warn_max == kInf) return "";
+  if (r.warn_max == kInf) return fmt::format("plausible >= {}", format_number(r.warn_min));
+  if (r.warn_min == -kInf) return fmt::format("plausible <= {}", format_number(r.warn_max));
+  return fmt::format("plausible {} to {}", format_number(r.warn_min), format_number(r.warn_max));
+}
+
+void emit_warning(std::vector<std::string>* warnings, std::string text) {
+  if (warnings)
+    warnings->push_back(std::move(text));
+  else
+    std::cerr << "mpcue: warning: " << text << "\n";
+}
+
+std::string key_name(const Binding& b) { return fmt::format("[{}] {}", b.section, b.key); }
+
+// Checks that involve several keys or derived quantities (the MPC's stage layout).
+void cross_checks(const RunConfiguration& c, std::string_view source,
+                  std::vector<std::string>* warnings) {
+  const PreprocessingParameters& p = c.preprocessing;
+  if (!(p.fade_speed_high > p.fade_speed_low))
+    throw ConfigError(fmt::format(
+        "{}: [preprocessing] fade_speed_high = {} must be above fade_speed_low = {} m/s", source,
+        format_number(p.fade_speed_high), format_number(p.fade_speed_low)));
+  const std::pair<const char*, const ChannelShaping*> channels[] = {
+      {"lateral", &p.lateral},           {"yaw_rate", &p.yaw_rate},
+      {"centrifugal", &p.centrifugal},   {"course_rate", &p.course_rate},
+      {"longitudinal", &p.longitudinal}, {"vertical", &p.vertical},
+      {"roll_rate", &p.roll_rate},       {"pitch_rate", &p.pitch_rate}};
+  for (const auto& [name, ch] : channels)
+    if (ch->high_pass_hz > 0.0 && ch->low_pass_hz > 0.0 && ch->high_pass_hz >= ch->low_pass_hz)
+      emit_warning(warnings, fmt::format("{}: [preprocessing.{}] high_pass_hz = {} is not below "
+                                         "low_pass_hz = {}: the channel passes almost nothing",
+                                         source, name, format_number(ch->high_pass_hz),
+                                         format_number(ch->low_pass_hz)));
+  MpcStageLayout layout;
   try {
-    if (!(c.sample_time > 0.0 && c.sample_time <= 0.1))
-      throw std::invalid_argument("run.sample_time must be in (0, 0.1] s");
+    layout = mpc_stage_layout(c.mpc, c.sample_time);
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(fmt::format("{}: {}", source, e.what()));
+  }
+  const double block = layout.block_periods * c.sample_time;
+  if (c.mpc.block_time > 0.0 && std::abs(block - c.mpc.block_time) > 0.1 * c.mpc.block_time)
+    emit_warning(warnings,
+                 fmt::format("{}: [mpc] block_time = {} s becomes {} control periods "
+                             "({} s) at the {} s control period",
+                             source, format_number(c.mpc.block_time), layout.block_periods,
+                             format_number(block), format_number(c.sample_time)));
+  if (layout.stages > 100)
+    emit_warning(warnings,
+                 fmt::format("{}: [mpc] horizon_time / block_time gives {} QP stages (plausible "
+                             "<= 100): the cost per tick grows with the stages",
+                             source, layout.stages));
+  if (c.mpc.time_budget_s > c.sample_time)
+    emit_warning(warnings, fmt::format("{}: [mpc] time_budget_s = {} s is longer than the control "
+                                       "period ({} s): a slow solve misses the tick",
+                                       source, format_number(c.mpc.time_budget_s),
+                                       format_number(c.sample_time)));
+}
+
+void validate(RunConfiguration& c, std::string_view source, std::vector<std::string>* warnings) {
+  // The control period first: the Nyquist bounds of the cut-offs depend on it.
+  const std::vector<Binding> table = bindings(c);
+  for (const Binding& b : table)
+    if (b.section == "run" && b.key == "sample_time")
+      check_setting(source, key_name(b), c.sample_time, b.range, 0.0, warnings);
+  for (const Binding& b : table) {
+    if (b.section == "run" && b.key == "sample_time") continue;
+    if (auto* d = std::get_if<double*>(&b.target))
+      check_setting(source, key_name(b), **d, b.range, c.sample_time, warnings);
+    else if (auto* i = std::get_if<int*>(&b.target))
+      check_setting(source, key_name(b), static_cast<double>(**i), b.range, c.sample_time,
+                    warnings);
+    else if (auto* v = std::get_if<Eigen::Vector3d*>(&b.target))
+      for (int k = 0; k < 3; ++k)
+        check_setting(source, fmt::format("{}[{}]", key_name(b), k), (**v)[k], b.range,
+                      c.sample_time, warnings);
+  }
+  cross_checks(c, source, warnings);
+  try {
     if (c.evaluation.vestibular_model != "telban-cardullo" &&
         c.evaluation.vestibular_model != "reid-nahon")
       throw std::invalid_argument(
-          "evaluation.vestibular_model must be \"telban-cardullo\" or \"reid-nahon\"");
-    if (!(c.evaluation.max_delay_s > 0.0))
-      throw std::invalid_argument("evaluation.max_delay_s must be positive");
-    // The stages check their own parameters at construction.
+          "[evaluation] vestibular_model must be \"telban-cardullo\" or \"reid-nahon\"");
+    try {
+      (void)VestibularParameters::from_name(c.mpc.vestibular_model);
+    } catch (const std::invalid_argument& e) {
+      throw std::invalid_argument(fmt::format("[mpc] vestibular_model: {}", e.what()));
+    }
+    // The stages check their own parameters at construction (a second line of defence).
     (void)InputValidator(c.input_limits, c.sample_time);
     (void)Preprocessor(c.preprocessing, c.sample_time);
     (void)ClassicalWashout(c.washout, c.sample_time);
-    (void)VestibularParameters::from_name(c.mpc.vestibular_model);
   } catch (const std::invalid_argument& e) {
     throw ConfigError(fmt::format("{}: {}", source, e.what()));
   }
@@ -194,9 +453,36 @@ void validate(const RunConfiguration& c, std::string_view source) {
 
 }  // namespace
 
+void check_setting(std::string_view source, std::string_view name, double value,
+                   const SettingRange& r, double sample_time, std::vector<std::string>* warnings) {
+  const bool off = r.zero_is_off && value == 0.0;
+  bool valid = std::isfinite(value) && (r.min_open ? value > r.min : value >= r.min) &&
+               (r.max_open ? value < r.max : value <= r.max);
+  if (r.nyquist > 0.0 && sample_time > 0.0 && !(value < r.nyquist / sample_time)) valid = false;
+  // "file: [section] key = value", or only the value for a command-line option (CLI11 names it).
+  std::string subject = source.empty() ? "" : fmt::format("{}: ", source);
+  subject +=
+      name.empty() ? format_number(value) : fmt::format("{} = {}", name, format_number(value));
+  if (!off && !valid)
+    throw ConfigError(
+        fmt::format("{} is outside its valid range: {}", subject, describe_valid(r, sample_time)));
+  if (!off && (value < r.warn_min || value > r.warn_max))
+    emit_warning(warnings,
+                 fmt::format("{} is legal but implausible ({}{}{})", subject, describe_plausible(r),
+                             r.warn_why.empty() ? "" : ": ", r.warn_why));
+}
+
+void validate_configuration(const RunConfiguration& configuration, std::string_view source,
+                            std::vector<std::string>* warnings) {
+  RunConfiguration c = configuration;  // bindings() needs mutable storage; nothing is changed
+  validate(c, source, warnings);
+}
+
 RunConfiguration default_configuration() { return RunConfiguration{}; }
 
-RunConfiguration parse_configuration(std::string_view text, std::string_view source) {
+RunConfiguration parse_configuration(std::string_view text, std::string_view source,
+                                     std::optional<double> sample_time,
+                                     std::vector<std::string>* warnings) {
   toml::table doc;
   try {
     doc = toml::parse(text, source);
@@ -231,11 +517,21 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
             continue;
           }
           const auto it = by_path.find(path);
-          if (it == by_path.end())
+          if (it == by_path.end()) {
+            // The horizon and blocking were once in control periods (they changed the cueing
+            // with the rate); say what replaces them.
+            if (path == "mpc.horizon" || path == "mpc.block")
+              throw ConfigError(fmt::format(
+                  "{}: [mpc] {} (control periods) is no longer read: give [mpc] {}_time in "
+                  "seconds instead (the defaults 1.0 and 0.05 s are today's 100 and 5 periods "
+                  "at 100 Hz)",
+                  source, k.str(), k.str()));
             throw ConfigError(fmt::format("{}: unknown key '{}'", source, path));
+          }
           const Target& target = it->second->target;
           const auto wrong = [&](const char* want) {
-            return ConfigError(fmt::format("{}: '{}' must be {}", source, path, want));
+            return ConfigError(
+                fmt::format("{}: {} must be {}", source, key_name(*it->second), want));
           };
           if (auto* d = std::get_if<double*>(&target)) {
             const auto v = node.value<double>();
@@ -255,7 +551,8 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
             }
           } else if (auto* i = std::get_if<int*>(&target)) {
             const auto v = node.value<int64_t>();
-            if (!v || !node.is_integer()) throw wrong("an integer");
+            if (!v || !node.is_integer() || *v < -1000000000 || *v > 1000000000)
+              throw wrong("an integer");
             **i = static_cast<int>(*v);
           } else if (auto* rp = std::get_if<ReferencePrediction*>(&target)) {
             const auto v = node.value<std::string>();
@@ -277,16 +574,19 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
         }
       };
   walk(doc, "");
-  validate(c, source);
+  if (sample_time) c.sample_time = *sample_time;
+  validate(c, source, warnings);
   return c;
 }
 
-RunConfiguration load_configuration(const std::filesystem::path& path) {
+RunConfiguration load_configuration(const std::filesystem::path& path,
+                                    std::optional<double> sample_time,
+                                    std::vector<std::string>* warnings) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw ConfigError(fmt::format("{}: cannot open the configuration file", path.string()));
   std::ostringstream text;
   text << in.rdbuf();
-  return parse_configuration(text.str(), path.string());
+  return parse_configuration(text.str(), path.string(), sample_time, warnings);
 }
 
 std::string to_toml(const RunConfiguration& configuration) {
@@ -311,7 +611,16 @@ std::string to_toml(const RunConfiguration& configuration) {
     if (auto* v = std::get_if<Eigen::Vector3d*>(&b.target))
       value = fmt::format("[{}, {}, {}]", format_double((**v)[0]), format_double((**v)[1]),
                           format_double((**v)[2]));
-    out += fmt::format("{} = {}  # {}\n", b.key, value, b.comment);
+    const bool ranged = !std::holds_alternative<std::string*>(b.target) &&
+                        !std::holds_alternative<PreprocessingMode*>(b.target) &&
+                        !std::holds_alternative<ReferencePrediction*>(b.target);
+    std::string range;
+    if (ranged) {
+      range = fmt::format("; valid {}", describe_valid(b.range, c.sample_time));
+      const std::string plausible = describe_plausible(b.range);
+      if (!plausible.empty()) range += fmt::format(", {}", plausible);
+    }
+    out += fmt::format("{} = {}  # {}{}\n", b.key, value, b.comment, range);
   }
   return out;
 }

@@ -187,16 +187,18 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
     for (double s : sr.tick_solve_time_s) us.push_back(1e6 * s);
     const Spread it = spread(iterations);
     const Spread t = spread(us);
-    j["solver"] = {{"fallbacks", sr.counters.fallbacks},
-                   {"braking_fallbacks", sr.counters.braking_fallbacks},
-                   {"iteration_limit_hits", sr.counters.iteration_limit_hits},
-                   {"time_limit_hits", sr.counters.time_limit_hits},
-                   {"qps", sr.qp_iterations.size()},
-                   {"iterations", {{"median", it.median}, {"max", it.max}}},
-                   {"solve_time_us", {{"median", t.median}, {"p99", t.p99}, {"max", t.max}}},
-                   {"dumped_qps", sr.dumped_qps},
-                   {"horizon", run.settings.config.mpc.horizon},
-                   {"prediction", std::string(to_string(run.settings.config.mpc.prediction))}};
+    j["solver"] = {
+        {"fallbacks", sr.counters.fallbacks},
+        {"braking_fallbacks", sr.counters.braking_fallbacks},
+        {"iteration_limit_hits", sr.counters.iteration_limit_hits},
+        {"time_limit_hits", sr.counters.time_limit_hits},
+        {"qps", sr.qp_iterations.size()},
+        {"iterations", {{"median", it.median}, {"max", it.max}}},
+        {"solve_time_us", {{"median", t.median}, {"p99", t.p99}, {"max", t.max}}},
+        {"dumped_qps", sr.dumped_qps},
+        {"horizon", mpc_stage_layout(run.settings.config.mpc, run.settings.config.sample_time)
+                        .horizon_periods},
+        {"prediction", std::string(to_string(run.settings.config.mpc.prediction))}};
   }
   return j.dump(2) + "\n";
 }

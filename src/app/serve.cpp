@@ -236,11 +236,13 @@ ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noe
 }
 
 int serve(const ServeOptions& o) {
-  RunConfiguration config =
-      o.config.empty() ? default_configuration() : load_configuration(o.config);
   if (!(std::isfinite(o.rate) && o.rate >= 10.0 && o.rate <= 2000.0))
     throw std::invalid_argument("serve: --rate must be in [10, 2000] Hz");
+  // The configuration is checked at the control period it runs at (--rate), not its file's.
+  RunConfiguration config =
+      o.config.empty() ? default_configuration() : load_configuration(o.config, 1.0 / o.rate);
   config.sample_time = 1.0 / o.rate;
+  if (o.config.empty()) validate_configuration(config, "serve --rate");
   if (!(o.duration >= 0.0)) throw std::invalid_argument("serve: --duration must be >= 0");
   const double output_rate = o.output_rate > 0.0 ? o.output_rate : o.rate;
   const long per_tick = std::lround(output_rate / o.rate);  // packets per control period

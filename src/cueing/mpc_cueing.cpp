@@ -4,6 +4,7 @@
 #include <array>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <optional>
 #include <stdexcept>
 #include <string>
@@ -33,6 +34,45 @@ ReferencePrediction reference_prediction_from_string(std::string_view name) {
   if (name == "vehicle") return ReferencePrediction::kVehicle;
   throw std::invalid_argument("unknown reference prediction '" + std::string(name) +
                               "' (known: hold, decay, vehicle, oracle)");
+}
+
+namespace {
+// A number as a person writes it (std::to_string gives six decimals).
+std::string number(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.4g", v);
+  return buf;
+}
+}  // namespace
+
+MpcStageLayout mpc_stage_layout(const MpcParameters& p, double sample_time) {
+  if (!(sample_time > 0.0) || !std::isfinite(sample_time))
+    throw std::invalid_argument("mpc: sample time must be positive");
+  if (!(p.horizon_time > 0.0) || !std::isfinite(p.horizon_time))
+    throw std::invalid_argument("[mpc] horizon_time must be a positive time, s");
+  if (!(p.block_time >= 0.0) || !std::isfinite(p.block_time))
+    throw std::invalid_argument("[mpc] block_time must be >= 0 s");
+  // Whole control periods, to the nearest (a block of 0.05 s is 5 periods at 100 Hz, 50 at
+  // 1 kHz, 17 at 333 Hz); the stages cover the horizon to the nearest stage.
+  MpcStageLayout l;
+  const double block = std::max(1.0, std::round(p.block_time / sample_time));
+  const double stages = std::round(p.horizon_time / (block * sample_time));
+  if (stages < 2.0)
+    throw std::invalid_argument("[mpc] horizon_time " + number(p.horizon_time) +
+                                " s must cover at least 2 stages of block_time (" +
+                                number(block * sample_time) + " s, " +
+                                std::to_string(static_cast<long>(block)) + " control periods)");
+  if (stages > kMaxMpcStages || stages * block > kMaxMpcHorizonPeriods)
+    throw std::invalid_argument(
+        "[mpc] horizon_time " + number(p.horizon_time) + " s with block_time " +
+        number(p.block_time) + " s gives " + std::to_string(static_cast<long>(stages)) +
+        " QP stages of " + std::to_string(static_cast<long>(block)) + " control periods: at most " +
+        std::to_string(kMaxMpcStages) + " stages and " + std::to_string(kMaxMpcHorizonPeriods) +
+        " periods (raise block_time)");
+  l.block_periods = static_cast<int>(block);
+  l.stages = static_cast<int>(stages);
+  l.horizon_periods = l.stages * l.block_periods;
+  return l;
 }
 
 namespace {
@@ -96,6 +136,20 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
 
 double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
 
+std::string weights_section(MpcSubsystemKind kind) {
+  switch (kind) {
+    case MpcSubsystemKind::kLongitudinalPitch:
+      return "longitudinal";
+    case MpcSubsystemKind::kLateralRoll:
+      return "lateral";
+    case MpcSubsystemKind::kVertical:
+      return "vertical";
+    case MpcSubsystemKind::kYaw:
+      return "yaw";
+  }
+  return "?";
+}
+
 }  // namespace
 
 struct MpcCueing::Subsystem {
@@ -117,13 +171,7 @@ struct MpcCueing::Subsystem {
 
 MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, double sample_time)
     : parameters_(p), sample_time_(sample_time) {
-  if (!(sample_time > 0.0)) throw std::invalid_argument("mpc: sample time must be positive");
-  if (p.horizon < 2 || p.horizon > 1000)
-    throw std::invalid_argument("mpc: horizon must be in [2, 1000] steps");
-  if (p.block < 1 || p.horizon % p.block != 0 || p.horizon / p.block < 2)
-    throw std::invalid_argument(
-        "mpc: block must divide the horizon into at least 2 stages (horizon " +
-        std::to_string(p.horizon) + ", block " + std::to_string(p.block) + ")");
+  layout_ = mpc_stage_layout(p, sample_time);
   if (!(p.decay_time > 0.0)) throw std::invalid_argument("mpc: decay_time must be positive");
   if (!(p.transient_time >= 0.0)) throw std::invalid_argument("mpc: transient_time must be >= 0");
   if (!(p.limit_margin >= 0.0 && p.limit_margin < 0.5))
@@ -137,8 +185,9 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   if (!(p.tolerance > 0.0)) throw std::invalid_argument("mpc: tolerance must be positive");
   if (!(p.terminal_scale >= 0.0)) throw std::invalid_argument("mpc: terminal_scale must be >= 0");
   const VestibularParameters vestibular = VestibularParameters::from_name(p.vestibular_model);
-  const int N = p.horizon / p.block;  // QP stages
-  const double stage_time = sample_time * p.block;
+  const int N = layout_.stages;
+  const int horizon = layout_.horizon_periods;  // control periods
+  const double stage_time = sample_time * layout_.block_periods;
   const double keep = 1.0 - p.limit_margin;
 
   solver::Settings settings;
@@ -158,16 +207,17 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     const MpcSubsystemModel& m = sub.model;
     // The QP's model: the same continuous system, inputs held over a stage (move blocking).
     const MpcSubsystemModel staged =
-        p.block == 1 ? m : make_mpc_subsystem(kind, vestibular, stage_time);
+        layout_.block_periods == 1 ? m : make_mpc_subsystem(kind, vestibular, stage_time);
     sub.weights = kind == MpcSubsystemKind::kLongitudinalPitch ? p.longitudinal
                   : kind == MpcSubsystemKind::kLateralRoll     ? p.lateral
                   : kind == MpcSubsystemKind::kVertical        ? p.vertical
                                                                : p.yaw;
     const MpcWeights& w = sub.weights;
+    const std::string weights = "[mpc." + weights_section(kind) + "] weights";
     for (double v : {w.perceived_force, w.perceived_rate, w.position, w.velocity, w.angle, w.rate,
                      w.linear_input, w.angular_input})
       if (!(v >= 0.0) || !std::isfinite(v))
-        throw std::invalid_argument("mpc: weights must be finite and >= 0");
+        throw std::invalid_argument(weights + " must be finite and >= 0");
     const int n = m.states();
     const int nu = m.inputs();
 
@@ -189,11 +239,21 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.data.S = Eigen::MatrixXd::Zero(n, nu);
     sub.data.R = R;
     sub.data.P = p.terminal_scale * solve_dare(staged.Ad, staged.Bd, Q, R);
+    if (!sub.data.P.allFinite())
+      throw std::invalid_argument(weights +
+                                  " give no finite terminal cost (keep the weights "
+                                  "within 0..1e8, plausible <= 1e4)");
     for (int idx : {m.position, m.velocity, m.angle, m.rate})
       if (idx >= 0) sub.data.idxbx.push_back(idx);
     sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
     sub.data.Dg = Eigen::MatrixXd::Zero(0, nu);
-    sub.qp.emplace(sub.data, N, settings);
+    try {
+      sub.qp.emplace(sub.data, N, settings);
+    } catch (const std::invalid_argument& e) {
+      // The solver's own words ("Riccati recursion broke down") do not say which setting.
+      throw std::invalid_argument(weights + " make the QP ill-posed (keep them within 0..1e8, " +
+                                  "plausible <= 1e4): " + e.what());
+    }
     sub.stage = solver::make_stage_data(sub.data, N);
     sub.solution = solver::make_solution(sub.data, N);
 
@@ -239,8 +299,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
       sub.otolith.emplace(otolith_state_space(vestibular, m.force_channel), sample_time);
     if (m.has_rate)
       sub.canal.emplace(semicircular_canal_state_space(vestibular, m.rate_channel), sample_time);
-    sub.force_reference.assign(static_cast<std::size_t>(p.horizon) + 1, 0.0);
-    sub.rate_reference.assign(static_cast<std::size_t>(p.horizon) + 1, 0.0);
+    sub.force_reference.assign(static_cast<std::size_t>(horizon) + 1, 0.0);
+    sub.rate_reference.assign(static_cast<std::size_t>(horizon) + 1, 0.0);
     sub.plan.assign(static_cast<std::size_t>(N), Eigen::VectorXd::Zero(nu));
     sub.x = Eigen::VectorXd::Zero(n);
     sub.x_next = sub.x;
@@ -248,7 +308,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.u = Eigen::VectorXd::Zero(nu);
     subsystems_.push_back(std::move(sub));
   }
-  reference_.assign(static_cast<std::size_t>(p.horizon) + 1, Eigen::Matrix<double, 6, 1>::Zero());
+  reference_.assign(static_cast<std::size_t>(horizon) + 1, Eigen::Matrix<double, 6, 1>::Zero());
   reset();
 }
 
@@ -304,9 +364,9 @@ void MpcCueing::predict_reference(const CueingReference& now) noexcept {
 PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   const auto start = std::chrono::steady_clock::now();
   predict_reference(reference);
-  const int horizon = parameters_.horizon;  // control periods
-  const int block = parameters_.block;
-  const int N = horizon / block;  // QP stages
+  const int horizon = layout_.horizon_periods;  // control periods
+  const int block = layout_.block_periods;
+  const int N = layout_.stages;
   PlatformCommand cmd;
   ++counters_.ticks;
 

@@ -1,6 +1,7 @@
 #include "mpcue/platform/hexapod.hpp"
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
@@ -144,6 +145,33 @@ double neutral_height_for_leg_length(const HexapodGeometry& g, int leg, double l
   return std::sqrt(leg_length * leg_length - horizontal2) - d.z();
 }
 
+// A number as a person reads it: 3 significant digits (std::to_string gives a condition number
+// of 1e35 as 36 digits).
+std::string sane(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.3g", v);
+  return buf;
+}
+
+// Joints all at one point or on one line cannot resist a rotation about that line: no length
+// of the legs then fixes the pose (the kinematics is singular everywhere, not only at neutral).
+void check_joint_spread(const std::array<Eigen::Vector3d, kLegs>& joints, const std::string& p,
+                        const char* which) {
+  Eigen::Matrix<double, kLegs, 3> centred;
+  Eigen::Vector3d mean = Eigen::Vector3d::Zero();
+  for (const Eigen::Vector3d& j : joints) mean += j / kLegs;
+  for (int i = 0; i < kLegs; ++i) centred.row(i) = (joints[i] - mean).transpose();
+  const Eigen::JacobiSVD<Eigen::Matrix<double, kLegs, 3>> svd(centred);
+  const Eigen::Vector3d s = svd.singularValues();
+  if (!(s[0] > 1e-6))
+    throw std::invalid_argument(p + which + " joints all coincide: a hexapod needs them spread " +
+                                "over a plane (check " + which + "_joints or " + which +
+                                "_radius)");
+  if (!(s[1] > 1e-6 * s[0]))
+    throw std::invalid_argument(p + which + " joints are collinear (all on one line): nothing " +
+                                "resists a rotation about that line (check " + which + "_joints)");
+}
+
 void validate(const HexapodGeometry& g) {
   const std::string p = prefix(g);
   for (int i = 0; i < kLegs; ++i) {
@@ -165,6 +193,8 @@ void validate(const HexapodGeometry& g) {
   if (!(std::isfinite(g.neutral_height) && g.neutral_height > 0.0))
     throw std::invalid_argument(p + "neutral_height must be finite and > 0");
   if (!g.park.allFinite()) throw std::invalid_argument(p + "park pose must be finite");
+  check_joint_spread(g.base_joints, p, "base");
+  check_joint_spread(g.platform_joints, p, "platform");
   const Core c = core_of(g);
   const LegVector neutral = lengths(c, PoseVector::Zero());
   const LegVector park = lengths(c, g.park);
@@ -189,7 +219,9 @@ void validate(const HexapodGeometry& g) {
   if (!(s[kLegs - 1] > 0.0 && s[0] / s[kLegs - 1] < 1e6))
     throw std::invalid_argument(
         p + "singular geometry: the Jacobian at neutral has condition number " +
-        std::to_string(s[kLegs - 1] > 0.0 ? s[0] / s[kLegs - 1] : INFINITY));
+        (s[kLegs - 1] > 0.0 ? sane(s[0] / s[kLegs - 1]) : std::string("infinite")) +
+        " (at most 1e6): some motion is unresisted (legs parallel, or a flat platform with "
+        "vertical legs?)");
 }
 
 HexapodKinematics::HexapodKinematics(HexapodGeometry geometry) : geometry_(std::move(geometry)) {

@@ -258,4 +258,221 @@ TEST(Cli, HelpDocumentsEveryOption) {
   EXPECT_NE(cfg.output.find("[washout.tilt]"), std::string::npos);
 }
 
+// ---- Issue 9: settings with their valid ranges, the MPC in seconds, clear errors. ----
+
+fs::path write_config(const std::string& name, const std::string& text) {
+  const fs::path p = fs::path(testing::TempDir()) / ("mpcue_cfg_" + name + ".toml");
+  std::ofstream(p) << text;
+  return p;
+}
+
+// The first line of the output, and how many lines there are.
+std::size_t lines(const std::string& s) {
+  return static_cast<std::size_t>(std::count(s.begin(), s.end(), '\n'));
+}
+
+TEST(Cli, SettingsOutsideTheirValidRangeAreRefusedNamingTheKeyAndTheRange) {
+  // One key of each class: a clamp, a rate, a gain, a time constant, a damping, a weight, the
+  // sample time, the horizon, cut-offs above the Nyquist frequency (high- and low-pass alike),
+  // an integer count, an evaluation setting.
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"[input_limits]\nmax_specific_force_xy = -1.0\n", "[input_limits] max_specific_force_xy"},
+      {"[input_limits]\nmax_specific_force_z = 0.0\n", "[input_limits] max_specific_force_z"},
+      {"[input_limits]\nmax_angular_velocity = 0.0\n", "[input_limits] max_angular_velocity"},
+      {"[input_limits]\nmax_jerk = -5.0\n", "[input_limits] max_jerk"},
+      {"[washout.sway]\ngain = -0.3\n", "[washout.sway] gain"},
+      {"[washout.roll]\nsmoothing_time = 0.0\n", "[washout.roll] smoothing_time"},
+      {"[washout.heave]\nzeta = -1.0\n", "[washout.heave] zeta"},
+      {"[washout.surge]\nomega_n = 1000.0\n", "[washout.surge] omega_n"},
+      {"[mpc.lateral]\nposition = 1e30\n", "[mpc.lateral] position"},
+      {"[mpc.yaw]\nangular_input = -1e-3\n", "[mpc.yaw] angular_input"},
+      {"[run]\nsample_time = 1e-6\n", "[run] sample_time"},
+      {"[mpc]\nhorizon_time = 0.0\n", "[mpc] horizon_time"},
+      {"[mpc]\nhorizon_time = 0.05\n", "horizon_time"},  // shorter than 2 blocks
+      {"[preprocessing.yaw_rate]\nhigh_pass_hz = 1000.0\n",
+       "[preprocessing.yaw_rate] high_pass_hz"},
+      {"[preprocessing.vertical]\nlow_pass_hz = 1000.0\n", "[preprocessing.vertical] low_pass_hz"},
+      {"[mpc]\nmax_iterations = 0\n", "[mpc] max_iterations"},
+      {"[evaluation]\noversteer_threshold = -1.0\n", "[evaluation] oversteer_threshold"},
+  };
+  int i = 0;
+  for (const auto& [text, key] : cases) {
+    const fs::path cfg = write_config("bad" + std::to_string(i++), text);
+    const Outcome o = run("run --scenario step-steer --algorithm washout --quiet --config " +
+                          cfg.string() + " --out " + fresh_dir("range").string());
+    EXPECT_EQ(o.exit_code, 1) << text << o.output;
+    EXPECT_NE(o.output.find(key), std::string::npos) << text << " -> " << o.output;
+    EXPECT_EQ(lines(o.output), 1u) << o.output;
+    if (key.front() == '[') EXPECT_NE(o.output.find("valid range"), std::string::npos) << o.output;
+  }
+  // The Nyquist rule is the same for high- and low-pass: 1/(2T) = 50 Hz at 100 Hz.
+  const Outcome hp =
+      run("run --quiet --algorithm washout --config " +
+          write_config("hp", "[preprocessing.yaw_rate]\nhigh_pass_hz = 60.0\n").string());
+  EXPECT_NE(hp.output.find("(0, 50) Hz"), std::string::npos) << hp.output;
+}
+
+TEST(Cli, ServeRefusesTheSameConfigurationsAndBadWatchdogTimes) {
+  // The same loader: refused before any socket or motion.
+  const fs::path cfg = write_config("serve_bad", "[input_limits]\nmax_specific_force_xy = -1.0\n");
+  const Outcome o = run("serve --quiet --duration 0.1 --config " + cfg.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("[input_limits] max_specific_force_xy"), std::string::npos) << o.output;
+  EXPECT_EQ(lines(o.output), 1u) << o.output;
+  // At the control period it runs at: a 40 Hz low-pass is fine at 100 Hz, not at 50 Hz.
+  const fs::path lp = write_config("serve_lp", "[preprocessing.vertical]\nlow_pass_hz = 40.0\n");
+  const Outcome slow = run("serve --quiet --duration 0.1 --rate 50 --config " + lp.string());
+  EXPECT_EQ(slow.exit_code, 1) << slow.output;
+  EXPECT_NE(slow.output.find("[preprocessing.vertical] low_pass_hz"), std::string::npos)
+      << slow.output;
+  for (const char* option :
+       {"--input-timeout -1", "--input-timeout 0", "--park-after -5", "--rate 0"}) {
+    const Outcome w = run(std::string("serve --quiet --duration 0.1 ") + option);
+    EXPECT_EQ(w.exit_code, 2) << option << w.output;
+    const std::string name = std::string(option).substr(0, std::string(option).find(' '));
+    EXPECT_NE(w.output.find(name), std::string::npos) << w.output;
+    EXPECT_NE(w.output.find("valid range"), std::string::npos) << w.output;
+    EXPECT_EQ(lines(w.output), 1u) << w.output;
+  }
+}
+
+TEST(Cli, ImplausibleButLegalSettingsRunWithOneWarningLineNamingTheKey) {
+  const fs::path cfg = write_config(
+      "warn", "[mpc.lateral]\nposition = 1e6\n[preprocessing.yaw_rate]\nhigh_pass_hz = 20.0\n");
+  const Outcome o = run("run --scenario step-steer --algorithm washout --quiet --config " +
+                        cfg.string() + " --out " + fresh_dir("warn").string());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("warning: " + cfg.string() + ": [mpc.lateral] position = 1e+06"),
+            std::string::npos)
+      << o.output;
+  EXPECT_NE(o.output.find("[preprocessing.yaw_rate] high_pass_hz = 20"), std::string::npos)
+      << o.output;
+  EXPECT_EQ(lines(o.output), 2u) << o.output;  // one line each, nothing else with --quiet
+}
+
+TEST(Cli, OversteerThresholdIsReadAndMovesTheOversteerWindows) {
+  const auto windows = [](const std::string& threshold) {
+    const fs::path out = fresh_dir("oversteer" + threshold);
+    const fs::path cfg =
+        write_config("os" + threshold, "[evaluation]\noversteer_threshold = " + threshold + "\n");
+    const Outcome o = run("run --scenario double-s --algorithm washout --quiet --config " +
+                          cfg.string() + " --out " + out.string());
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    const nlohmann::json m = read_json(out / "metrics.json");
+    EXPECT_EQ(m["oversteer"]["threshold_m_s2"].get<double>(), std::stod(threshold));
+    return m["oversteer"]["window_s"].get<double>();
+  };
+  const double low = windows("1.0"), usual = windows("2.5"), none = windows("50.0");
+  // A lower threshold can only widen the windows; v_y' of a car never reaches 50 m/s^2.
+  EXPECT_GT(low, usual);
+  EXPECT_GT(usual, 0.0);
+  EXPECT_EQ(none, 0.0);
+}
+
+TEST(Cli, TheMpcCuesTheSameAtAnyControlRate) {
+  // The horizon and move blocking are times: the same slalom at 100 Hz and at 500 Hz gives the
+  // same sway and yaw excursions (with horizon and block in control periods, 500 Hz had a
+  // 0.2 s horizon and swayed far more).
+  const auto excursions = [](const std::string& sample_time) {
+    const fs::path out = fresh_dir("rate" + sample_time);
+    const fs::path cfg =
+        write_config("rate" + sample_time, "[run]\nsample_time = " + sample_time + "\n");
+    const Outcome o = run("run --scenario slalom --algorithm mpc --quiet --config " + cfg.string() +
+                          " --out " + out.string());
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    const auto cols = read_csv(out / "trajectory.csv");
+    std::array<double, 2> peak{0.0, 0.0};
+    for (double y : cols.at("platform_y")) peak[0] = std::max(peak[0], std::abs(y));
+    for (double r : cols.at("platform_yaw")) peak[1] = std::max(peak[1], std::abs(r));
+    return peak;
+  };
+  const auto slow = excursions("0.01"), fast = excursions("0.002");
+  std::printf("slalom peaks: sway %.4f / %.4f m, yaw %.4f / %.4f rad (100 / 500 Hz)\n", slow[0],
+              fast[0], slow[1], fast[1]);
+  EXPECT_GT(slow[0], 0.01);
+  EXPECT_NEAR(fast[0], slow[0], 0.1 * slow[0]);
+  EXPECT_NEAR(fast[1], slow[1], 0.1 * slow[1] + 1e-3);
+}
+
+TEST(Cli, TheOldTickCountKeysOfTheHorizonSayWhatToUseInstead) {
+  for (const char* key : {"horizon = 100", "block = 5"}) {
+    const fs::path cfg = write_config("old", std::string("[mpc]\n") + key + "\n");
+    const Outcome o = run("run --quiet --config " + cfg.string());
+    EXPECT_EQ(o.exit_code, 1) << o.output;
+    EXPECT_NE(o.output.find("_time"), std::string::npos) << o.output;
+    EXPECT_NE(o.output.find("seconds"), std::string::npos) << o.output;
+    EXPECT_EQ(lines(o.output), 1u) << o.output;
+  }
+}
+
+TEST(Cli, UsageErrorsAreOneLineWithExitCodeTwo) {
+  for (const char* args :
+       {"frobnicate", "run --frobnicate", "run --dump-every -1", "run --dump-every x",
+        "run --preprocess sideways", "serve --rate fast", "run --out"}) {
+    const Outcome o = run(args);
+    EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
+    EXPECT_EQ(o.output.rfind("mpcue: ", 0), 0u) << o.output;
+    EXPECT_EQ(lines(o.output), 1u) << args << ": " << o.output;
+    EXPECT_LT(o.output.size(), 200u) << o.output;  // no 300-digit range
+  }
+  const Outcome dump = run("run --dump-every -1");
+  EXPECT_NE(dump.output.find("--dump-every"), std::string::npos) << dump.output;
+  EXPECT_EQ(run("--help").exit_code, 0);
+  EXPECT_EQ(run("--version").exit_code, 0);
+}
+
+TEST(Cli, DegenerateHexapodFilesNameTheProblem) {
+  const std::string actuator = R"(
+[hexapod.actuator]
+min_length = 1.1
+max_length = 1.5
+max_velocity = 0.8
+max_acceleration = 10.0
+max_jerk = 400.0
+)";
+  const std::string base = R"(name = "bad-rig"
+[hexapod]
+base_radius = 1.0
+base_angles_deg = [-10, 10, 110, 130, 230, 250]
+neutral_leg_length = 1.3
+motion_reference_point = [0.0, 0.0, 0.6]
+park = [0, 0, -0.22, 0, 0, 0]
+)";
+  // Platform joints on one line (the x axis).
+  const fs::path collinear = write_config(
+      "collinear", base +
+                       "platform_joints = [[-0.6, 0, 0], [-0.3, 0, 0], [-0.1, 0, 0], [0.1, 0, 0], "
+                       "[0.3, 0, 0], [0.6, 0, 0]]\n" +
+                       actuator);
+  Outcome o = run("run --quiet --platform " + collinear.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("platform joints are collinear"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("park pose"), std::string::npos) << o.output;
+  // All at one point.
+  const fs::path point = write_config(
+      "point", base + "platform_radius = 0.0\nplatform_angles_deg = [0, 60, 120, 180, 240, 300]\n" +
+                   actuator);
+  o = run("run --quiet --platform " + point.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  EXPECT_NE(o.output.find("platform joints all coincide"), std::string::npos) << o.output;
+  // Joints in a plane, but every leg vertical (each platform joint above its base joint): the
+  // platform is unresisted in the plane, a singular Jacobian; its condition number is short.
+  const fs::path vertical = write_config("vertical", R"(name = "vertical-legs"
+[hexapod]
+base_radius = 1.0
+base_angles_deg = [-10, 10, 110, 130, 230, 250]
+platform_radius = 1.0
+platform_angles_deg = [-10, 10, 110, 130, 230, 250]
+neutral_leg_length = 1.3
+motion_reference_point = [0.0, 0.0, 0.6]
+park = [0, 0, -0.1, 0, 0, 0]
+)" + actuator);
+  o = run("run --quiet --platform " + vertical.string());
+  EXPECT_EQ(o.exit_code, 1) << o.output;
+  const auto at = o.output.find("condition number ");
+  ASSERT_NE(at, std::string::npos) << o.output;
+  const std::string number = o.output.substr(at + 17, o.output.find(' ', at + 17) - at - 17);
+  EXPECT_LE(number.size(), 9u) << o.output;  // e.g. 3.2e+17 or infinite
+}
+
 }  // namespace

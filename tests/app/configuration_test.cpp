@@ -38,7 +38,7 @@ TEST(Configuration, TomlRoundTripsEveryParameter) {
   c.washout.sway.omega_b = 0.123456789;
   c.evaluation.head_offset = {0.1, 0.35, 0.6};
   c.evaluation.vestibular_model = "reid-nahon";
-  c.mpc.horizon = 77;
+  c.mpc.horizon_time = 0.77;
   c.mpc.prediction = ReferencePrediction::kOracle;
   c.mpc.lateral.perceived_force = 3.25;
   const std::string text = to_toml(c);
@@ -48,7 +48,7 @@ TEST(Configuration, TomlRoundTripsEveryParameter) {
   EXPECT_EQ(back.preprocessing.mode, PreprocessingMode::kBaseline);
   EXPECT_EQ(back.washout.sway.omega_b, 0.123456789);
   EXPECT_EQ(back.evaluation.head_offset.y(), 0.35);
-  EXPECT_EQ(back.mpc.horizon, 77);
+  EXPECT_EQ(back.mpc.horizon_time, 0.77);
   EXPECT_EQ(back.mpc.prediction, ReferencePrediction::kOracle);
   EXPECT_EQ(back.mpc.lateral.perceived_force, 3.25);
 }
@@ -82,14 +82,15 @@ void expect_error(const std::string& text, const std::string& fragment) {
 TEST(Configuration, ErrorsNameTheFileAndTheKey) {
   expect_error("[washout.sway]\nomga_n = 1.0\n", "washout.sway.omga_n");
   expect_error("[washout.swa]\nomega_n = 1.0\n", "[washout.swa]");
-  expect_error("[run]\nsample_time = \"fast\"\n", "run.sample_time");
+  expect_error("[run]\nsample_time = \"fast\"\n", "[run] sample_time");
   expect_error("[run]\nsample_time = -1.0\n", "sample_time");
-  expect_error("[preprocessing]\nmode = \"sideslip\"\n", "preprocessing.mode");
+  expect_error("[preprocessing]\nmode = \"sideslip\"\n", "[preprocessing] mode");
   expect_error("[washout.tilt]\nmax_rate = 0.0\n", "max_rate");
   expect_error("[evaluation]\nhead_offset = [1, 2]\n", "head_offset");
   expect_error("[run\nsample_time = 1\n", "bad.toml:");
-  expect_error("[mpc]\nhorizon = 1.5\n", "mpc.horizon");
-  expect_error("[mpc]\nprediction = \"crystal-ball\"\n", "mpc.prediction");
+  expect_error("[mpc]\nmax_iterations = 1.5\n", "[mpc] max_iterations");
+  expect_error("[mpc]\nprediction = \"crystal-ball\"\n", "[mpc] prediction");
+  expect_error("[mpc]\nhorizon = 100\n", "horizon_time");
 }
 
 TEST(PlatformFile, PresetsAndFilesRoundTrip) {
@@ -133,6 +134,95 @@ TEST(Configuration, ShippedTable1FilesGiveThePaperPresets) {
   EXPECT_EQ(s.preprocessing.centrifugal.high_pass_hz, ps.centrifugal.high_pass_hz);
   EXPECT_EQ(s.preprocessing.course_rate.gain, ps.course_rate.gain);
   EXPECT_EQ(s.preprocessing.course_rate.high_pass_hz, ps.course_rate.high_pass_hz);
+}
+
+}  // namespace
+}  // namespace mpcue
+
+namespace mpcue {
+namespace {
+
+TEST(Configuration, EveryNumericKeyIsPrintedWithItsValidRange) {
+  // `mpcue config` (to_toml) documents each number's valid range next to its default.
+  std::istringstream text(to_toml(default_configuration()));
+  int numeric = 0;
+  for (std::string line; std::getline(text, line);) {
+    if (line.empty() || line[0] == '#' || line[0] == '[') continue;
+    const auto eq = line.find(" = ");
+    ASSERT_NE(eq, std::string::npos) << line;
+    if (line[eq + 3] == '"') continue;  // a name, not a number
+    ++numeric;
+    EXPECT_NE(line.find("; valid "), std::string::npos) << line;
+  }
+  EXPECT_GT(numeric, 100);
+}
+
+TEST(Configuration, ImplausibleValuesAreAcceptedWithOneWarningNamingTheKey) {
+  std::vector<std::string> warnings;
+  const RunConfiguration c =
+      parse_configuration("[mpc.yaw]\nperceived_rate = 1e12\n", "w.toml", {}, &warnings);
+  EXPECT_EQ(c.mpc.yaw.perceived_rate, 1e12);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("[mpc.yaw] perceived_rate"), std::string::npos) << warnings[0];
+  EXPECT_EQ(warnings[0].find('\n'), std::string::npos);
+  warnings.clear();
+  (void)parse_configuration("[run]\nsample_time = 0.0002\n", "w.toml", {}, &warnings);
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("[run] sample_time"), std::string::npos) << warnings[0];
+  warnings.clear();
+  (void)parse_configuration("", "defaults.toml", {}, &warnings);
+  EXPECT_TRUE(warnings.empty()) << warnings.front();  // the shipped defaults are plausible
+}
+
+TEST(Configuration, CutOffsAreCheckedAtTheControlPeriodTheyRunAt) {
+  // Nyquist at 100 Hz is 50 Hz: a 40 Hz low-pass and a 40 Hz high-pass are legal there; at the
+  // 50 Hz control rate of serve --rate 50 (Nyquist 25 Hz) both are refused, alike.
+  const std::string lp = "[preprocessing.vertical]\nlow_pass_hz = 40.0\n";
+  const std::string hp = "[preprocessing.yaw_rate]\nhigh_pass_hz = 40.0\n";
+  std::vector<std::string> warnings;
+  EXPECT_NO_THROW((void)parse_configuration(lp, "a.toml", {}, &warnings));
+  EXPECT_NO_THROW((void)parse_configuration(hp, "a.toml", {}, &warnings));
+  EXPECT_THROW((void)parse_configuration(lp, "a.toml", 0.02, &warnings), ConfigError);
+  EXPECT_THROW((void)parse_configuration(hp, "a.toml", 0.02, &warnings), ConfigError);
+  RunConfiguration c = default_configuration();
+  c.preprocessing.longitudinal.low_pass_hz = 40.0;
+  c.sample_time = 0.02;
+  EXPECT_THROW(validate_configuration(c, "--rate", &warnings), ConfigError);
+}
+
+TEST(MpcStageLayout, HorizonAndBlockAreTimesRoundedToWholeControlPeriods) {
+  const MpcParameters p;  // 1 s horizon, 50 ms blocks
+  const MpcStageLayout at100 = mpc_stage_layout(p, 0.01);
+  EXPECT_EQ(at100.block_periods, 5);  // today's 20 stages x 5 periods at 100 Hz
+  EXPECT_EQ(at100.stages, 20);
+  EXPECT_EQ(at100.horizon_periods, 100);
+  const MpcStageLayout at1k = mpc_stage_layout(p, 0.001);
+  EXPECT_EQ(at1k.block_periods, 50);
+  EXPECT_EQ(at1k.stages, 20);
+  const MpcStageLayout at333 = mpc_stage_layout(p, 0.003);  // 16.7 periods -> 17
+  EXPECT_EQ(at333.block_periods, 17);
+  EXPECT_EQ(at333.stages, 20);  // 20 x 51 ms = 1.02 s, the nearest to 1 s
+  MpcParameters none = p;
+  none.block_time = 0.0;  // no blocking: one period per stage
+  EXPECT_EQ(mpc_stage_layout(none, 0.01).block_periods, 1);
+  EXPECT_EQ(mpc_stage_layout(none, 0.01).stages, 100);
+  MpcParameters one_stage = p;
+  one_stage.block_time = 0.6;
+  EXPECT_THROW((void)mpc_stage_layout(one_stage, 0.01), std::invalid_argument);
+}
+
+TEST(MpcCueing, WeightsThatBreakTheQpNameTheirSection) {
+  // Past the configuration's range check (code that builds MpcParameters itself): the solver's
+  // own words are replaced by the section whose weights broke it.
+  MpcParameters p;
+  p.lateral.position = 1e300;
+  p.lateral.velocity = 1e300;
+  try {
+    MpcCueing mpc(p, platform_preset("generic-mid"), 0.01);
+    FAIL() << "weights of 1e300 were accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("[mpc.lateral] weights"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

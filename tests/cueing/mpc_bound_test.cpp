@@ -117,7 +117,7 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
   const auto mpc_rmse = [&](ReferencePrediction prediction, int block) {
     MpcParameters p;
     p.prediction = prediction;
-    p.block = block;
+    p.block_time = block * kDt;
     MpcCueing mpc(p, limits, kDt);
     std::vector<Eigen::VectorXd> inputs;
     for (std::size_t k = 0; k < ref.references.size(); ++k) {
@@ -129,12 +129,13 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
     }
     return model_rmse(m, inputs, ref.perceived_force);
   };
-  const double live = mpc_rmse(ReferencePrediction::kDecay, defaults.block);
+  const int default_block = mpc_stage_layout(defaults, kDt).block_periods;
+  const double live = mpc_rmse(ReferencePrediction::kDecay, default_block);
   const double oracle = mpc_rmse(ReferencePrediction::kOracle, 1);
   std::printf(
       "%s perceived f_y RMSE (linear model): nothing %.3f, whole-drive optimum %.3f, "
       "oracle MPC (block 1) %.3f, live MPC (decay, block %d) %.3f\n",
-      name.c_str(), nothing, bound, oracle, defaults.block, live);
+      name.c_str(), nothing, bound, oracle, default_block, live);
   EXPECT_LT(bound, nothing) << name;
   EXPECT_GE(oracle, bound * (1.0 - 1e-6)) << name;
   EXPECT_GE(live, bound * (1.0 - 1e-6)) << name;

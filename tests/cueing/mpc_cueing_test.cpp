@@ -20,7 +20,7 @@ constexpr double kDt = 0.01;
 
 MpcParameters short_horizon() {
   MpcParameters p;
-  p.horizon = 40;
+  p.horizon_time = 40 * kDt;
   return p;
 }
 
@@ -191,9 +191,9 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
   // lateral step and a yaw pulse the commands agree to a few percent of their size, and the
   // QPs have horizon / block stages.
   MpcParameters fine = short_horizon();
-  fine.block = 1;
+  fine.block_time = 0.0;
   MpcParameters blocked = short_horizon();
-  blocked.block = 5;
+  blocked.block_time = 5 * kDt;
   const PlatformLimits limits = platform_preset("generic-mid");
   MpcCueing a(fine, limits, kDt);
   MpcCueing b(blocked, limits, kDt);
@@ -218,14 +218,12 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
 
 TEST(MpcCueing, RejectsInvalidParameters) {
   MpcParameters p;
-  p.horizon = 1;
+  p.horizon_time = 0.0;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   p = MpcParameters{};
-  p.block = 3;  // does not divide 100
+  p.block_time = 0.6;  // one stage of the 1 s horizon
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
-  p.block = 100;  // one stage
-  EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
-  p.block = 0;
+  p.block_time = -0.05;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   p = MpcParameters{};
   p.lateral.position = -1.0;

@@ -46,12 +46,14 @@ struct MpcWeights {
 };
 
 struct MpcParameters {
-  int horizon = 100;  ///< prediction horizon, steps of the control period
-  /// Move blocking: control periods per QP stage. The QP plans inputs held over `block` periods
-  /// (its model is discretised exactly at block x the control period) over horizon / block
-  /// stages, and is re-solved every control period; the horizon must be a multiple of it.
-  /// 1 plans every period (no blocking). Cost per tick is about linear in the stage count.
-  int block = 5;
+  /// Prediction horizon, s. In seconds (not control periods) so that the cueing does not change
+  /// with the control rate; converted to stages at set-up by mpc_stage_layout().
+  double horizon_time = 1.0;
+  /// Move blocking, s: the QP plans inputs held over this time (its model is discretised
+  /// exactly at that stage length) and is re-solved every control period. Rounded to a whole
+  /// number of control periods (at least 1); 0 or anything below half a period plans every
+  /// period (no blocking). Cost per tick is about linear in the stage count.
+  double block_time = 0.05;
   ReferencePrediction prediction = ReferencePrediction::kDecay;
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
@@ -76,6 +78,19 @@ struct MpcParameters {
   /// A warm-started QP not solved after this many iterations restarts cold (0: never).
   int warm_restart_iterations = solver::Settings{}.warm_restart_iterations;
 };
+
+/// The horizon and move blocking in control periods, from the times in seconds.
+struct MpcStageLayout {
+  int block_periods = 1;    ///< control periods per QP stage: round(block_time / T), >= 1
+  int stages = 2;           ///< QP stages: round(horizon_time / (block_periods T)), >= 2
+  int horizon_periods = 2;  ///< stages x block_periods (the horizon actually predicted)
+};
+/// At the default 100 Hz: 5 periods per stage, 20 stages, 100 periods. Throws
+/// std::invalid_argument naming the [mpc] key when the times give fewer than 2 stages or more
+/// than kMaxMpcStages, or a horizon above kMaxMpcHorizonPeriods control periods.
+[[nodiscard]] MpcStageLayout mpc_stage_layout(const MpcParameters& parameters, double sample_time);
+inline constexpr int kMaxMpcStages = 200;
+inline constexpr int kMaxMpcHorizonPeriods = 20000;
 
 /// What one tick of the MPC did.
 struct MpcTickStatistics {
@@ -107,7 +122,7 @@ class MpcCueing final : public CueingAlgorithm {
   [[nodiscard]] std::string_view name() const noexcept override { return "mpc"; }
   [[nodiscard]] std::size_t prediction_length() const noexcept override {
     return parameters_.prediction == ReferencePrediction::kVehicle
-               ? static_cast<std::size_t>(parameters_.horizon)
+               ? static_cast<std::size_t>(layout_.horizon_periods)
                : 0;
   }
   [[nodiscard]] double prediction_transient_time() const noexcept override {
@@ -120,8 +135,9 @@ class MpcCueing final : public CueingAlgorithm {
   [[nodiscard]] const MpcTickStatistics& last_tick() const noexcept { return last_; }
   [[nodiscard]] const MpcCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MpcParameters& parameters() const noexcept { return parameters_; }
-  /// Stages of each QP: horizon / block.
-  [[nodiscard]] int stages() const noexcept { return parameters_.horizon / parameters_.block; }
+  /// Stages of each QP and control periods per stage (from horizon_time and block_time).
+  [[nodiscard]] int stages() const noexcept { return layout_.stages; }
+  [[nodiscard]] const MpcStageLayout& layout() const noexcept { return layout_; }
 
   /// The QP a subsystem solved last tick (for --dump-qp): its data, x0, stage data and solution.
   struct QpView {
@@ -141,6 +157,7 @@ class MpcCueing final : public CueingAlgorithm {
   void predict_reference(const CueingReference& now) noexcept;
   MpcParameters parameters_;
   double sample_time_;
+  MpcStageLayout layout_;
   std::vector<Subsystem> subsystems_;
   /// Predicted reference inputs over the horizon, per control period: k = 0..horizon,
   /// [f_x f_y f_z w_x w_y w_z].
