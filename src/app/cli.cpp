@@ -371,7 +371,7 @@ int run_cli(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     // One line and one exit code for every usage error (CLI11's own are 105-114).
-    std::cerr << "mpcue: " << one_line(e.what()) << " (see mpcue --help)\n";
+    std::cerr << "mpcue: error: " << one_line(e.what()) << " (see mpcue --help)\n";
     return kUsageError;
   }
   try {

@@ -67,7 +67,7 @@ const R kDamping{.min = 0.0,
                  .warn_why = "barely damped or heavily over-damped",
                  .unit = ""};
 const R kWeight{.min = 0.0,
-                .max = 1e8,
+                .max = 1e12,
                 .warn_max = 1e4,
                 .warn_why = "ill-conditioned QPs: expect solver fallbacks",
                 .unit = ""};
@@ -413,7 +413,7 @@ void cross_checks(const RunConfiguration& c, std::string_view source,
                                        format_number(c.sample_time)));
 }
 
-void validate(RunConfiguration& c, std::string_view source, std::vector<std::string>* warnings) {
+void check_all(RunConfiguration& c, std::string_view source, std::vector<std::string>* warnings) {
   // The control period first: the Nyquist bounds of the cut-offs depend on it.
   const std::vector<Binding> table = bindings(c);
   for (const Binding& b : table)
@@ -449,6 +449,14 @@ void validate(RunConfiguration& c, std::string_view source, std::vector<std::str
   } catch (const std::invalid_argument& e) {
     throw ConfigError(fmt::format("{}: {}", source, e.what()));
   }
+}
+
+// Warnings are shown only for a configuration that is accepted: a refused one gives its one
+// error line alone.
+void validate(RunConfiguration& c, std::string_view source, std::vector<std::string>* warnings) {
+  std::vector<std::string> found;
+  check_all(c, source, &found);
+  for (std::string& w : found) emit_warning(warnings, std::move(w));
 }
 
 }  // namespace

@@ -242,7 +242,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     if (!sub.data.P.allFinite())
       throw std::invalid_argument(weights +
                                   " give no finite terminal cost (keep the weights "
-                                  "within 0..1e8, plausible <= 1e4)");
+                                  "within 0..1e12, plausible <= 1e4)");
     for (int idx : {m.position, m.velocity, m.angle, m.rate})
       if (idx >= 0) sub.data.idxbx.push_back(idx);
     sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
@@ -251,7 +251,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
       sub.qp.emplace(sub.data, N, settings);
     } catch (const std::invalid_argument& e) {
       // The solver's own words ("Riccati recursion broke down") do not say which setting.
-      throw std::invalid_argument(weights + " make the QP ill-posed (keep them within 0..1e8, " +
+      throw std::invalid_argument(weights + " make the QP ill-posed (keep them within 0..1e12, " +
                                   "plausible <= 1e4): " + e.what());
     }
     sub.stage = solver::make_stage_data(sub.data, N);

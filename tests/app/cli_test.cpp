@@ -303,7 +303,9 @@ TEST(Cli, SettingsOutsideTheirValidRangeAreRefusedNamingTheKeyAndTheRange) {
     EXPECT_EQ(o.exit_code, 1) << text << o.output;
     EXPECT_NE(o.output.find(key), std::string::npos) << text << " -> " << o.output;
     EXPECT_EQ(lines(o.output), 1u) << o.output;
-    if (key.front() == '[') EXPECT_NE(o.output.find("valid range"), std::string::npos) << o.output;
+    if (key.front() == '[') {
+      EXPECT_NE(o.output.find("valid range"), std::string::npos) << o.output;
+    }
   }
   // The Nyquist rule is the same for high- and low-pass: 1/(2T) = 50 Hz at 100 Hz.
   const Outcome hp =
@@ -434,7 +436,7 @@ max_jerk = 400.0
 [hexapod]
 base_radius = 1.0
 base_angles_deg = [-10, 10, 110, 130, 230, 250]
-neutral_leg_length = 1.3
+neutral_height = 1.2
 motion_reference_point = [0.0, 0.0, 0.6]
 park = [0, 0, -0.22, 0, 0, 0]
 )";
@@ -447,7 +449,7 @@ park = [0, 0, -0.22, 0, 0, 0]
   Outcome o = run("run --quiet --platform " + collinear.string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("platform joints are collinear"), std::string::npos) << o.output;
-  EXPECT_EQ(o.output.find("park pose"), std::string::npos) << o.output;
+  EXPECT_EQ(o.output.find("stroke"), std::string::npos) << o.output;  // not a stroke problem
   // All at one point.
   const fs::path point = write_config(
       "point", base + "platform_radius = 0.0\nplatform_angles_deg = [0, 60, 120, 180, 240, 300]\n" +

@@ -207,7 +207,7 @@ TEST(MpcStageLayout, HorizonAndBlockAreTimesRoundedToWholeControlPeriods) {
   EXPECT_EQ(mpc_stage_layout(none, 0.01).block_periods, 1);
   EXPECT_EQ(mpc_stage_layout(none, 0.01).stages, 100);
   MpcParameters one_stage = p;
-  one_stage.block_time = 0.6;
+  one_stage.block_time = 0.8;  // 1.25 stages: rounds to 1
   EXPECT_THROW((void)mpc_stage_layout(one_stage, 0.01), std::invalid_argument);
 }
 
@@ -215,11 +215,10 @@ TEST(MpcCueing, WeightsThatBreakTheQpNameTheirSection) {
   // Past the configuration's range check (code that builds MpcParameters itself): the solver's
   // own words are replaced by the section whose weights broke it.
   MpcParameters p;
-  p.lateral.position = 1e300;
-  p.lateral.velocity = 1e300;
+  p.lateral.perceived_force = 1e30;  // what broke the Riccati recursion
   try {
     MpcCueing mpc(p, platform_preset("generic-mid"), 0.01);
-    FAIL() << "weights of 1e300 were accepted";
+    FAIL() << "weights of 1e30 were accepted";
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("[mpc.lateral] weights"), std::string::npos) << e.what();
   }

@@ -221,7 +221,7 @@ TEST(MpcCueing, RejectsInvalidParameters) {
   p.horizon_time = 0.0;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   p = MpcParameters{};
-  p.block_time = 0.6;  // one stage of the 1 s horizon
+  p.block_time = 0.8;  // 1.25 stages of the 1 s horizon: one
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   p.block_time = -0.05;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);

@@ -191,7 +191,15 @@ TEST(HexapodValidation, ClearErrors) {
     HexapodGeometry b = g;
     b.platform_joints.fill(Eigen::Vector3d::Zero());
     b.actuators.fill({0.5, 2.0, 1.0, 1.0, 1.0});
-    expect_invalid(b, "singular geometry");
+    expect_invalid(b, "platform joints all coincide");
+  }
+  {
+    // Platform joints on one line: nothing resists a roll about it (was reported as a stroke
+    // or singularity problem, which points the rig builder the wrong way).
+    HexapodGeometry b = g;
+    for (int i = 0; i < kLegs; ++i) b.platform_joints[i] = Eigen::Vector3d(0.1 * i - 0.25, 0, 0);
+    b.actuators.fill({0.5, 2.0, 1.0, 1.0, 1.0});
+    expect_invalid(b, "platform joints are collinear");
   }
   {
     HexapodGeometry b = g;
