@@ -601,7 +601,9 @@ std::string to_toml(const RunConfiguration& configuration) {
   RunConfiguration c = configuration;  // bindings() needs mutable storage; nothing is changed
   std::string out =
       "# mpcue run configuration. Every key is optional: a missing key keeps its default.\n"
-      "# SI units (m, s, rad); cut-offs in Hz where the key says so.\n";
+      "# SI units (m, s, rad); cut-offs in Hz where the key says so.\n"
+      "# Each number's comment gives its valid range (a value outside is refused) and where\n"
+      "# given its plausible range (a value outside runs, with a warning on standard error).\n";
   std::string section;
   for (const Binding& b : bindings(c)) {
     if (b.section != section) {
