@@ -233,7 +233,7 @@ TEST(DriveConfiguration, MaxGapIsAKeyWithARange) {
       (void)parse_configuration(bad, "c.toml");
       ADD_FAILURE() << bad;
     } catch (const ConfigError& e) {
-      EXPECT_NE(std::string(e.what()).find("input.max_gap"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find("[input] max_gap"), std::string::npos) << e.what();
     }
   }
 }
