@@ -97,10 +97,10 @@ class MotionServer {
   ServerSettings settings_;
   MotionCueingChain chain_;
   std::optional<MotionSupervisor> supervisor_;  // hexapods only
-  AntiAliasDecimator intake_;       // the valid samples since the last tick
-  SequenceFilter sequence_filter_;  // newest wins; follows a restarted sender
-  PauseDebounce pause_;             // the paused flag counts once it has lasted pause_after
-  VehicleSample last_sample_;       // the newest valid sample used
+  AntiAliasDecimator intake_;                   // the valid samples since the last tick
+  SequenceFilter sequence_filter_;              // newest wins; follows a restarted sender
+  PauseDebounce pause_;        // the paused flag counts once it has lasted pause_after
+  VehicleSample last_sample_;  // the newest valid sample used
   bool has_sample_ = false;
   double input_age_ = 0.0;  // s since the newest valid sample
   bool stale_ = true;
