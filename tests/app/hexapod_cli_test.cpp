@@ -100,15 +100,25 @@ TEST_P(HexapodRun, TorcsLogWithLegsInsideTheActuatorLimits) {
 
 INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod", "dim-hexapod"));
 
+// The MPC on dim-hexapod over double-s, run once for the tests that read it (empty on failure).
+const fs::path& mpc_on_dim_hexapod() {
+  static const fs::path out = [] {
+    const fs::path dir = fresh_dir("mpc_dim");
+    const Outcome o =
+        run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform "
+            "dim-hexapod --quiet --out " +
+            dir.string());
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    return o.exit_code == 0 ? dir : fs::path();
+  }();
+  return out;
+}
+
 TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
   // The MPC uses the whole Cartesian box, whose combined corners need legs beyond their strokes
   // (docs/platform.md, workspace): the envelope must intervene, and every leg stay inside.
-  const fs::path out = fresh_dir("mpc_dim");
-  const Outcome o =
-      run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform dim-hexapod "
-          "--quiet --out " +
-          out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const fs::path& out = mpc_on_dim_hexapod();
+  ASSERT_FALSE(out.empty());
   const auto cols = read_csv(out / "trajectory.csv");
   expect_legs_inside(cols, "dim-hexapod");
   const nlohmann::json m = read_json(out / "metrics.json");
@@ -127,12 +137,8 @@ TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {
   // kinematics of the pose columns written in the test (support/hexapod_truth.hpp) reproduces
   // the leg columns in every row; the platform's specific force and body rates follow from the
   // pose columns by rigid-body kinematics.
-  const fs::path out = fresh_dir("pose_of_legs");
-  const Outcome o =
-      run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform dim-hexapod "
-          "--quiet --out " +
-          out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.output;
+  const fs::path& out = mpc_on_dim_hexapod();
+  ASSERT_FALSE(out.empty());
   const auto cols = read_csv(out / "trajectory.csv");
   const mpcue::HexapodGeometry g = mpcue::hexapod_preset("dim-hexapod");
   const mpcue::PlatformLimits box = mpcue::platform_preset("dim-hexapod");

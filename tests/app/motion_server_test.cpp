@@ -19,6 +19,7 @@
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/on_the_wire.hpp"
 
 namespace mpcue {
 namespace {
@@ -39,18 +40,21 @@ VehicleSample turning_left(double t, double lateral = 3.0) {
   return s;
 }
 
-// The packet as a platform controller reads it: decoded from its bytes.
-native::OutputPacket on_the_wire(const native::OutputPacket& out) {
-  std::array<std::uint8_t, native::kOutputPacketSize> bytes{};
-  native::encode_output(out, bytes);
-  native::OutputPacket back;
-  EXPECT_EQ(native::decode_output(bytes, back), DecodeStatus::kOk);
-  return back;
-}
+using test_support::on_the_wire;
 
 MotionServer server(const std::string& platform, const std::string& algorithm = "washout") {
   return MotionServer(default_configuration(), algorithm, resolve_platform_description(platform),
                       ServerSettings{});
+}
+
+// A steady left turn for `ticks` ticks from tick k (advanced), every packet marked `paused`.
+void turn_left_for(MotionServer& s, int& k, int ticks, bool paused) {
+  for (int i = 0; i < ticks; ++i, ++k) {
+    VehicleSample v = turning_left(0.01 * k);
+    v.paused = paused;
+    s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+    (void)s.tick(0.01 * k);
+  }
 }
 
 TEST(MotionServer, SustainedLeftTurnIsCuedAndStalePacketsAreDropped) {
@@ -133,14 +137,7 @@ TEST(MotionServer, WatchdogWashesOutThenTheHexapodParksAndResumes) {
 TEST(MotionServer, PausedFlagParksAndOperatorCommandsAreObeyed) {
   MotionServer s = server("generic-hexapod");
   int k = 0;
-  const auto run = [&](int ticks, bool paused) {
-    for (int i = 0; i < ticks; ++i, ++k) {
-      VehicleSample v = turning_left(0.01 * k);
-      v.paused = paused;
-      s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
-      (void)s.tick(0.01 * k);
-    }
-  };
+  const auto run = [&](int ticks, bool paused) { turn_left_for(s, k, ticks, paused); };
   run(400, false);
   ASSERT_EQ(s.state(), MotionState::kCueing);
   run(51, true);  // a pause held past pause_after (0.5 s)
@@ -395,14 +392,7 @@ TEST(MotionServer, APausedFlickerLeavesTheCueingAsItWasAndAHeldPauseParks) {
   // A pause that lasts: parked after pause_after, not before.
   MotionServer s = server("generic-hexapod");
   int k = 0;
-  const auto run = [&](int ticks, bool paused) {
-    for (int i = 0; i < ticks; ++i, ++k) {
-      VehicleSample v = turning_left(0.01 * k);
-      v.paused = paused;
-      s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
-      (void)s.tick(0.01 * k);
-    }
-  };
+  const auto run = [&](int ticks, bool paused) { turn_left_for(s, k, ticks, paused); };
   run(400, false);
   ASSERT_EQ(s.state(), MotionState::kCueing);
   run(49, true);  // 0.49 s

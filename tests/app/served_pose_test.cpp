@@ -12,17 +12,12 @@
 #include "mpcue/app/motion_server.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "support/hexapod_truth.hpp"
+#include "support/on_the_wire.hpp"
 
 namespace mpcue {
 namespace {
 
-native::OutputPacket on_the_wire(const native::OutputPacket& out) {
-  std::array<std::uint8_t, native::kOutputPacketSize> bytes{};
-  native::encode_output(out, bytes);
-  native::OutputPacket back;
-  EXPECT_EQ(native::decode_output(bytes, back), DecodeStatus::kOk);
-  return back;
-}
+using test_support::on_the_wire;
 
 // Lateral and longitudinal 5 g steps, alternating in sign, each held 1.5 s, at 20 m/s.
 VehicleSample five_g_steps(double t) {
