@@ -17,6 +17,7 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
       chain_(config.input_limits, config.preprocessing,
              make_algorithm(algorithm, config, platform.limits), platform.limits,
              config.sample_time),
+      platform_(platform.limits, platform.hexapod, config.sample_time),
       pause_(settings.pause_after, config.sample_time) {
   if (!(std::isfinite(settings.input_timeout) && settings.input_timeout > 0.0))
     throw std::invalid_argument("serve: input timeout must be finite and > 0 s");
@@ -28,10 +29,7 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
     throw std::invalid_argument(
         fmt::format("serve: --pause-after must be in [0, {:g}] s (the park-after time), got {:g}",
                     settings.park_after, settings.pause_after));
-  if (platform.hexapod) {
-    supervisor_.emplace(*platform.hexapod, config.sample_time);
-    last_command_ = supervisor_->envelope().command();
-  }
+  last_command_ = platform_.command();
 }
 
 void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
@@ -55,7 +53,7 @@ void MotionServer::receive(std::span<const std::uint8_t> datagram) noexcept {
 }
 
 MotionState MotionServer::state() const noexcept {
-  if (supervisor_) return supervisor_->state();
+  if (platform_.has_hexapod()) return platform_.state();
   if (stopped_) return MotionState::kStopped;
   return parked_by_operator_ ? MotionState::kParked : MotionState::kCueing;
 }
@@ -90,34 +88,28 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
   if (paused) status |= native::kInputPaused;
   if (deadline_missed) status |= native::kDeadlineMissed;
 
-  if (!supervisor_) {
-    // A Cartesian platform has no park pose: neutral is its rest, and an emergency stop
-    // washes out to it and holds (the final limiter bounds every step).
-    const ChainTick& r = chain_.tick(input);
-    ActuatorCommand command;  // no legs
-    command.pose = r.command;
-    command.limited = r.limited;
-    out_ = native::make_output(++sequence_, t, command, state(), status);
-    remember(command, status);
-    return out_;
+  // A Cartesian platform has no park pose: neutral is its rest, and an emergency stop washes
+  // out to it and holds (the final limiter bounds every step). A hexapod starts and parks
+  // through its supervisor.
+  if (platform_.has_hexapod()) {
+    const bool want_cueing = fresh && !paused && !parked_by_operator_ && !stopped_;
+    if (platform_.state() == MotionState::kParked && want_cueing) platform_.request_start();
+    const bool starting_or_cueing =
+        platform_.state() == MotionState::kCueing || platform_.state() == MotionState::kStarting;
+    if (starting_or_cueing && (paused || parked_by_operator_ || input_age_ > settings_.park_after))
+      platform_.request_park();
   }
-
-  MotionSupervisor& machine = *supervisor_;
-  const bool want_cueing = fresh && !paused && !parked_by_operator_ && !stopped_;
-  if (machine.state() == MotionState::kParked && want_cueing) machine.request_start();
-  const bool starting_or_cueing =
-      machine.state() == MotionState::kCueing || machine.state() == MotionState::kStarting;
-  if (starting_or_cueing && (paused || parked_by_operator_ || input_age_ > settings_.park_after))
-    machine.request_park();
-  // The chain runs only while cueing, from neutral at rest where the start ramp ends.
-  const PlatformCommand* cueing = nullptr;
-  if (machine.state() == MotionState::kCueing) {
-    cueing = &chain_.tick(input).command;
+  // The chain runs only while the platform takes its command (a hexapod: from neutral at rest,
+  // where the start ramp ends).
+  const ChainTick* cued = nullptr;
+  if (platform_.accepts_command()) {
+    cued = &chain_.tick(input);
   } else {
     chain_.reset();
   }
-  const ActuatorCommand& command = machine.tick(cueing);
-  out_ = native::make_output(++sequence_, t, command, machine.state(), status);
+  const ActuatorCommand& command =
+      cued ? platform_.tick(&cued->command, cued->limited) : platform_.tick(nullptr);
+  out_ = native::make_output(++sequence_, t, command, state(), status);
   remember(command, status);
   return out_;
 }
@@ -146,7 +138,7 @@ AxisState carry_forward(double p, double v, double a, double tau) noexcept {
 const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noexcept {
   tau = std::isfinite(tau) ? std::clamp(tau, 0.0, chain_.sample_time()) : 0.0;
   ActuatorCommand c = last_command_;
-  const bool in_box = !supervisor_ || last_state_ == MotionState::kCueing;
+  const bool in_box = !platform_.has_hexapod() || last_state_ == MotionState::kCueing;
   for (std::size_t i = 0; i < c.pose.axes.size(); ++i) {
     AxisState& s = c.pose.axes[i];
     s = carry_forward(s.position, s.velocity, s.acceleration, tau);
@@ -156,11 +148,11 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
       s.velocity = std::clamp(s.velocity, -l.max_velocity, l.max_velocity);
     }
   }
-  if (supervisor_) {
+  if (const ActuatorEnvelope* envelope = platform_.envelope()) {
     for (std::size_t i = 0; i < c.legs.size(); ++i) {
       LegState& leg = c.legs[i];
       const AxisState n = carry_forward(leg.length, leg.velocity, leg.acceleration, tau);
-      const ActuatorLimits& l = supervisor_->envelope().leg(static_cast<int>(i)).limits();
+      const ActuatorLimits& l = envelope->leg(static_cast<int>(i)).limits();
       leg.length = std::clamp(n.position, l.min_length, l.max_length);
       leg.velocity = std::clamp(n.velocity, -l.max_velocity, l.max_velocity);
     }
@@ -168,7 +160,7 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
     // not a separate extrapolation of the last pose; kept when it cannot be found.
     bool found = false;
     const PlatformCommand legs_pose =
-        supervisor_->envelope().kinematics().command(c.legs, pose_of(c.pose), &found);
+        envelope->kinematics().command(c.legs, pose_of(c.pose), &found);
     if (found) c.pose = legs_pose;
   }
   out_ = native::make_output(++sequence_, t, c, last_state_,
@@ -178,18 +170,18 @@ const native::OutputPacket& MotionServer::extrapolate(double t, double tau) noex
 
 void MotionServer::request_park() noexcept {
   parked_by_operator_ = true;
-  if (supervisor_) supervisor_->request_park();
+  platform_.request_park();
 }
 
 void MotionServer::request_resume() noexcept {
   parked_by_operator_ = false;
   stopped_ = false;
-  if (supervisor_ && supervisor_->state() == MotionState::kStopped) supervisor_->request_park();
+  if (platform_.state() == MotionState::kStopped) platform_.request_park();
 }
 
 void MotionServer::emergency_stop() noexcept {
   stopped_ = true;
-  if (supervisor_) supervisor_->emergency_stop();
+  platform_.emergency_stop();
 }
 
 }  // namespace mpcue

@@ -8,7 +8,9 @@
 
 #include "mpcue/cueing/classical_washout.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
+#include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/platform/limits.hpp"
+#include "mpcue/platform/platform_output.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 
 namespace mpcue {
@@ -44,8 +46,8 @@ std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
 
 namespace {
 
-solver::QpDump qp_dump(const MpcCueing& mpc, MpcSubsystemKind kind, std::size_t tick) {
-  const MpcCueing::QpView v = mpc.last_qp(kind);
+solver::QpDump qp_dump(const SolverDiagnostics& mpc, MpcSubsystemKind kind, std::size_t tick) {
+  const MpcQpView v = mpc.last_qp(kind);
   solver::QpDump d;
   d.data = *v.data;
   d.horizon = v.stages;
@@ -75,7 +77,8 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
   MotionCueingChain chain(cfg.input_limits, cfg.preprocessing,
                           make_algorithm(settings.algorithm, cfg, settings.platform),
                           settings.platform, cfg.sample_time);
-  const auto* mpc = dynamic_cast<const MpcCueing*>(&chain.algorithm());
+  // Solver statistics and QP dumps of an algorithm that solves QPs (the MPC).
+  const SolverDiagnostics* mpc = chain.algorithm().solver_diagnostics();
   // The oracle needs the pre-processed future: one pass of validation and pre-processing first.
   std::vector<CueingReference> future;
   if (mpc && cfg.mpc.prediction == ReferencePrediction::kOracle) {
@@ -94,8 +97,9 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
   VestibularSystem reference_perception(vestibular, cfg.sample_time);
   VestibularSystem platform_perception(vestibular, cfg.sample_time);
 
-  std::optional<ActuatorEnvelope> envelope;
-  if (settings.hexapod) envelope.emplace(*settings.hexapod, cfg.sample_time);
+  // The same tail as serve's, cueing from neutral from the first tick (no rig to start).
+  PlatformOutput output(settings.platform, settings.hexapod, cfg.sample_time,
+                        PlatformStart::kCueing);
 
   RunResult result;
   result.drive_name = drive.name;
@@ -138,15 +142,13 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
     // The unscaled vehicle as the driver would feel it in the car: the validated sample (a kerb
     // spike the chain clipped is not a motion the platform is asked to feel either).
     r.vehicle_at_head = vehicle_motion_at_head(r.chain.vehicle, cfg.evaluation.head_offset);
-    if (envelope) {
-      const ActuatorCommand& a = envelope->limit(r.chain.command);
+    const ActuatorCommand& a = output.tick(&r.chain.command, r.chain.limited);
+    r.platform = a.pose;
+    if (output.has_hexapod()) {
       r.legs = a.legs;
       r.actuator_limited = a.limited;
       r.legs_within_limits = inside(*settings.hexapod, a.legs);
       if (!r.legs_within_limits) ++result.actuator_violations;
-      r.platform = a.pose;
-    } else {
-      r.platform = r.chain.command;
     }
     r.platform_at_head = platform_motion_at_head(r.platform);
     r.perceived_vehicle = vehicle_perception.step(r.vehicle_at_head.specific_force,
@@ -170,7 +172,7 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
   }
   result.input_counters = chain.input_counters();
   result.limit_hits = chain.limit_hits();
-  if (envelope) result.actuator_hits = envelope->hits();
+  if (output.has_hexapod()) result.actuator_hits = output.interventions();
   return result;
 }
 

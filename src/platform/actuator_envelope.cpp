@@ -103,9 +103,8 @@ void ActuatorEnvelope::reset() noexcept { (void)reset(PoseVector::Zero()); }
 
 bool ActuatorEnvelope::reset(const PoseVector& pose) noexcept {
   hits_ = {};
-  intervening_.fill(false);
+  counter_.reset();
   braked_ = false;
-  any_intervening_ = false;
   const LegVector L = kinematics_.leg_lengths(pose);
   bool ok = pose.allFinite();
   for (int i = 0; i < kLegs && ok; ++i) ok = legs_[i].within_limits({L[i], 0.0, 0.0});
@@ -174,7 +173,8 @@ const ActuatorCommand& ActuatorEnvelope::limit(const PlatformCommand& desired) n
       continue;
     }
     // Re-joining after an intervention must not step the acceleration by more than J T.
-    const bool rejoining = intervening_[i] || braked_;  // altered or braked last tick
+    const bool rejoining =
+        counter_.altered(static_cast<std::size_t>(i)) || braked_;  // altered or braked last tick
     const bool smooth = !rejoining || std::abs(d[i].acceleration - s.acceleration) <=
                                           l.max_jerk * T_ * (1.0 + 1e-9);
     if (smooth && env.within_limits(d[i]) && env.reachable(s, d[i]) && env.viable(d[i])) {
@@ -189,8 +189,9 @@ const ActuatorCommand& ActuatorEnvelope::limit(const PlatformCommand& desired) n
   }
   command_.legs = next;
   braked_ = false;
-  count(altered, !valid);
-  update_pose(any_intervening_ ? nullptr : &desired);
+  counter_.count(altered, {hits_.leg_ticks, hits_.leg_episodes, hits_.ticks, hits_.episodes});
+  if (!valid) ++hits_.invalid_ticks;
+  update_pose(counter_.altered() ? nullptr : &desired);
   return command_;
 }
 
@@ -223,24 +224,6 @@ void ActuatorEnvelope::update_pose(const PlatformCommand* unaltered) noexcept {
     ++hits_.forward_kinematics_failures;
     for (AxisState& a : command_.pose.axes) a.velocity = a.acceleration = 0.0;
   }
-}
-
-void ActuatorEnvelope::count(const std::array<bool, kLegs>& altered, bool invalid) noexcept {
-  bool any = false;
-  for (int i = 0; i < kLegs; ++i) {
-    if (altered[i]) {
-      ++hits_.leg_ticks[i];
-      if (!intervening_[i]) ++hits_.leg_episodes[i];
-      any = true;
-    }
-    intervening_[i] = altered[i];
-  }
-  if (any) {
-    ++hits_.ticks;
-    if (!any_intervening_) ++hits_.episodes;
-  }
-  any_intervening_ = any;
-  if (invalid) ++hits_.invalid_ticks;
 }
 
 }  // namespace mpcue

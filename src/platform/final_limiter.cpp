@@ -107,32 +107,14 @@ PlatformCommand FinalLimiter::limit(const PlatformCommand& desired) noexcept {
       altered[i] = true;
     }
   }
-  count(altered, !finite);
+  counter_.count(altered, {hits_.axis_ticks, hits_.axis_episodes, hits_.ticks, hits_.episodes});
+  if (!finite) ++hits_.invalid_ticks;
   return command();
-}
-
-void FinalLimiter::count(const std::array<bool, kAxes>& altered, bool invalid) noexcept {
-  bool any = false;
-  for (int i = 0; i < kAxes; ++i) {
-    if (altered[i]) {
-      ++hits_.axis_ticks[i];
-      if (!intervening_[i]) ++hits_.axis_episodes[i];
-      any = true;
-    }
-    intervening_[i] = altered[i];
-  }
-  if (any) {
-    ++hits_.ticks;
-    if (!any_intervening_) ++hits_.episodes;
-  }
-  if (invalid) ++hits_.invalid_ticks;
-  any_intervening_ = any;
 }
 
 void FinalLimiter::reset() noexcept {
   for (AxisLimiter& a : axes_) a.reset();
-  intervening_ = {};
-  any_intervening_ = false;
+  counter_.reset();
   hits_ = LimitHits{};
 }
 

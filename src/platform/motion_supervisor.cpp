@@ -92,6 +92,13 @@ void MotionSupervisor::emergency_stop() noexcept {
   if (state_ != MotionState::kStopped) state_ = MotionState::kEmergencyStop;
 }
 
+void MotionSupervisor::cue_from_neutral() noexcept {
+  envelope_.reset();
+  ramp_time_ = 0.0;
+  without_input_ = 0.0;
+  state_ = MotionState::kCueing;
+}
+
 const ActuatorCommand& MotionSupervisor::tick(const PlatformCommand* cueing) noexcept {
   switch (state_) {
     case MotionState::kParked:

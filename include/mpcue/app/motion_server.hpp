@@ -8,8 +8,8 @@
 //               restarted sender followed again) -> anti-alias filter (AntiAliasDecimator: a
 //               sender faster than the control rate does not alias; one packet per tick passes
 //               unchanged)
-//   tick     -> watchdog -> cueing chain -> (hexapod: start/park/stop machine, actuator envelope)
-//            -> output packet (docs/protocol.md)
+//   tick     -> watchdog -> cueing chain -> platform output stage (PlatformOutput: a hexapod's
+//               start/park/stop machine and actuator envelope) -> output packet (docs/protocol.md)
 //
 // Watchdog: no valid input for `input_timeout` -> the chain is fed the last sample marked
 // paused, so the cueing algorithm washes the platform out to neutral; a hexapod then parks
@@ -30,7 +30,7 @@
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/io/native_protocol.hpp"
 #include "mpcue/io/telemetry_adapter.hpp"
-#include "mpcue/platform/motion_supervisor.hpp"
+#include "mpcue/platform/platform_output.hpp"
 #include "mpcue/vehicle/anti_alias_decimator.hpp"
 
 namespace mpcue {
@@ -85,7 +85,7 @@ class MotionServer {
 
   [[nodiscard]] MotionState state() const noexcept;
   [[nodiscard]] bool input_stale() const noexcept { return stale_; }
-  [[nodiscard]] bool has_hexapod() const noexcept { return supervisor_.has_value(); }
+  [[nodiscard]] bool has_hexapod() const noexcept { return platform_.has_hexapod(); }
   [[nodiscard]] const ServerCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MotionCueingChain& chain() const noexcept { return chain_; }
   [[nodiscard]] double sample_time() const noexcept { return chain_.sample_time(); }
@@ -96,11 +96,11 @@ class MotionServer {
   std::unique_ptr<TelemetryAdapter> adapter_;
   ServerSettings settings_;
   MotionCueingChain chain_;
-  std::optional<MotionSupervisor> supervisor_;  // hexapods only
-  AntiAliasDecimator intake_;                   // the valid samples since the last tick
-  SequenceFilter sequence_filter_;              // newest wins; follows a restarted sender
-  PauseDebounce pause_;        // the paused flag counts once it has lasted pause_after
-  VehicleSample last_sample_;  // the newest valid sample used
+  PlatformOutput platform_;         // the tail offline runs use too
+  AntiAliasDecimator intake_;       // the valid samples since the last tick
+  SequenceFilter sequence_filter_;  // newest wins; follows a restarted sender
+  PauseDebounce pause_;             // the paused flag counts once it has lasted pause_after
+  VehicleSample last_sample_;       // the newest valid sample used
   bool has_sample_ = false;
   double input_age_ = 0.0;  // s since the newest valid sample
   bool stale_ = true;

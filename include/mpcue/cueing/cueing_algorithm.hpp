@@ -21,6 +21,8 @@ struct CueingReference {
   bool paused = false;
 };
 
+class SolverDiagnostics;  // solver_diagnostics.hpp
+
 class CueingAlgorithm {
  public:
   virtual ~CueingAlgorithm() = default;
@@ -40,6 +42,12 @@ class CueingAlgorithm {
   /// prediction (Preprocessor::predict). They arrive through preview() before step().
   [[nodiscard]] virtual std::size_t prediction_length() const noexcept { return 0; }
   [[nodiscard]] virtual double prediction_transient_time() const noexcept { return 0.0; }
+  /// The solver's diagnostics of an algorithm that solves optimisation problems (the MPC), so
+  /// that runs and reports need not know the algorithm's type; nullptr for one that solves none
+  /// (the washout). Valid as long as the algorithm.
+  [[nodiscard]] virtual const SolverDiagnostics* solver_diagnostics() const noexcept {
+    return nullptr;
+  }
 };
 
 }  // namespace mpcue

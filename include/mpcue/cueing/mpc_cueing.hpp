@@ -14,6 +14,7 @@
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
+#include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 
 namespace mpcue {
@@ -92,23 +93,7 @@ struct MpcStageLayout {
 inline constexpr int kMaxMpcStages = 200;
 inline constexpr int kMaxMpcHorizonPeriods = 20000;
 
-/// What one tick of the MPC did.
-struct MpcTickStatistics {
-  std::array<int, kMpcSubsystems> iterations{};
-  std::array<solver::Status, kMpcSubsystems> status{};
-  std::array<bool, kMpcSubsystems> fallback{};
-  double solve_time_s = 0.0;  ///< all four QPs and their set-up, wall clock
-};
-
-struct MpcCounters {
-  std::uint64_t ticks = 0;
-  std::uint64_t fallbacks = 0;             ///< subsystem-ticks on the shifted plan or braking
-  std::uint64_t braking_fallbacks = 0;     ///< of those, with no previous plan to shift
-  std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
-  std::uint64_t time_limit_hits = 0;
-};
-
-class MpcCueing final : public CueingAlgorithm {
+class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
  public:
   /// Set-up (allocates, throws std::invalid_argument on invalid parameters).
   MpcCueing(const MpcParameters& parameters, const PlatformLimits& limits, double sample_time);
@@ -132,25 +117,18 @@ class MpcCueing final : public CueingAlgorithm {
   /// Warm start of the QPs from the shifted previous solution (on by default; off for
   /// benchmarks of cold solves).
   void set_warm_start(bool on) noexcept;
-  [[nodiscard]] const MpcTickStatistics& last_tick() const noexcept { return last_; }
-  [[nodiscard]] const MpcCounters& counters() const noexcept { return counters_; }
+  [[nodiscard]] const SolverDiagnostics* solver_diagnostics() const noexcept override {
+    return this;
+  }
+  [[nodiscard]] const MpcTickStatistics& last_tick() const noexcept override { return last_; }
+  [[nodiscard]] const MpcCounters& counters() const noexcept override { return counters_; }
   [[nodiscard]] const MpcParameters& parameters() const noexcept { return parameters_; }
   /// Stages of each QP and control periods per stage (from horizon_time and block_time).
   [[nodiscard]] int stages() const noexcept { return layout_.stages; }
   [[nodiscard]] const MpcStageLayout& layout() const noexcept { return layout_; }
 
-  /// The QP a subsystem solved last tick (for --dump-qp): its data, x0, stage data and solution.
-  struct QpView {
-    int stages;  ///< the QP's horizon in stages
-    /// The model at the control period (the QP's data holds it discretised at the stage length).
-    const MpcSubsystemModel* model;
-    const solver::LqProblemData* data;
-    const Eigen::VectorXd* x0;
-    const solver::StageData* stage;
-    const solver::Solution* solution;
-    const solver::Info* info;
-  };
-  [[nodiscard]] QpView last_qp(MpcSubsystemKind kind) const noexcept;
+  using QpView = MpcQpView;
+  [[nodiscard]] QpView last_qp(MpcSubsystemKind kind) const noexcept override;
 
  private:
   struct Subsystem;

@@ -24,6 +24,7 @@
 #include <cstdint>
 
 #include "mpcue/platform/hexapod.hpp"
+#include "mpcue/platform/intervention_counter.hpp"
 #include "mpcue/platform/platform.hpp"
 
 namespace mpcue {
@@ -132,15 +133,13 @@ class ActuatorEnvelope {
   /// towards the braking jerk when not).
   LegState intervene(int leg, const LegState& target, double frequency) const noexcept;
   void update_pose(const PlatformCommand* unaltered) noexcept;
-  void count(const std::array<bool, kLegs>& altered, bool invalid) noexcept;
 
   HexapodKinematics kinematics_;
   double T_;
   EnvelopeConfig config_;
   std::array<LegEnvelope, kLegs> legs_{};
-  std::array<bool, kLegs> intervening_{};  // altered last tick: counts episodes, re-joins smoothly
-  bool braked_ = false;                    // the last tick braked every leg: all re-join smoothly
-  bool any_intervening_ = false;
+  InterventionCounter<kLegs> counter_;  // altered last tick: counts episodes, re-joins smoothly
+  bool braked_ = false;                 // the last tick braked every leg: all re-join smoothly
   ActuatorCommand command_;
   ActuatorHits hits_;
 };

@@ -12,6 +12,7 @@
 #include <cstdint>
 
 #include "mpcue/platform/braking_envelope.hpp"
+#include "mpcue/platform/intervention_counter.hpp"
 #include "mpcue/platform/platform.hpp"
 
 namespace mpcue {
@@ -108,8 +109,10 @@ class FinalLimiter {
   [[nodiscard]] PlatformCommand command() const noexcept;
   [[nodiscard]] const LimitHits& hits() const noexcept { return hits_; }
   /// Whether the last tick altered axis `a` / any axis.
-  [[nodiscard]] bool intervened(Axis a) const noexcept { return intervening_[static_cast<int>(a)]; }
-  [[nodiscard]] bool intervened() const noexcept { return any_intervening_; }
+  [[nodiscard]] bool intervened(Axis a) const noexcept {
+    return counter_.altered(static_cast<std::size_t>(a));
+  }
+  [[nodiscard]] bool intervened() const noexcept { return counter_.altered(); }
 
   [[nodiscard]] const PlatformLimits& limits() const noexcept { return limits_; }
   [[nodiscard]] double sample_time() const noexcept { return sample_time_; }
@@ -118,13 +121,10 @@ class FinalLimiter {
   }
 
  private:
-  void count(const std::array<bool, kAxes>& altered, bool invalid) noexcept;
-
   PlatformLimits limits_;
   double sample_time_;
   std::array<AxisLimiter, kAxes> axes_{};
-  std::array<bool, kAxes> intervening_{};
-  bool any_intervening_ = false;
+  InterventionCounter<kAxes> counter_;
   LimitHits hits_{};
 };
 

@@ -53,6 +53,10 @@ class MotionSupervisor {
   void request_start() noexcept;   ///< kParked -> kStarting; ignored otherwise
   void request_park() noexcept;    ///< kStarting, kCueing, kStopped -> kParking
   void emergency_stop() noexcept;  ///< any -> kEmergencyStop (kStopped stays)
+  /// Straight to kCueing, at rest at neutral, counts cleared: where a start ramp ends, without
+  /// it (an offline run, which has no rig to start). From then on tick() is the envelope's
+  /// limit() on every finite command.
+  void cue_from_neutral() noexcept;
 
   /// One tick. `cueing` is the cueing chain's command this tick (nullptr if none arrived); it is
   /// used only in kCueing. Real-time: no allocation, no exceptions, bounded time.

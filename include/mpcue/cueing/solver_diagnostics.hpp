@@ -1,0 +1,55 @@
+#pragma once
+// What a cueing algorithm that solves optimisation problems reports about its solver, reached
+// through CueingAlgorithm::solver_diagnostics() (nullptr for one that solves none, the
+// washout): per tick the iterations, status and solve time of its QPs, counts over the run, and
+// the last QPs themselves (for --dump-qp). For evaluation and debugging; reading it is
+// real-time safe, the dumps made from it are not.
+
+#include <array>
+#include <cstdint>
+
+#include "mpcue/cueing/mpc_model.hpp"
+#include "mpcue/solver/riccati_qp.hpp"
+
+namespace mpcue {
+
+/// What one tick of the MPC did.
+struct MpcTickStatistics {
+  std::array<int, kMpcSubsystems> iterations{};
+  std::array<solver::Status, kMpcSubsystems> status{};
+  std::array<bool, kMpcSubsystems> fallback{};
+  double solve_time_s = 0.0;  ///< all four QPs and their set-up, wall clock
+};
+
+struct MpcCounters {
+  std::uint64_t ticks = 0;
+  std::uint64_t fallbacks = 0;             ///< subsystem-ticks on the shifted plan or braking
+  std::uint64_t braking_fallbacks = 0;     ///< of those, with no previous plan to shift
+  std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
+  std::uint64_t time_limit_hits = 0;
+};
+
+/// The QP a subsystem solved last tick (for --dump-qp): its data, x0, stage data and solution.
+struct MpcQpView {
+  int stages;  ///< the QP's horizon in stages
+  /// The model at the control period (the QP's data holds it discretised at the stage length).
+  const MpcSubsystemModel* model;
+  const solver::LqProblemData* data;
+  const Eigen::VectorXd* x0;
+  const solver::StageData* stage;
+  const solver::Solution* solution;
+  const solver::Info* info;
+};
+
+class SolverDiagnostics {
+ public:
+  virtual ~SolverDiagnostics() = default;
+  /// What the last tick's solves did.
+  [[nodiscard]] virtual const MpcTickStatistics& last_tick() const noexcept = 0;
+  /// Counts since set-up or the last reset.
+  [[nodiscard]] virtual const MpcCounters& counters() const noexcept = 0;
+  /// The QP subsystem `kind` solved last tick.
+  [[nodiscard]] virtual MpcQpView last_qp(MpcSubsystemKind kind) const noexcept = 0;
+};
+
+}  // namespace mpcue
