@@ -1,0 +1,63 @@
+#pragma once
+// The QP the Riccati solver solves (docs/solver.md):
+//
+//   minimise  sum_{k=0}^{N-1} [ 1/2 x_k'Q x_k + x_k'S u_k + 1/2 u_k'R u_k + q_k'x_k + r_k'u_k ]
+//             + 1/2 x_N'P x_N + p'x_N
+//   s.t.      x_{k+1} = A x_k + B u_k + c,            x_0 given,
+//             lbu_k <= u_k <= ubu_k                    k = 0..N-1,
+//             lbx_k <= x_k[idxbx] <= ubx_k             k = 1..N   (a chosen subset of states),
+//             lg_k  <= Cg x_k + Dg u_k <= ug_k         k = 0..N-1 (a few general rows).
+//
+// Split in what is fixed at set-up (LqProblemData: dimensions, dynamics, quadratic cost, which
+// rows are constrained) and what changes every tick (StageData: linear terms and bounds).
+
+#include <Eigen/Dense>
+#include <vector>
+
+namespace mpcue::solver {
+
+/// Capacities of the fixed-size blocks the solver works with (stack-allocated Eigen matrices).
+inline constexpr int kMaxStates = 12;
+inline constexpr int kMaxInputs = 4;
+inline constexpr int kMaxGeneralConstraints = 6;
+
+/// The time-invariant part of the problem. Sizes: A nx*nx, B nx*nu, c nx, Q nx*nx, S nx*nu,
+/// R nu*nu, P nx*nx, Cg ng*nx, Dg ng*nu. Q and P symmetric positive semidefinite, R symmetric
+/// positive definite (the solver does not check semidefiniteness of Q and P; R is checked).
+struct LqProblemData {
+  Eigen::MatrixXd A, B;
+  Eigen::VectorXd c;
+  Eigen::MatrixXd Q, S, R, P;
+  /// State components that carry bounds at k = 1..N (0-based, strictly increasing).
+  std::vector<int> idxbx;
+  /// General stage constraints lg_k <= Cg x_k + Dg u_k <= ug_k, k = 0..N-1 (ng rows, may be 0).
+  Eigen::MatrixXd Cg, Dg;
+
+  [[nodiscard]] int nx() const { return static_cast<int>(A.rows()); }
+  [[nodiscard]] int nu() const { return static_cast<int>(B.cols()); }
+  [[nodiscard]] int nbx() const { return static_cast<int>(idxbx.size()); }
+  [[nodiscard]] int ng() const { return static_cast<int>(Cg.rows()); }
+  /// Throws std::invalid_argument with a clear message if sizes or values are inconsistent.
+  void validate() const;
+};
+
+/// The time-varying part, stage-wise arrays. Build it with make_stage_data() (correct sizes, zero
+/// linear terms, infinite bounds) and overwrite in place every tick: solve() never resizes.
+struct StageData {
+  std::vector<Eigen::VectorXd> q;         ///< q_k, k = 0..N-1 (size nx; q_0 is irrelevant)
+  std::vector<Eigen::VectorXd> r;         ///< r_k, k = 0..N-1 (size nu)
+  Eigen::VectorXd p;                      ///< terminal linear term (size nx)
+  std::vector<Eigen::VectorXd> lbu, ubu;  ///< k = 0..N-1 (size nu)
+  std::vector<Eigen::VectorXd> lbx, ubx;  ///< k = 0..N (size nbx); entry 0 is ignored (x_0 given)
+  std::vector<Eigen::VectorXd> lg, ug;    ///< k = 0..N-1 (size ng)
+};
+
+/// Sized StageData for a problem: zero linear terms, all bounds +-infinity.
+StageData make_stage_data(const LqProblemData& data, int horizon);
+
+/// Objective of a trajectory (x: N+1 entries, u: N entries), evaluated directly from the data.
+double evaluate_objective(const LqProblemData& data, const StageData& stage,
+                          const std::vector<Eigen::VectorXd>& x,
+                          const std::vector<Eigen::VectorXd>& u);
+
+}  // namespace mpcue::solver

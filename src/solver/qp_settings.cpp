@@ -1,0 +1,25 @@
+// Names of the solver statuses (for logs and metrics.json).
+
+#include "mpcue/solver/qp_settings.hpp"
+
+namespace mpcue::solver {
+
+const char* to_string(Status status) {
+  switch (status) {
+    case Status::kSolved:
+      return "solved";
+    case Status::kMaxIterations:
+      return "max_iterations";
+    case Status::kInfeasible:
+      return "infeasible";
+    case Status::kTimeLimit:
+      return "time_limit";
+    case Status::kInvalidInput:
+      return "invalid_input";
+    case Status::kNumericalError:
+      return "numerical_error";
+  }
+  return "unknown";
+}
+
+}  // namespace mpcue::solver
