@@ -1,8 +1,8 @@
 #pragma once
 // Private interface between RiccatiQpSolver and its size-specialised interior-point cores
-// (src/solver/riccati_core_impl.hpp). The core is chosen once at set-up from (nx, nu): the shapes
-// the MCA uses get compile-time block sizes (Eigen unrolls and vectorises the small products),
-// every other shape the generic run-time-size core with fixed capacities.
+// (src/solver/riccati_core_data.hpp and its parts). The core is chosen once at set-up from (nx,
+// nu): the shapes the MCA uses get compile-time block sizes (Eigen unrolls and vectorises the small
+// products), every other shape the generic run-time-size core with fixed capacities.
 
 #include <memory>
 

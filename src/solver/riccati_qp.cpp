@@ -1,5 +1,6 @@
 // RiccatiQpSolver: set-up and the public wrappers. The interior-point iterations live in
-// src/solver/riccati_core_impl.hpp (templated on the block sizes); see docs/solver.md.
+// Core<NX, NU> (src/solver/riccati_core_data.hpp and its parts, templated on the block sizes);
+// see docs/solver.md.
 
 #include "mpcue/solver/riccati_qp.hpp"
 

@@ -1,0 +1,253 @@
+#pragma once
+// The interior-point core's class: block types, time-invariant data, work space, set-up.
+// Templated on the block sizes (NX, NU): compile-time sizes for the MCA shapes, Eigen::Dynamic
+// (with the fixed capacities kMaxStates / kMaxInputs) for everything else. Its member functions
+// are defined in the parts, as HPIPM separates them (docs/solver.md, "Source map"):
+//   riccati_kkt.hpp        factorise / solve the Riccati recursion of the Newton (KKT) system
+//   riccati_residuals.hpp  bound, dynamics and dual residuals; convergence test and merit
+//   riccati_start.hpp      input checks, rows, cold / warm starting points, warm-start storage,
+//                          the returned solution
+//   riccati_ipm.hpp        the iteration loop: predictor, corrector, Gondzio, step length
+// riccati_core_impl.hpp includes them all; riccati_core_{8x2,4x1,generic}.cpp instantiate it.
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <limits>
+#include <stdexcept>
+#include <vector>
+
+#include "riccati_core.hpp"
+
+namespace mpcue::solver::detail {
+
+constexpr double kInfinity = std::numeric_limits<double>::infinity();
+
+// Storage order Eigen requires for a (max) shape: 1 x n must be row-major, n x 1 column-major.
+constexpr int storage(int max_rows, int max_cols) {
+  return (max_rows == 1 && max_cols != 1) ? Eigen::RowMajor : Eigen::ColMajor;
+}
+template <int R, int C, int MR, int MC>
+using Mat = Eigen::Matrix<double, R, C, storage(MR, MC), MR, MC>;
+
+// Scalar loop on purpose: GCC 12 -Warray-bounds misreads Eigen's packet reductions on
+// fixed-capacity vectors as out-of-bounds reads.
+template <typename V>
+double inf_norm(const V& v) {
+  double r = 0.0;
+  for (Eigen::Index i = 0; i < v.size(); ++i) r = std::max(r, std::abs(v(i)));
+  return r;
+}
+
+template <int NX, int NU>
+class Core final : public CoreBase {
+ public:
+  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  static constexpr int MX = NX == Eigen::Dynamic ? kMaxStates : NX;
+  static constexpr int MU = NU == Eigen::Dynamic ? kMaxInputs : NU;
+  static constexpr int NZ = kFixed ? NX + NU : Eigen::Dynamic;
+  static constexpr int MZ = MX + MU;
+  static constexpr int MG = kMaxGeneralConstraints;
+  using VecX = Mat<NX, 1, MX, 1>;
+  using VecU = Mat<NU, 1, MU, 1>;
+  using VecG = Mat<Eigen::Dynamic, 1, MG, 1>;
+  using MatXX = Mat<NX, NX, MX, MX>;
+  using MatXU = Mat<NX, NU, MX, MU>;
+  using MatUX = Mat<NU, NX, MU, MX>;
+  using MatUU = Mat<NU, NU, MU, MU>;
+  using MatXZ = Mat<NX, NZ, MX, MZ>;
+  using MatZZ = Mat<NZ, NZ, MZ, MZ>;
+  using MatZX = Mat<NZ, NX, MZ, MX>;
+  using MatXUt = Mat<NX, NU, MX, MU>;
+  using MatGX = Mat<Eigen::Dynamic, NX, MG, MX>;
+  using MatGU = Mat<Eigen::Dynamic, NU, MG, MU>;
+
+  // The Riccati factorisation of one Newton matrix (depends on the barrier weights only):
+  //   P_N = P + Wx_N
+  //   for k = N-1 .. 0:
+  //     [Ruu Sux; Sux' Qxx] = [R_k S_k'; S_k Q_k] + [B A]' P_{k+1} [B A]      (R_k = R + W ...)
+  //     Ruu = L L',  Y = L^{-1} Sux,  K_k = -L^{-T} Y,  P_k = Qxx - Y'Y        (k >= 1)
+  // Linv = L^{-1} (lower triangular, nu x nu) is stored: Ruu^{-1} v = Linv' (Linv v) is two
+  // tiny fixed-size products in the solve passes instead of two triangular solves.
+  struct Factorisation {
+    std::vector<MatXX> P;     // k = 0..N (P_0 unused)
+    std::vector<MatUX> K;     // k = 0..N-1
+    std::vector<MatUU> Linv;  // k = 0..N-1
+    void resize(int n, int nx, int nu) {
+      P.assign(n + 1, MatXX::Zero(nx, nx));
+      K.assign(n, MatUX::Zero(nu, nx));
+      Linv.assign(n, MatUU::Identity(nu, nu));
+    }
+  };
+
+  Core(const LqProblemData& d, int horizon);
+  Status solve(const Eigen::VectorXd& x0, const StageData& st, Solution& out, const Settings& cfg,
+               Info& info) noexcept override;
+  void shift_warm_start() noexcept override;
+
+ private:
+  int N, nx, nu, nbx, ng, nc;
+  // Per-stage offsets of the one-sided rows inside a stage block of nc slots.
+  int off_lu, off_uu, off_lx, off_ux, off_lg, off_ug;
+
+  // Time-invariant data in fixed-size (or fixed-capacity) form.
+  MatXX A, Q, P;
+  MatXU B, S;
+  MatUX St;  // S'
+  MatUU R;
+  VecX c;
+  MatXZ BA;  // [B A]
+  // Explicit column-major transposes: Eigen's coefficient-based products vectorise along the
+  // columns of the left factor, so A'v, B'v and [B A]'M are cheaper with A', B', [B A]' stored.
+  MatXX At;
+  MatUX Bt;
+  MatZX BAt;
+  MatZZ Hcost;  // [R S'; S Q]
+  MatGX Cg;
+  MatGU Dg;
+  std::vector<int> idxbx;
+
+  Factorisation nominal;  // W = 0: precomputed once at set-up
+  Factorisation fact;     // current Newton matrix
+
+  // Iterate and work space, stage-wise.
+  std::vector<VecX> x, dx, pi, dpi, gq, s, rdx, dyn, cvec;
+  std::vector<VecU> u, du, gr, kff, rdu;
+  // Saved direction while a Gondzio corrector is tried.
+  std::vector<VecX> dx_keep, dpi_keep;
+  std::vector<VecU> du_keep;
+  // One-sided rows, flat: stage k occupies [k*nc, (k+1)*nc).
+  Eigen::VectorXd h, mask, t, lam, gz, rp, dt, dlam, dt_aff, dlam_aff, mvec, w, comp, tau, dt_keep,
+      dlam_keep;
+
+  // Warm start storage.
+  std::vector<VecX> xw, piw;
+  std::vector<VecU> uw;
+  std::vector<MatUX> Kw;
+  Eigen::VectorXd tw, lamw;
+  // Best iterate of the current solve.
+  std::vector<VecX> bx, bpi;
+  std::vector<VecU> bu;
+  Eigen::VectorXd bt, blam;
+
+  // Scalars of the current solve, shared by its parts.
+  int m = 0;                // finite one-sided rows
+  double gscale = 1.0;      // largest linear term (scale of the dual tolerance)
+  double mu_mean = 0.0;     // mean complementarity product t_i lam_i
+  double dual_scale = 1.0;  // max(gscale, largest multiplier)
+  double best_merit = kInfinity;
+  Info best_info;
+
+  // KKT system (riccati_kkt.hpp): factorise and solve the Newton step's Riccati recursion.
+  bool factorise(const Eigen::VectorXd* weights, Factorisation& f);
+  void solve_lq(const Factorisation& f, const VecX& x0, const std::vector<VecX>& b,
+                std::vector<VecX>& xo, std::vector<VecU>& uo, std::vector<VecX>& pio);
+  void base_gradient(const StageData& st);
+  void newton_gradient();
+  void direction(const VecX& zero);
+
+  // Residuals (riccati_residuals.hpp).
+  void constraint_values(const std::vector<VecX>& xs, const std::vector<VecU>& us,
+                         Eigen::VectorXd& out) const;
+  double dual_residual(const StageData& st);
+  double dynamics_residual(const VecX& x0);
+  void linear_term_scale(const StageData& st);
+  void residuals(const VecX& x0, const StageData& st, Info& info);
+  bool converged(const Settings& cfg, const Info& info) const;
+  double merit(const Settings& cfg, const Info& info) const;
+
+  // Rows, starting points, warm start and the solution (riccati_start.hpp).
+  Status check_input(const Eigen::VectorXd& x0, const StageData& st, const Solution& out) const;
+  void set_rows(const StageData& st);
+  void unconstrained_point(const VecX& x0, const StageData& st);
+  bool strictly_inside() const;
+  void accept_unconstrained(const VecX& x0, const StageData& st, Solution& out, Info& info);
+  void start_cold(const VecX& x0, const StageData& st, bool recompute);
+  void start_warm(const VecX& x0);
+  void start_slacks(double margin);
+  void write_solution(const StageData& st, Solution& out) const;
+  void store_warm();
+
+  // The iteration loop (riccati_ipm.hpp).
+  struct Step {
+    double alpha_aff, sigma, alpha_max;
+  };
+  Step newton_direction(const Settings& cfg, double mu, const VecX& zero);
+  double max_step(const Eigen::VectorXd& dtv, const Eigen::VectorXd& dlv) const;
+  void take_step(double alpha);
+  void save_best(const Info& info);
+  Status restore_best(const Settings& cfg, Info& info);
+};
+
+template <int NX, int NU>
+Core<NX, NU>::Core(const LqProblemData& d, int horizon) {
+  N = horizon;
+  nx = d.nx();
+  nu = d.nu();
+  if ((NX != Eigen::Dynamic && nx != NX) || (NU != Eigen::Dynamic && nu != NU)) {
+    throw std::invalid_argument("RiccatiQpSolver: core size mismatch");
+  }
+  nbx = d.nbx();
+  ng = d.ng();
+  nc = 2 * (nu + nbx + ng);
+  off_lu = 0;
+  off_uu = nu;
+  off_lx = 2 * nu;
+  off_ux = 2 * nu + nbx;
+  off_lg = 2 * nu + 2 * nbx;
+  off_ug = 2 * nu + 2 * nbx + ng;
+
+  A = d.A;
+  Q = d.Q;
+  P = d.P;
+  B = d.B;
+  S = d.S;
+  St = d.S.transpose();
+  R = d.R;
+  c = d.c;
+  BA.resize(nx, nu + nx);
+  BA.leftCols(nu) = d.B;
+  BA.rightCols(nx) = d.A;
+  At = d.A.transpose();
+  Bt = d.B.transpose();
+  BAt = BA.transpose();
+  Hcost.resize(nu + nx, nu + nx);
+  Hcost.topLeftCorner(nu, nu) = d.R;
+  Hcost.topRightCorner(nu, nx) = d.S.transpose();
+  Hcost.bottomLeftCorner(nx, nu) = d.S;
+  Hcost.bottomRightCorner(nx, nx) = d.Q;
+  Cg.resize(ng, nx);
+  Dg.resize(ng, nu);
+  if (ng > 0) {
+    Cg = d.Cg;
+    Dg = d.Dg;
+  }
+  idxbx = d.idxbx;
+
+  auto stage_vectors = [](auto& v, int count, int size) {
+    v.resize(count);
+    for (auto& e : v) e.setZero(size);
+  };
+  nominal.resize(N, nx, nu);
+  fact.resize(N, nx, nu);
+  for (auto* v : {&x, &dx, &rdx, &pi, &dpi, &gq, &s, &xw, &piw, &bx, &bpi, &dx_keep, &dpi_keep}) {
+    stage_vectors(*v, N + 1, nx);
+  }
+  stage_vectors(dyn, N, nx);
+  stage_vectors(cvec, N, nx);
+  for (auto& v : cvec) v = c;
+  for (auto* v : {&u, &du, &rdu, &gr, &kff, &uw, &bu, &du_keep}) stage_vectors(*v, N, nu);
+  Kw.assign(N, MatUX::Zero(nu, nx));
+  const int total = (N + 1) * nc;
+  for (Eigen::VectorXd* v :
+       {&h,    &mask, &t,  &lam,  &gz, &rp,   &dt,   &dlam, &dt_aff,  &dlam_aff,
+        &mvec, &w,    &tw, &lamw, &bt, &blam, &comp, &tau,  &dt_keep, &dlam_keep}) {
+    v->setZero(total);
+  }
+  if (!factorise(nullptr, nominal)) {
+    throw std::invalid_argument("RiccatiQpSolver: unconstrained Riccati recursion broke down");
+  }
+}
+
+}  // namespace mpcue::solver::detail
