@@ -15,7 +15,7 @@
 #include "mpcue/cueing/classical_washout.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
-#include "mpcue/io/vehicle_log.hpp"
+#include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 

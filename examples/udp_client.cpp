@@ -22,7 +22,7 @@
 #include <string>
 #include <thread>
 
-#include "mpcue/io/native_protocol.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
 
 namespace {
 

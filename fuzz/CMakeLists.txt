@@ -4,13 +4,13 @@
 # scripts/fuzz.sh builds and runs them for a bounded time.
 set(MPCUE_FUZZ_FLAGS -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer -g)
 add_library(mpcue_fuzz_parsers STATIC
-  ${PROJECT_SOURCE_DIR}/src/io/decode_status.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/native_protocol.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/telemetry_adapter.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/torcs.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/torcs_telemetry.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/forza_telemetry.cpp
-  ${PROJECT_SOURCE_DIR}/src/io/beamng_telemetry.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/decode_status.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/native_protocol.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/telemetry_adapter.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/torcs.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/torcs_telemetry.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/forza_telemetry.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/beamng_telemetry.cpp
   ${PROJECT_SOURCE_DIR}/src/platform/limits.cpp)
 target_include_directories(mpcue_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(mpcue_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE mpcue_warnings)

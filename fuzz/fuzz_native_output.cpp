@@ -7,7 +7,7 @@
 #include <cstring>
 #include <span>
 
-#include "mpcue/io/native_protocol.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   using namespace mpcue::native;

@@ -1,14 +1,14 @@
 #pragma once
 // The body shared by the libFuzzer targets of the telemetry decoders (fuzz_<format>.cpp, one per
-// decoder of mpcue/io/telemetry_adapter.hpp; docs/protocol.md, "Bad input and fuzzing"). Aborts
-// if an accepted sample is outside the documented bounds (check_sample) or a rejection touched
-// the output; ASan/UBSan catch every out-of-bounds read.
+// decoder of mpcue/telemetry/telemetry_adapter.hpp; docs/protocol.md, "Bad input and fuzzing").
+// Aborts if an accepted sample is outside the documented bounds (check_sample) or a rejection
+// touched the output; ASan/UBSan catch every out-of-bounds read.
 
 #include <cstdint>
 #include <cstdlib>
 #include <span>
 
-#include "mpcue/io/telemetry_adapter.hpp"
+#include "mpcue/telemetry/telemetry_adapter.hpp"
 
 namespace mpcue::fuzz {
 

@@ -49,5 +49,5 @@ if(TARGET test_app)
 endif()
 # The MPC model is checked against the evaluation chain's kinematics (independent code).
 if(TARGET test_cueing)
-  target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_io)
+  target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_logs)
 endif()

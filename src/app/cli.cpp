@@ -21,8 +21,8 @@
 #include "mpcue/app/run_report.hpp"
 #include "mpcue/app/serve.hpp"
 #include "mpcue/app/workspace_report.hpp"
-#include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 
 #include <unistd.h>

@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "mpcue/io/input_error.hpp"
+#include "mpcue/logs/input_error.hpp"
 #include "mpcue/vehicle/anti_alias_decimator.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 

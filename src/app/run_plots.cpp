@@ -3,7 +3,7 @@
 #include <fmt/format.h>
 
 #include "mpcue/app/run_report.hpp"
-#include "mpcue/io/plot.hpp"
+#include "mpcue/report/plot.hpp"
 
 namespace mpcue {
 namespace {

@@ -7,8 +7,8 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "mpcue/io/csv_table.hpp"
-#include "mpcue/io/input_error.hpp"
+#include "mpcue/logs/csv_table.hpp"
+#include "mpcue/logs/input_error.hpp"
 
 namespace mpcue {
 namespace {

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <stdexcept>
 
-#include "mpcue/io/input_error.hpp"
-#include "mpcue/io/plot.hpp"
+#include "mpcue/logs/input_error.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
+#include "mpcue/report/plot.hpp"
 
 namespace mpcue {
 namespace {

@@ -20,7 +20,7 @@
 #include "mpcue/app/configuration.hpp"
 #include "mpcue/app/offline_run.hpp"
 #include "mpcue/app/platform_file.hpp"
-#include "mpcue/io/input_error.hpp"
+#include "mpcue/logs/input_error.hpp"
 
 namespace mpcue {
 namespace {

@@ -35,9 +35,9 @@
 #include "mpcue/app/run_report.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/evaluation/metrics.hpp"
-#include "mpcue/io/native_protocol.hpp"
-#include "mpcue/io/vehicle_log.hpp"
+#include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
 
 namespace mpcue {
 namespace {

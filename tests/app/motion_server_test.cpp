@@ -15,7 +15,7 @@
 #include <random>
 #include <vector>
 
-#include "mpcue/io/vehicle_log.hpp"
+#include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "support/allocation_counter.hpp"

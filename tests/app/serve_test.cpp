@@ -26,8 +26,8 @@
 #include "app/loopback.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/app/serve.hpp"
-#include "mpcue/io/native_protocol.hpp"
 #include "mpcue/platform/limits.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
 
 namespace mpcue {
 namespace {

@@ -14,7 +14,7 @@
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/preprocessing.hpp"
-#include "mpcue/io/vehicle_log.hpp"
+#include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/perception/vestibular.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/signals/lti.hpp"

@@ -7,7 +7,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mpcue/io/vehicle_log.hpp"
+#include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {

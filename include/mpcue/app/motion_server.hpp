@@ -28,9 +28,9 @@
 #include "mpcue/app/input_guards.hpp"
 #include "mpcue/app/platform_file.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
-#include "mpcue/io/native_protocol.hpp"
-#include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
+#include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/anti_alias_decimator.hpp"
 
 namespace mpcue {

@@ -1,0 +1,184 @@
+#include "mpcue/telemetry/native_protocol.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "little_endian.hpp"
+#include "mpcue/platform/limits.hpp"
+
+namespace mpcue::native {
+
+namespace {
+
+using wire::read_f64;
+using wire::write_f64;
+
+Eigen::Vector3d read_vector(const std::uint8_t* p) noexcept {
+  return {read_f64(p), read_f64(p + 8), read_f64(p + 16)};
+}
+void write_vector(std::uint8_t* p, const Eigen::Vector3d& v) noexcept {
+  for (int i = 0; i < 3; ++i) write_f64(p + 8 * i, v[i]);
+}
+
+bool has_magic(std::span<const std::uint8_t> bytes, const std::array<std::uint8_t, 4>& magic) {
+  return std::equal(magic.begin(), magic.end(), bytes.begin());
+}
+
+// Size, magic, version: the checks every native packet shares.
+DecodeStatus check_frame(std::span<const std::uint8_t> bytes, std::size_t size,
+                         const std::array<std::uint8_t, 4>& magic) noexcept {
+  // A packet too short to hold a magic is "too short", not "bad magic".
+  if (bytes.size() < size) return DecodeStatus::kTooShort;
+  if (bytes.size() > size) return DecodeStatus::kTooLong;
+  if (!has_magic(bytes, magic)) return DecodeStatus::kBadMagic;
+  if (wire::read_u16(bytes.data() + 4) != kProtocolVersion) return DecodeStatus::kBadVersion;
+  return DecodeStatus::kOk;
+}
+
+}  // namespace
+
+void encode_input(const InputPacket& packet,
+                  std::span<std::uint8_t, kInputPacketSize> out) noexcept {
+  std::uint8_t* p = out.data();
+  std::copy(kInputMagic.begin(), kInputMagic.end(), p + kInMagic);
+  wire::write_u16(p + kInVersion, kProtocolVersion);
+  const VehicleSample& s = packet.sample;
+  std::uint16_t flags = 0;
+  if (s.paused) flags |= kPaused;
+  if (s.has_attitude) flags |= kHasAttitude;
+  if (s.has_angular_acceleration) flags |= kHasAngularAcceleration;
+  wire::write_u16(p + kInFlags, flags);
+  wire::write_u32(p + kInSequence, packet.sequence);
+  wire::write_u32(p + kInReserved, 0);
+  write_f64(p + kInTime, s.t);
+  write_vector(p + kInSpecificForce, s.specific_force);
+  write_vector(p + kInAngularVelocity, s.angular_velocity);
+  write_vector(p + kInVelocity, s.velocity);
+  write_vector(p + kInAngularAcceleration,
+               s.has_angular_acceleration ? s.angular_acceleration : Eigen::Vector3d::Zero());
+  write_vector(p + kInAttitude, s.has_attitude ? s.attitude : Eigen::Vector3d::Zero());
+}
+
+DecodeStatus decode_input(std::span<const std::uint8_t> bytes, InputPacket& out) noexcept {
+  if (const DecodeStatus frame = check_frame(bytes, kInputPacketSize, kInputMagic);
+      frame != DecodeStatus::kOk) {
+    return frame;
+  }
+  const std::uint8_t* p = bytes.data();
+  const std::uint16_t flags = wire::read_u16(p + kInFlags);
+  InputPacket packet;
+  packet.sequence = wire::read_u32(p + kInSequence);
+  VehicleSample& s = packet.sample;
+  s.t = read_f64(p + kInTime);
+  s.specific_force = read_vector(p + kInSpecificForce);
+  s.angular_velocity = read_vector(p + kInAngularVelocity);
+  s.velocity = read_vector(p + kInVelocity);
+  s.paused = (flags & kPaused) != 0;
+  s.has_attitude = (flags & kHasAttitude) != 0;
+  s.has_angular_acceleration = (flags & kHasAngularAcceleration) != 0;
+  // Fields the flags do not declare valid are zero, whatever the sender put there.
+  if (s.has_angular_acceleration) s.angular_acceleration = read_vector(p + kInAngularAcceleration);
+  if (s.has_attitude) s.attitude = read_vector(p + kInAttitude);
+  if (const DecodeStatus check = check_sample(s); check != DecodeStatus::kOk) return check;
+  out = packet;
+  return DecodeStatus::kOk;
+}
+
+WireMotionState to_wire(MotionState s) noexcept {
+  switch (s) {
+    case MotionState::kParked:
+      return WireMotionState::kParked;
+    case MotionState::kStarting:
+      return WireMotionState::kStarting;
+    case MotionState::kCueing:
+      return WireMotionState::kCueing;
+    case MotionState::kParking:
+      return WireMotionState::kParking;
+    case MotionState::kEmergencyStop:
+      return WireMotionState::kEmergencyStop;
+    case MotionState::kStopped:
+      return WireMotionState::kStopped;
+  }
+  return WireMotionState::kStopped;
+}
+
+MotionState from_wire(WireMotionState s) noexcept {
+  switch (s) {
+    case WireMotionState::kParked:
+      return MotionState::kParked;
+    case WireMotionState::kStarting:
+      return MotionState::kStarting;
+    case WireMotionState::kCueing:
+      return MotionState::kCueing;
+    case WireMotionState::kParking:
+      return MotionState::kParking;
+    case WireMotionState::kEmergencyStop:
+      return MotionState::kEmergencyStop;
+    case WireMotionState::kStopped:
+      return MotionState::kStopped;
+  }
+  return MotionState::kStopped;
+}
+
+OutputPacket make_output(std::uint32_t sequence, double t, const ActuatorCommand& command,
+                         MotionState state, std::uint16_t status) noexcept {
+  OutputPacket packet;
+  packet.sequence = sequence;
+  packet.t = t;
+  packet.pose = command.pose;
+  for (int i = 0; i < kLegs; ++i) packet.leg_lengths[i] = command.legs[i].length;
+  packet.state = state;
+  packet.status = static_cast<std::uint16_t>(status | (command.limited ? kEnvelopeLimited : 0));
+  return packet;
+}
+
+void encode_output(const OutputPacket& packet,
+                   std::span<std::uint8_t, kOutputPacketSize> out) noexcept {
+  std::uint8_t* p = out.data();
+  std::copy(kOutputMagic.begin(), kOutputMagic.end(), p + kOutMagic);
+  wire::write_u16(p + kOutVersion, kProtocolVersion);
+  wire::write_u16(p + kOutStatus, packet.status);
+  wire::write_u32(p + kOutSequence, packet.sequence);
+  p[kOutMotionState] = static_cast<std::uint8_t>(to_wire(packet.state));
+  p[kOutReserved] = p[kOutReserved + 1] = p[kOutReserved + 2] = 0;
+  write_f64(p + kOutTime, packet.t);
+  for (int a = 0; a < kAxes; ++a) {
+    std::uint8_t* axis = p + kOutAxes + kOutAxisStride * a;
+    write_f64(axis, packet.pose.axes[a].position);
+    write_f64(axis + 8, packet.pose.axes[a].velocity);
+    write_f64(axis + 16, packet.pose.axes[a].acceleration);
+  }
+  for (int i = 0; i < kLegs; ++i) write_f64(p + kOutLegLengths + 8 * i, packet.leg_lengths[i]);
+}
+
+DecodeStatus decode_output(std::span<const std::uint8_t> bytes, OutputPacket& out) noexcept {
+  if (const DecodeStatus frame = check_frame(bytes, kOutputPacketSize, kOutputMagic);
+      frame != DecodeStatus::kOk) {
+    return frame;
+  }
+  const std::uint8_t* p = bytes.data();
+  OutputPacket packet;
+  packet.status = wire::read_u16(p + kOutStatus);
+  packet.sequence = wire::read_u32(p + kOutSequence);
+  packet.t = read_f64(p + kOutTime);
+  for (int a = 0; a < kAxes; ++a) {
+    const std::uint8_t* axis = p + kOutAxes + kOutAxisStride * a;
+    AxisState& s = packet.pose.axes[a];
+    s.position = read_f64(axis);
+    s.velocity = read_f64(axis + 8);
+    s.acceleration = read_f64(axis + 16);
+  }
+  bool finite = std::isfinite(packet.t) && is_finite(packet.pose);
+  for (int i = 0; i < kLegs; ++i) {
+    packet.leg_lengths[i] = read_f64(p + kOutLegLengths + 8 * i);
+    finite = finite && std::isfinite(packet.leg_lengths[i]);
+  }
+  if (!finite) return DecodeStatus::kNonFinite;
+  const std::uint8_t state = p[kOutMotionState];
+  if (state > static_cast<std::uint8_t>(WireMotionState::kStopped)) return DecodeStatus::kAbsurd;
+  packet.state = from_wire(static_cast<WireMotionState>(state));
+  out = packet;
+  return DecodeStatus::kOk;
+}
+
+}  // namespace mpcue::native

@@ -1,0 +1,60 @@
+#include "mpcue/telemetry/telemetry_adapter.hpp"
+
+#include <array>
+#include <stdexcept>
+#include <string>
+
+#include "mpcue/telemetry/native_protocol.hpp"
+
+namespace mpcue {
+
+namespace {
+
+using Decoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&) noexcept;
+
+constexpr std::array<std::string_view, 4> kNames{"mpcue", "torcs", "forza", "beamng"};
+constexpr std::array<Decoder, 4> kDecoders{&decode_native_telemetry, &decode_torcs_telemetry,
+                                           &decode_forza_telemetry, &decode_beamng_telemetry};
+
+// Every format is a stateless function: the adapter is its name and its decoder.
+class FunctionAdapter final : public TelemetryAdapter {
+ public:
+  FunctionAdapter(std::string_view name, Decoder decoder) : name_(name), decoder_(decoder) {}
+  using TelemetryAdapter::decode;
+  std::string_view name() const noexcept override { return name_; }
+  DecodeStatus decode(std::span<const std::uint8_t> bytes,
+                      TelemetrySample& out) const noexcept override {
+    return decoder_(bytes, out);
+  }
+
+ private:
+  std::string_view name_;
+  Decoder decoder_;
+};
+
+}  // namespace
+
+std::span<const std::string_view> telemetry_format_names() noexcept { return kNames; }
+
+std::unique_ptr<TelemetryAdapter> make_telemetry_adapter(std::string_view name) {
+  for (std::size_t i = 0; i < kNames.size(); ++i) {
+    if (name == kNames[i]) return std::make_unique<FunctionAdapter>(kNames[i], kDecoders[i]);
+  }
+  std::string known;
+  for (std::string_view n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
+  throw std::invalid_argument("unknown telemetry format '" + std::string(name) +
+                              "' (known: " + known + ")");
+}
+
+DecodeStatus decode_native_telemetry(std::span<const std::uint8_t> bytes,
+                                     TelemetrySample& out) noexcept {
+  native::InputPacket packet;
+  const DecodeStatus status = native::decode_input(bytes, packet);
+  if (status != DecodeStatus::kOk) return status;
+  out.vehicle = packet.sample;
+  out.sequence = packet.sequence;
+  out.has_sequence = true;
+  return status;
+}
+
+}  // namespace mpcue
