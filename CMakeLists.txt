@@ -70,9 +70,12 @@ set(MPCUE_STAGE_DEPS_cueing "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_
 set(MPCUE_STAGE_DEPS_evaluation "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform")
 set(MPCUE_STAGE_DEPS_telemetry "mpcue_vehicle;mpcue_platform")
 set(MPCUE_STAGE_DEPS_logs "mpcue_vehicle;mpcue_telemetry")
-set(MPCUE_STAGE_DEPS_report "mpcue_logs")
-set(MPCUE_STAGE_DEPS_app "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform;mpcue_solver;mpcue_cueing;mpcue_evaluation;mpcue_telemetry;mpcue_logs;mpcue_report")
-set(MPCUE_STAGES signals perception vehicle platform solver cueing evaluation telemetry logs report app)
+set(MPCUE_STAGE_DEPS_config "mpcue_platform;mpcue_cueing")
+set(MPCUE_STAGE_DEPS_run "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform;mpcue_solver;mpcue_cueing;mpcue_evaluation;mpcue_logs;mpcue_config")
+set(MPCUE_STAGE_DEPS_report "mpcue_evaluation;mpcue_logs;mpcue_config;mpcue_run")
+set(MPCUE_STAGE_DEPS_server "mpcue_telemetry;mpcue_config;mpcue_run")
+set(MPCUE_STAGE_DEPS_app "mpcue_telemetry;mpcue_logs;mpcue_config;mpcue_run;mpcue_report;mpcue_server")
+set(MPCUE_STAGES signals perception vehicle platform solver cueing evaluation telemetry logs config run report server app)
 foreach(stage IN LISTS MPCUE_STAGES)
   file(GLOB STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
   list(FILTER STAGE_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
@@ -89,8 +92,11 @@ foreach(stage IN LISTS MPCUE_STAGES)
 endforeach()
 # Stage-private dependencies (only where the stage has sources).
 foreach(pair IN ITEMS "logs|fmt::fmt"
-                      "report|fmt::fmt;PNG::PNG"
-                      "app|tomlplusplus::tomlplusplus;nlohmann_json::nlohmann_json;fmt::fmt;CLI11::CLI11")
+                      "config|tomlplusplus::tomlplusplus;fmt::fmt"
+                      "run|fmt::fmt"
+                      "report|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
+                      "server|fmt::fmt"
+                      "app|fmt::fmt;CLI11::CLI11")
   string(REPLACE "|" ";" parts "${pair}")
   list(POP_FRONT parts stage)
   get_target_property(stage_type mpcue_${stage} TYPE)

@@ -25,7 +25,7 @@ foreach(stage IN LISTS MPCUE_STAGES)
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
       MPCUE_PYTHON="/usr/bin/python3")
     if(stage STREQUAL "app")
-      # The live TORCS test (tests/app/live_torcs_test.cpp) keeps real time for a whole lap: it
+      # The live TORCS test (tests/app/test_live_torcs.cpp) keeps real time for a whole lap: it
       # runs alone (RUN_SERIAL), so that the other tests' load does not count as its jitter.
       gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 TEST_FILTER "-LiveTorcs.*" PROPERTIES TIMEOUT 600)
       add_test(NAME LiveTorcs.ServesAWholeLapInsideTheLimits
@@ -46,6 +46,10 @@ if(TARGET test_app)
     target_compile_definitions(test_app PRIVATE
       MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
   endif()
+endif()
+# tests/run/test_drive.cpp runs the CLI once too.
+if(TARGET test_run)
+  add_dependencies(test_run mpcue)
 endif()
 # The MPC model is checked against the evaluation chain's kinematics (independent code).
 if(TARGET test_cueing)

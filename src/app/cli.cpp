@@ -14,14 +14,14 @@
 #include <optional>
 #include <string_view>
 
-#include "mpcue/app/configuration.hpp"
-#include "mpcue/app/drive.hpp"
-#include "mpcue/app/offline_run.hpp"
-#include "mpcue/app/platform_file.hpp"
-#include "mpcue/app/run_report.hpp"
 #include "mpcue/app/serve.hpp"
-#include "mpcue/app/workspace_report.hpp"
+#include "mpcue/config/configuration.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/report/run_report.hpp"
+#include "mpcue/report/workspace_report.hpp"
+#include "mpcue/run/drive.hpp"
+#include "mpcue/run/offline_run.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 

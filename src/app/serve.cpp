@@ -31,8 +31,8 @@
 
 #include <fmt/format.h>
 
-#include "mpcue/app/configuration.hpp"
-#include "mpcue/app/loop_statistics.hpp"
+#include "mpcue/config/configuration.hpp"
+#include "mpcue/server/loop_statistics.hpp"
 
 namespace mpcue {
 namespace {

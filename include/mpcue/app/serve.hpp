@@ -11,7 +11,7 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/app/motion_server.hpp"
+#include "mpcue/server/motion_server.hpp"
 
 namespace mpcue {
 

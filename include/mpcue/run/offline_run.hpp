@@ -9,12 +9,12 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/app/configuration.hpp"
-#include "mpcue/app/drive.hpp"
+#include "mpcue/config/configuration.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/perception/vestibular.hpp"
 #include "mpcue/platform/actuator_envelope.hpp"
+#include "mpcue/run/drive.hpp"
 
 namespace mpcue {
 

@@ -1,6 +1,6 @@
 // The loop's histogram quantiles against the exact order statistics of the same samples (sorted
 // copies), which is the independent truth here: every quantile must lie within one bin width.
-#include "mpcue/app/loop_statistics.hpp"
+#include "mpcue/server/loop_statistics.hpp"
 
 #include <gtest/gtest.h>
 

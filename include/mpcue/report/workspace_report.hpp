@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/platform_file.hpp"
 
 namespace mpcue {
 

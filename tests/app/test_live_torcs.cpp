@@ -31,12 +31,12 @@
 
 #include "app/cli_runner.hpp"
 #include "app/loopback.hpp"
-#include "mpcue/app/platform_file.hpp"
-#include "mpcue/app/run_report.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/evaluation/metrics.hpp"
 #include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
+#include "mpcue/report/run_report.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
 
 namespace mpcue {

@@ -24,11 +24,11 @@
 #include <span>
 #include <string>
 
-#include "mpcue/app/configuration.hpp"
-#include "mpcue/app/input_guards.hpp"
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/configuration.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
+#include "mpcue/server/input_guards.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/anti_alias_decimator.hpp"

@@ -1,4 +1,4 @@
-#include "mpcue/app/offline_run.hpp"
+#include "mpcue/run/offline_run.hpp"
 
 #include <fmt/format.h>
 

@@ -2,8 +2,8 @@
 // platform lateral and yaw displacement; one line per run when several runs are compared.
 #include <fmt/format.h>
 
-#include "mpcue/app/run_report.hpp"
 #include "mpcue/report/plot.hpp"
+#include "mpcue/report/run_report.hpp"
 
 namespace mpcue {
 namespace {

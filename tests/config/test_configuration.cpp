@@ -1,12 +1,12 @@
 // The configuration: shipped defaults, TOML round trip, the shipped file, clear errors.
-#include "mpcue/app/configuration.hpp"
+#include "mpcue/config/configuration.hpp"
 
 #include <gtest/gtest.h>
 
 #include <fstream>
 #include <sstream>
 
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
 
 namespace mpcue {

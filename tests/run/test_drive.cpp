@@ -3,7 +3,7 @@
 // and counted; a required channel that is mostly NaN refuses the log; a log faster than the
 // control rate is anti-alias filtered offline as the server does live, and a log at the control
 // rate is kept bit for bit.
-#include "mpcue/app/drive.hpp"
+#include "mpcue/run/drive.hpp"
 
 #include <fmt/format.h>
 #include <gtest/gtest.h>
@@ -16,11 +16,11 @@
 #include <string>
 #include <vector>
 
-#include "cli_runner.hpp"
-#include "mpcue/app/configuration.hpp"
-#include "mpcue/app/offline_run.hpp"
-#include "mpcue/app/platform_file.hpp"
+#include "app/cli_runner.hpp"
+#include "mpcue/config/configuration.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/logs/input_error.hpp"
+#include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {
 namespace {

@@ -9,8 +9,8 @@
 #include <cmath>
 #include <string>
 
-#include "mpcue/app/motion_server.hpp"
 #include "mpcue/platform/limits.hpp"
+#include "mpcue/server/motion_server.hpp"
 #include "support/hexapod_truth.hpp"
 
 namespace mpcue {

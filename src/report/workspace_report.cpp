@@ -1,4 +1,4 @@
-#include "mpcue/app/workspace_report.hpp"
+#include "mpcue/report/workspace_report.hpp"
 
 #include <fmt/format.h>
 

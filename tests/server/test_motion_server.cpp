@@ -3,7 +3,7 @@
 // garbage never moves the platform outside its limits, the watchdog washes out and parks, a
 // lasting paused flag parks (a flicker does not), the emergency stop stops, and neither
 // receive() nor tick() allocates.
-#include "mpcue/app/motion_server.hpp"
+#include "mpcue/server/motion_server.hpp"
 
 #include <gtest/gtest.h>
 
@@ -335,7 +335,7 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
         const AxisLimits& l = platform.limits[Axis::kSway];
         const double expected = a.position + a.velocity * tau + 0.5 * a.acceleration * tau * tau;
         // A hexapod's pose is instead the forward kinematics of its carried-forward legs (each
-        // halting at its own rest): tests/app/served_pose_test.cpp.
+        // halting at its own rest): tests/server/test_served_pose.cpp.
         if (!platform.hexapod && a.velocity * a.acceleration >= 0.0 && expected > l.min_position &&
             expected < l.max_position) {
           ASSERT_NEAR(p.pose[Axis::kSway].position, expected, 1e-12);

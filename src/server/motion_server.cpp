@@ -1,4 +1,4 @@
-#include "mpcue/app/motion_server.hpp"
+#include "mpcue/server/motion_server.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -6,7 +6,7 @@
 
 #include <fmt/format.h>
 
-#include "mpcue/app/offline_run.hpp"
+#include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {
 

@@ -1,4 +1,4 @@
-#include "mpcue/app/run_report.hpp"
+#include "mpcue/report/run_report.hpp"
 
 #include <fmt/format.h>
 

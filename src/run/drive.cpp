@@ -1,4 +1,4 @@
-#include "mpcue/app/drive.hpp"
+#include "mpcue/run/drive.hpp"
 
 #include <algorithm>
 #include <cmath>

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <vector>
 
-#include "mpcue/app/drive.hpp"
-#include "mpcue/app/motion_server.hpp"
-#include "mpcue/app/offline_run.hpp"
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/platform_file.hpp"
+#include "mpcue/run/drive.hpp"
+#include "mpcue/run/offline_run.hpp"
+#include "mpcue/server/motion_server.hpp"
 
 namespace mpcue {
 namespace {

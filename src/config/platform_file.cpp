@@ -1,4 +1,4 @@
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/platform_file.hpp"
 
 #include <fmt/format.h>
 
@@ -7,7 +7,7 @@
 #include <filesystem>
 #include <numbers>
 
-#include "mpcue/app/configuration.hpp"
+#include "mpcue/config/configuration.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 

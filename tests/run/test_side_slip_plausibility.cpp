@@ -9,8 +9,8 @@
 #include <cmath>
 #include <vector>
 
-#include "mpcue/app/offline_run.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {
 namespace {

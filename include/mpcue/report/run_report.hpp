@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/app/offline_run.hpp"
 #include "mpcue/evaluation/metrics.hpp"
+#include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {
 

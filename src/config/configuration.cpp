@@ -1,4 +1,4 @@
-#include "mpcue/app/configuration.hpp"
+#include "mpcue/config/configuration.hpp"
 
 #include <fmt/format.h>
 

@@ -1,4 +1,4 @@
-#include "mpcue/app/loop_statistics.hpp"
+#include "mpcue/server/loop_statistics.hpp"
 
 #include <algorithm>
 #include <cmath>

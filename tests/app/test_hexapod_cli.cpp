@@ -13,7 +13,7 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/app/platform_file.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
 
 #include "cli_runner.hpp"
