@@ -60,7 +60,12 @@ if(MPCUE_NATIVE_ARCH)
 endif()
 
 # The library: one static library per stage of the chain (src/<stage>/*.cpp), linked in the
-# direction data flows. mpcue::mpcue is all of them.
+# direction data flows: a stage includes only the stages before it in MPCUE_STAGES. mpcue::mpcue
+# is all of them.
+#   signals, perception, vehicle, platform, solver, cueing, evaluation: the chain and its check;
+#   telemetry (real time: no libpng, no JSON), logs (files), config (toml), run (the offline
+#   run), report (writers, plots: JSON, libpng), server (the real-time core), app (the CLI:
+#   main, the command definitions, serve; CLI11; its headers are private, src/app/*.hpp).
 set(MPCUE_STAGE_DEPS_signals "")
 set(MPCUE_STAGE_DEPS_perception "mpcue_signals")
 set(MPCUE_STAGE_DEPS_vehicle "mpcue_signals")

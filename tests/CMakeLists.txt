@@ -41,6 +41,8 @@ endforeach()
 # The app tests run the CLI itself, and the example client against `mpcue serve`.
 if(TARGET test_app)
   add_dependencies(test_app mpcue)
+  # app/'s headers are private (src/app/*.hpp): "app/serve.hpp".
+  target_include_directories(test_app PRIVATE ${CMAKE_SOURCE_DIR}/src)
   if(MPCUE_BUILD_EXAMPLES)
     add_dependencies(test_app udp_client)
     target_compile_definitions(test_app PRIVATE

@@ -1,4 +1,4 @@
-#include "mpcue/app/cli.hpp"
+#include "cli.hpp"
 
 #include <fmt/format.h>
 #include <CLI/CLI.hpp>
@@ -14,7 +14,6 @@
 #include <optional>
 #include <string_view>
 
-#include "mpcue/app/serve.hpp"
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
@@ -24,6 +23,7 @@
 #include "mpcue/run/offline_run.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
+#include "serve.hpp"
 
 #include <unistd.h>
 

@@ -1,4 +1,4 @@
 // mpcue command-line entry point.
-#include "mpcue/app/cli.hpp"
+#include "cli.hpp"
 
 int main(int argc, char** argv) { return mpcue::run_cli(argc, argv); }

@@ -1,4 +1,4 @@
-#include "mpcue/app/serve.hpp"
+#include "serve.hpp"
 
 #include <arpa/inet.h>
 #include <fcntl.h>

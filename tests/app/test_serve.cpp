@@ -24,7 +24,7 @@
 
 #include "app/cli_runner.hpp"
 #include "app/loopback.hpp"
-#include "mpcue/app/serve.hpp"
+#include "app/serve.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"

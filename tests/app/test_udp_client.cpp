@@ -10,7 +10,7 @@
 #include <string>
 
 #include "app/cli_runner.hpp"
-#include "mpcue/app/serve.hpp"
+#include "app/serve.hpp"
 
 namespace mpcue {
 namespace {
