@@ -30,16 +30,10 @@ bool inside(const HexapodGeometry& g, const LegStates& legs) {
 
 }  // namespace
 
-std::vector<std::string> algorithm_names() { return {"washout", "mpc"}; }
-
 std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
                                                 const RunConfiguration& config,
                                                 const PlatformLimits& platform) {
-  if (name == "washout")
-    return std::make_unique<ClassicalWashout>(config.washout, config.sample_time);
-  if (name == "mpc") return std::make_unique<MpcCueing>(config.mpc, platform, config.sample_time);
-  throw std::invalid_argument(
-      fmt::format("unknown algorithm '{}' (known: {})", name, fmt::join(algorithm_names(), ", ")));
+  return make_algorithm(name, config.washout, config.mpc, platform, config.sample_time);
 }
 
 namespace {

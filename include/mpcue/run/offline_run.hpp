@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "mpcue/config/configuration.hpp"
+#include "mpcue/cueing/algorithm_factory.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/perception/vestibular.hpp"
@@ -18,9 +19,8 @@
 
 namespace mpcue {
 
-/// The cueing algorithms `--algorithm` knows.
-[[nodiscard]] std::vector<std::string> algorithm_names();
-/// Throws std::invalid_argument for an unknown name.
+/// make_algorithm (cueing/algorithm_factory.hpp) with the configuration's parameters and sample
+/// time. Throws std::invalid_argument for an unknown name.
 [[nodiscard]] std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
                                                               const RunConfiguration& config,
                                                               const PlatformLimits& platform);
