@@ -17,6 +17,7 @@
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/report/results_table.hpp"
 #include "mpcue/report/run_report.hpp"
 #include "mpcue/report/workspace_report.hpp"
 #include "mpcue/run/drive.hpp"
@@ -109,58 +110,6 @@ std::string one_line(std::string text) {
   std::replace(text.begin(), text.end(), '\n', ' ');
   while (!text.empty() && text.back() == ' ') text.pop_back();
   return text;
-}
-
-std::string variant_name(const std::string& algorithm, PreprocessingMode mode) {
-  return fmt::format("{}-{}", algorithm, to_string(mode));
-}
-
-void print_comparison(const std::vector<RunResult>& runs, const std::vector<RunMetrics>& metrics) {
-  std::cout << fmt::format("\n{:<22}{:>12}{:>12}{:>12}{:>12}{:>12}{:>12}{:>8}{:>8}\n", "run",
-                           "f_y rmse", "f_y corr", "r rmse", "r corr", "f_y~vy'", "f_x rmse",
-                           "hits", "viol.");
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunMetrics& m = metrics[i];
-    const ChannelMetrics& fy = m.channels[1];
-    const ChannelMetrics& wz = m.channels[5];
-    const ChannelMetrics& fx = m.channels[0];
-    std::cout << fmt::format(
-        "{:<22}{:>12.4f}{:>12.3f}{:>12.4f}{:>12.3f}{:>12.3f}{:>12.4f}{:>8}{:>8}\n",
-        variant_name(runs[i].settings.algorithm, runs[i].settings.config.preprocessing.mode),
-        fy.reference_rmse, fy.reference_correlation, wz.reference_rmse, wz.reference_correlation,
-        m.oversteer.platform_fy_vs_direct_lateral_correlation, fx.reference_rmse,
-        m.limit_hits.ticks, m.limit_violations);
-  }
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const RunMetrics& m = metrics[i];
-    if (!m.hexapod) continue;
-    const double lo = *std::min_element(m.leg_min.begin(), m.leg_min.end());
-    const double hi = *std::max_element(m.leg_max.begin(), m.leg_max.end());
-    const HexapodGeometry& g = *runs[i].settings.hexapod;
-    std::cout << fmt::format(
-        "{:<22}actuators: legs {:.4f}-{:.4f} m (stroke {:.3f}-{:.3f} m), {} envelope hits, {} "
-        "violations\n",
-        variant_name(runs[i].settings.algorithm, runs[i].settings.config.preprocessing.mode), lo,
-        hi, g.actuators[0].min_length, g.actuators[0].max_length, m.actuator_hits.ticks,
-        m.actuator_violations);
-  }
-  for (std::size_t i = 0; i < runs.size(); ++i) {
-    const SolverRecord& sr = runs[i].solver;
-    if (!sr.used) continue;
-    std::vector<double> us;
-    for (double t : sr.tick_solve_time_s) us.push_back(1e6 * t);
-    const Spread t = spread(us);
-    std::cout << fmt::format(
-        "{:<22}solver: tick median {:.0f} us, p99 {:.0f} us, max {:.0f} us; {} fallbacks, {} "
-        "iteration-limit hits\n",
-        variant_name(runs[i].settings.algorithm, runs[i].settings.config.preprocessing.mode),
-        t.median, t.p99, t.max, sr.counters.fallbacks, sr.counters.iteration_limit_hits);
-  }
-  std::cout
-      << "\nrmse/corr: platform perceived vs perceived pre-processed reference (tracking);\n"
-         "f_y~vy': correlation of platform f_y with the vehicle's direct lateral acceleration\n"
-         "in the oversteer windows; hits: final-limiter interventions; viol.: samples outside\n"
-         "the limits (always 0).\n";
 }
 
 // ", 99 rows with a repeated time stamp merged, resampled ..." for the drive's summary line.
@@ -265,7 +214,7 @@ int run_command(const RunOptions& o) {
       write_comparison_plots(pointers, out, algorithm == primary ? "" : algorithm + "-");
     }
   }
-  if (!o.quiet) print_comparison(runs, metrics);
+  if (!o.quiet) print_results_table(std::cout, runs, metrics);
   for (const RunMetrics& m : metrics)
     if (m.limit_violations != 0 || m.non_finite_commands != 0 || m.actuator_violations != 0) {
       std::cerr << "mpcue: error: a command left the platform limits (a bug: please report it)\n";
