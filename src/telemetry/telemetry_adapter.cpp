@@ -12,9 +12,21 @@ namespace {
 
 using Decoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&) noexcept;
 
-constexpr std::array<std::string_view, 4> kNames{"mpcue", "torcs", "forza", "beamng"};
-constexpr std::array<Decoder, 4> kDecoders{&decode_native_telemetry, &decode_torcs_telemetry,
-                                           &decode_forza_telemetry, &decode_beamng_telemetry};
+// One table of the formats: a name and its decoder side by side (a new format is one row).
+struct TelemetryFormat {
+  std::string_view name;
+  Decoder decoder;
+};
+constexpr std::array<TelemetryFormat, 4> kFormats{{{"mpcue", &decode_native_telemetry},
+                                                   {"torcs", &decode_torcs_telemetry},
+                                                   {"forza", &decode_forza_telemetry},
+                                                   {"beamng", &decode_beamng_telemetry}}};
+// The names alone, for telemetry_format_names()'s span.
+constexpr std::array<std::string_view, kFormats.size()> kNames = [] {
+  std::array<std::string_view, kFormats.size()> names{};
+  for (std::size_t i = 0; i < kFormats.size(); ++i) names[i] = kFormats[i].name;
+  return names;
+}();
 
 // Every format is a stateless function: the adapter is its name and its decoder.
 class FunctionAdapter final : public TelemetryAdapter {
@@ -37,8 +49,8 @@ class FunctionAdapter final : public TelemetryAdapter {
 std::span<const std::string_view> telemetry_format_names() noexcept { return kNames; }
 
 std::unique_ptr<TelemetryAdapter> make_telemetry_adapter(std::string_view name) {
-  for (std::size_t i = 0; i < kNames.size(); ++i) {
-    if (name == kNames[i]) return std::make_unique<FunctionAdapter>(kNames[i], kDecoders[i]);
+  for (const TelemetryFormat& format : kFormats) {
+    if (name == format.name) return std::make_unique<FunctionAdapter>(format.name, format.decoder);
   }
   std::string known;
   for (std::string_view n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
