@@ -60,7 +60,12 @@ if(MPCUE_NATIVE_ARCH)
 endif()
 
 # The library: one static library per stage of the chain (src/<stage>/*.cpp), linked in the
-# direction data flows. mpcue::mpcue is all of them.
+# direction data flows: a stage includes only the stages before it in MPCUE_STAGES. mpcue::mpcue
+# is all of them.
+#   signals, perception, vehicle, platform, solver, cueing, evaluation: the chain and its check;
+#   telemetry (real time: no libpng, no JSON), logs (files), config (toml), run (the offline
+#   run), report (writers, plots: JSON, libpng), server (the real-time core), app (the CLI:
+#   main, the command definitions, serve; CLI11; its headers are private, src/app/*.hpp).
 set(MPCUE_STAGE_DEPS_signals "")
 set(MPCUE_STAGE_DEPS_perception "mpcue_signals")
 set(MPCUE_STAGE_DEPS_vehicle "mpcue_signals")
@@ -68,9 +73,14 @@ set(MPCUE_STAGE_DEPS_platform "")
 set(MPCUE_STAGE_DEPS_solver "")
 set(MPCUE_STAGE_DEPS_cueing "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform;mpcue_solver")
 set(MPCUE_STAGE_DEPS_evaluation "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform")
-set(MPCUE_STAGE_DEPS_io "mpcue_vehicle;mpcue_platform")
-set(MPCUE_STAGE_DEPS_app "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform;mpcue_solver;mpcue_cueing;mpcue_evaluation;mpcue_io")
-set(MPCUE_STAGES signals perception vehicle platform solver cueing evaluation io app)
+set(MPCUE_STAGE_DEPS_telemetry "mpcue_vehicle;mpcue_platform")
+set(MPCUE_STAGE_DEPS_logs "mpcue_vehicle;mpcue_telemetry")
+set(MPCUE_STAGE_DEPS_config "mpcue_platform;mpcue_cueing")
+set(MPCUE_STAGE_DEPS_run "mpcue_signals;mpcue_perception;mpcue_vehicle;mpcue_platform;mpcue_solver;mpcue_cueing;mpcue_evaluation;mpcue_logs;mpcue_config")
+set(MPCUE_STAGE_DEPS_report "mpcue_evaluation;mpcue_logs;mpcue_config;mpcue_run")
+set(MPCUE_STAGE_DEPS_server "mpcue_telemetry;mpcue_config;mpcue_run")
+set(MPCUE_STAGE_DEPS_app "mpcue_telemetry;mpcue_logs;mpcue_config;mpcue_run;mpcue_report;mpcue_server")
+set(MPCUE_STAGES signals perception vehicle platform solver cueing evaluation telemetry logs config run report server app)
 foreach(stage IN LISTS MPCUE_STAGES)
   file(GLOB STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
   list(FILTER STAGE_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
@@ -86,8 +96,12 @@ foreach(stage IN LISTS MPCUE_STAGES)
   endif()
 endforeach()
 # Stage-private dependencies (only where the stage has sources).
-foreach(pair IN ITEMS "io|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
-                      "app|tomlplusplus::tomlplusplus;nlohmann_json::nlohmann_json;fmt::fmt;CLI11::CLI11")
+foreach(pair IN ITEMS "logs|fmt::fmt"
+                      "config|tomlplusplus::tomlplusplus;fmt::fmt"
+                      "run|fmt::fmt"
+                      "report|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
+                      "server|fmt::fmt"
+                      "app|fmt::fmt;CLI11::CLI11")
   string(REPLACE "|" ";" parts "${pair}")
   list(POP_FRONT parts stage)
   get_target_property(stage_type mpcue_${stage} TYPE)

@@ -25,7 +25,7 @@ foreach(stage IN LISTS MPCUE_STAGES)
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
       MPCUE_PYTHON="/usr/bin/python3")
     if(stage STREQUAL "app")
-      # The live TORCS test (tests/app/live_torcs_test.cpp) keeps real time for a whole lap: it
+      # The live TORCS test (tests/app/test_live_torcs.cpp) keeps real time for a whole lap: it
       # runs alone (RUN_SERIAL), so that the other tests' load does not count as its jitter.
       gtest_discover_tests(test_app DISCOVERY_TIMEOUT 60 TEST_FILTER "-LiveTorcs.*" PROPERTIES TIMEOUT 600)
       add_test(NAME LiveTorcs.ServesAWholeLapInsideTheLimits
@@ -41,13 +41,19 @@ endforeach()
 # The app tests run the CLI itself, and the example client against `mpcue serve`.
 if(TARGET test_app)
   add_dependencies(test_app mpcue)
+  # app/'s headers are private (src/app/*.hpp): "app/serve.hpp".
+  target_include_directories(test_app PRIVATE ${CMAKE_SOURCE_DIR}/src)
   if(MPCUE_BUILD_EXAMPLES)
     add_dependencies(test_app udp_client)
     target_compile_definitions(test_app PRIVATE
       MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
   endif()
 endif()
+# tests/run/test_drive.cpp runs the CLI once too.
+if(TARGET test_run)
+  add_dependencies(test_run mpcue)
+endif()
 # The MPC model is checked against the evaluation chain's kinematics (independent code).
 if(TARGET test_cueing)
-  target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_io)
+  target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_logs)
 endif()

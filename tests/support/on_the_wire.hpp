@@ -6,7 +6,7 @@
 #include <array>
 #include <cstdint>
 
-#include "mpcue/io/native_protocol.hpp"
+#include "mpcue/telemetry/native_protocol.hpp"
 
 namespace mpcue::test_support {
 

@@ -1,0 +1,22 @@
+#pragma once
+// `mpcue workspace`: a hexapod's reachable ranges and boxes, printed, as workspace.json, and
+// plotted in the surge-pitch and sway-roll planes (docs/platform.md, "Workspace").
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "mpcue/config/platform_file.hpp"
+
+namespace mpcue {
+
+/// Computes the workspace of `platform` (which must have a hexapod), writes DIR/workspace.json,
+/// DIR/workspace_surge_pitch.png and DIR/workspace_sway_roll.png, and returns the text to print.
+/// `combination` (axis names, kAxisNames) adds the box reachable with those axes together.
+/// Throws std::invalid_argument without a hexapod or for an unknown axis name, InputError if DIR
+/// cannot be written.
+std::string write_workspace_report(const PlatformDescription& platform,
+                                   const std::filesystem::path& dir,
+                                   const std::vector<std::string>& combination = {});
+
+}  // namespace mpcue

@@ -1,0 +1,59 @@
+#pragma once
+// `mpcue serve`: the real-time loop around MotionServer (motion_server.hpp). UDP in (the
+// simulator's telemetry, newest wins), a fixed-rate tick on an absolute monotonic clock, UDP out
+// (native output packets), a text control port (commands from 127.0.0.1 or --control-source
+// only; every waiting datagram read each tick, a stop winning), a status line once a second and
+// the same as JSON lines, a clean park on SIGINT/SIGTERM, an error when no output packet can be
+// sent. docs/protocol.md describes the packets.
+
+#include <cstdint>
+#include <span>
+#include <string>
+#include <vector>
+
+#include "mpcue/server/motion_server.hpp"
+
+namespace mpcue {
+
+struct ServeOptions {
+  std::string listen = "127.0.0.1:5601";  ///< where telemetry arrives
+  std::string send = "127.0.0.1:5602";    ///< where output packets go
+  std::string source;                     ///< accept telemetry only from this host (empty: any)
+  std::string control;  ///< control port ADDR:PORT (empty: none): "park", "resume", "stop", "quit"
+  /// hosts whose control commands are obeyed besides 127.0.0.1 (others: refused, counted)
+  std::vector<std::string> control_sources;
+  std::string algorithm = "mpc";
+  std::string platform = "generic-mid";
+  std::string config;          ///< TOML file (empty: defaults)
+  double rate = 100.0;         ///< Hz; must match the configuration's control period
+  double output_rate = 0.0;    ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
+  double duration = 0.0;       ///< s, then park and exit (0: until a signal or "quit")
+  std::string status_json;     ///< JSON status lines to this file ("-": standard output)
+  bool quiet = false;          ///< no console status line
+  bool realtime = false;       ///< lock memory and run the loop under SCHED_FIFO
+  int realtime_priority = 50;  ///< SCHED_FIFO priority, 1..99
+  ServerSettings server;
+};
+
+/// Runs until a signal, "quit" or the duration; returns the process exit code. Throws
+/// std::invalid_argument / ConfigError for bad options (before any motion).
+int serve(const ServeOptions& options);
+
+/// A control-port datagram: "park", "resume", "stop" (emergency stop) or "quit", surrounding
+/// white space ignored; anything else is kNone. Real-time safe (no allocation).
+enum class ControlCommand { kNone, kPark, kResume, kEmergencyStop, kQuit };
+[[nodiscard]] ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noexcept;
+
+/// Of two motion commands received in the same tick, the one that is obeyed, in either order:
+/// a stop wins over everything, a park over a resume; kQuit and kNone give kNone (a quit is
+/// obeyed besides). Real-time safe.
+[[nodiscard]] ControlCommand prevailing_command(ControlCommand held, ControlCommand next) noexcept;
+
+/// "HOST:PORT" (IPv4 dotted quad or "localhost") -> host and port; throws std::invalid_argument.
+struct Endpoint {
+  std::string host;
+  int port = 0;
+};
+[[nodiscard]] Endpoint parse_endpoint(const std::string& text);
+
+}  // namespace mpcue

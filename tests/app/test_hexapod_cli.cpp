@@ -1,0 +1,339 @@
+// End to end through the real CLI with hexapod platforms: legs in trajectory.csv inside the
+// actuator limits, actuator metrics, the workspace command, and hexapod platform files.
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "mpcue/config/platform_file.hpp"
+#include "mpcue/platform/presets.hpp"
+
+#include "cli_runner.hpp"
+#include "support/hexapod_truth.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+
+using mpcue::cli_test::Outcome;
+using mpcue::cli_test::read_csv;
+using mpcue::cli_test::read_json;
+using mpcue::cli_test::run;
+
+fs::path fresh_dir(const std::string& name) {
+  return mpcue::cli_test::fresh_dir("mpcue_hexapod_cli_", name);
+}
+
+// The legs of the trajectory against the preset's actuator limits, read independently.
+void expect_legs_inside(const std::map<std::string, std::vector<double>>& cols,
+                        const std::string& preset) {
+  const mpcue::HexapodGeometry g = mpcue::hexapod_preset(preset);
+  const double dt = cols.at("t")[1] - cols.at("t")[0];
+  for (int i = 0; i < mpcue::kLegs; ++i) {
+    const std::string leg = "leg_" + std::to_string(i + 1);
+    ASSERT_TRUE(cols.count(leg)) << leg;
+    const auto& L = cols.at(leg);
+    ASSERT_EQ(L.size(), cols.at("t").size());
+    for (std::size_t k = 0; k < L.size(); ++k) {
+      ASSERT_TRUE(std::isfinite(L[k]));
+      ASSERT_GE(L[k], g.actuators[i].min_length) << leg << " " << k;
+      ASSERT_LE(L[k], g.actuators[i].max_length) << leg << " " << k;
+      // The written lengths move no further in a tick than the velocity and acceleration
+      // limits allow (the bang-bang bound), CSV rounding aside.
+      if (k > 0) {
+        const mpcue::ActuatorLimits& a = g.actuators[i];
+        ASSERT_LE(std::abs(L[k] - L[k - 1]),
+                  a.max_velocity * dt + a.max_acceleration * dt * dt / 4 + 1e-6);
+      }
+    }
+    for (double v : cols.at(leg + "_velocity"))
+      ASSERT_LE(std::abs(v), g.actuators[i].max_velocity + 1e-9);
+  }
+}
+
+class HexapodRun : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(HexapodRun, DoubleSWithLegsInsideTheActuatorLimits) {
+  const fs::path out = fresh_dir("double_s_" + GetParam());
+  const Outcome o =
+      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+          "--platform " +
+          GetParam() + " --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("actuators: legs"), std::string::npos) << o.output;
+  EXPECT_TRUE(fs::exists(out / "legs.png"));
+  const auto cols = read_csv(out / "trajectory.csv");
+  expect_legs_inside(cols, GetParam());
+  // The legs move: the run is not trivially inside.
+  const auto& L = cols.at("leg_1");
+  EXPECT_GT(*std::max_element(L.begin(), L.end()) - *std::min_element(L.begin(), L.end()), 0.02);
+  const nlohmann::json m = read_json(out / "metrics.json");
+  ASSERT_TRUE(m.contains("actuators"));
+  EXPECT_EQ(m["actuators"]["violations"], 0);
+  EXPECT_TRUE(m["actuators"].contains("limit_hits"));
+  EXPECT_TRUE(m["actuators"]["limit_hits_per_leg"].contains("leg_6"));
+  EXPECT_EQ(m["limit_violations"], 0);
+  EXPECT_EQ(m["platform"], GetParam());
+}
+
+TEST_P(HexapodRun, TorcsLogWithLegsInsideTheActuatorLimits) {
+  const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
+  const fs::path out = fresh_dir("torcs_" + GetParam());
+  const Outcome o = run("run --input " + log.string() +
+                        " --algorithm washout --preprocess side-slip --platform " + GetParam() +
+                        " --out " + out.string() + " --quiet");
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  expect_legs_inside(read_csv(out / "trajectory.csv"), GetParam());
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_EQ(m["actuators"]["violations"], 0);
+  EXPECT_EQ(m["non_finite_commands"], 0);
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod", "dim-hexapod"));
+
+// The MPC on dim-hexapod over double-s, run once for the tests that read it (empty on failure).
+const fs::path& mpc_on_dim_hexapod() {
+  static const fs::path out = [] {
+    const fs::path dir = fresh_dir("mpc_dim");
+    const Outcome o =
+        run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform "
+            "dim-hexapod --quiet --out " +
+            dir.string());
+    EXPECT_EQ(o.exit_code, 0) << o.output;
+    return o.exit_code == 0 ? dir : fs::path();
+  }();
+  return out;
+}
+
+TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
+  // The MPC uses the whole Cartesian box, whose combined corners need legs beyond their strokes
+  // (docs/platform.md, workspace): the envelope must intervene, and every leg stay inside.
+  const fs::path& out = mpc_on_dim_hexapod();
+  ASSERT_FALSE(out.empty());
+  const auto cols = read_csv(out / "trajectory.csv");
+  expect_legs_inside(cols, "dim-hexapod");
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_GT(m["actuators"]["limit_hits"].get<int>(), 0);
+  EXPECT_EQ(m["actuators"]["violations"], 0);
+  EXPECT_EQ(m["actuators"]["forward_kinematics_failures"], 0);
+  double limited = 0;
+  for (double v : cols.at("actuator_limited")) limited += v;
+  EXPECT_EQ(limited, m["actuators"]["limit_hits"].get<double>());
+}
+
+TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {
+  // Issue 9, item 8: on a hexapod the platform_* columns, the specific force and angular
+  // velocity the platform gives (and so the perceived signals) and workspace_use are those of the
+  // motion the enveloped legs make, not the algorithm's desired pose. The truth: inverse
+  // kinematics of the pose columns written in the test (support/hexapod_truth.hpp) reproduces
+  // the leg columns in every row; the platform's specific force and body rates follow from the
+  // pose columns by rigid-body kinematics.
+  const fs::path& out = mpc_on_dim_hexapod();
+  ASSERT_FALSE(out.empty());
+  const auto cols = read_csv(out / "trajectory.csv");
+  const mpcue::HexapodGeometry g = mpcue::hexapod_preset("dim-hexapod");
+  const mpcue::PlatformLimits box = mpcue::platform_preset("dim-hexapod");
+  const std::size_t n = cols.at("t").size();
+  const auto& names = mpcue::kAxisNames;
+  const auto col = [&](const std::string& name, std::size_t k) { return cols.at(name).at(k); };
+  std::size_t rows_off_desired = 0;
+  double worst_leg = 0.0, worst_rate = 0.0, worst_force = 0.0, worst_omega = 0.0;
+  std::array<double, mpcue::kAxes> use{};
+  for (std::size_t k = 0; k < n; ++k) {
+    mpcue::PoseVector q, dq, ddq;
+    for (int a = 0; a < mpcue::kAxes; ++a) {
+      const std::string axis = names[static_cast<std::size_t>(a)];
+      q[a] = col("platform_" + axis, k);
+      dq[a] = col("platform_" + axis + "_velocity", k);
+      ddq[a] = col("platform_" + axis + "_acceleration", k);
+      const mpcue::AxisLimits& l = box.axes[static_cast<std::size_t>(a)];
+      use[static_cast<std::size_t>(a)] =
+          std::max(use[static_cast<std::size_t>(a)],
+                   q[a] >= 0 ? q[a] / l.max_position : q[a] / l.min_position);
+      if (std::abs(q[a] - col("desired_" + axis, k)) > (a < 3 ? 2e-3 : 0.1 * M_PI / 180)) {
+        ++rows_off_desired;
+        // Off the algorithm's pose only where the final limiter or the envelope intervened.
+        EXPECT_TRUE(col("actuator_limited", k) == 1.0 || col("limited", k) == 1.0) << "row " << k;
+      }
+    }
+    const mpcue::LegVector L = mpcue::test::leg_lengths_of(g, q);
+    const mpcue::LegVector dL = mpcue::test::leg_rates_of(g, q, dq);
+    for (int i = 0; i < mpcue::kLegs; ++i) {
+      const std::string leg = "leg_" + std::to_string(i + 1);
+      worst_leg = std::max(worst_leg, std::abs(L[i] - col(leg, k)));
+      worst_rate = std::max(worst_rate, std::abs(dL[i] - col(leg + "_velocity", k)));
+    }
+    // f = R^T (a - g), g = (0, 0, -9.81); omega from R^T R' (R' by a central difference).
+    const auto R = [](const mpcue::PoseVector& p) {
+      return (Eigen::AngleAxisd(p[5], Eigen::Vector3d::UnitZ()) *
+              Eigen::AngleAxisd(p[4], Eigen::Vector3d::UnitY()) *
+              Eigen::AngleAxisd(p[3], Eigen::Vector3d::UnitX()))
+          .toRotationMatrix();
+    };
+    const Eigen::Vector3d f = R(q).transpose() * (ddq.head<3>() + Eigen::Vector3d(0, 0, 9.81)) -
+                              Eigen::Vector3d(0, 0, 9.81);
+    constexpr double h = 1e-6;
+    const Eigen::Matrix3d W = R(q).transpose() * (R(q + h * dq) - R(q - h * dq)) / (2 * h);
+    const Eigen::Vector3d w(W(2, 1), W(0, 2), W(1, 0));
+    for (int c = 0; c < 3; ++c) {
+      static const std::array<const char*, 3> fs{"f_x", "f_y", "f_z"},
+          ws{"omega_x", "omega_y", "omega_z"};
+      worst_force =
+          std::max(worst_force, std::abs(f[c] - col(std::string("platform_") + fs[c], k)));
+      worst_omega =
+          std::max(worst_omega, std::abs(w[c] - col(std::string("platform_") + ws[c], k)));
+    }
+  }
+  EXPECT_LT(worst_leg, 1e-6) << "m, inverse kinematics of the pose columns against the legs";
+  EXPECT_LT(worst_rate, 1e-6) << "m/s, J q' of the pose columns against the leg velocities";
+  EXPECT_LT(worst_force, 1e-6) << "m/s^2, platform specific force against the pose columns";
+  EXPECT_LT(worst_omega, 1e-6) << "rad/s, platform angular velocity against the pose columns";
+  // The envelope reshaped the motion (the run is not trivially consistent), and workspace_use
+  // is that of the pose the legs take.
+  EXPECT_GT(rows_off_desired, 50u);
+  const nlohmann::json m = read_json(out / "metrics.json");
+  for (int a = 0; a < mpcue::kAxes; ++a)
+    EXPECT_NEAR(m["workspace_use"][names[static_cast<std::size_t>(a)]].get<double>(),
+                use[static_cast<std::size_t>(a)], 1e-6)
+        << names[static_cast<std::size_t>(a)];
+}
+
+TEST(HexapodCli, CartesianPlatformsHaveNoLegColumns) {
+  const fs::path out = fresh_dir("cartesian");
+  const Outcome o =
+      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+          "--platform generic-mid --quiet --out " +
+          out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_FALSE(read_csv(out / "trajectory.csv").count("leg_1"));
+  EXPECT_FALSE(read_json(out / "metrics.json").contains("actuators"));
+}
+
+TEST(HexapodCli, WorkspacePrintsRangesAndWritesPlots) {
+  const fs::path out = fresh_dir("workspace");
+  const Outcome o = run("workspace --platform dim-hexapod --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  for (const char* f : {"workspace.json", "workspace_surge_pitch.png", "workspace_sway_roll.png"})
+    EXPECT_TRUE(fs::exists(out / f)) << f;
+  EXPECT_NE(o.output.find("pitch"), std::string::npos);
+  const nlohmann::json w = read_json(out / "workspace.json");
+  // Heave: the closed form of pure heave reaching the top of the stroke (all legs alike).
+  const mpcue::HexapodGeometry g = mpcue::dim_hexapod_geometry();
+  const Eigen::Vector3d d = g.platform_joints[0] - g.base_joints[0];
+  const double top = std::sqrt(std::pow(g.actuators[0].max_length, 2) - d.head<2>().squaredNorm()) -
+                     g.neutral_height - d.z();
+  EXPECT_NEAR(w["single_axis"]["z"][1].get<double>(), top, 1e-8);
+  const double all = w["box_scale"]["all"];
+  EXPECT_GT(all, 0.0);
+  EXPECT_LT(all, w["box_scale"]["surge_pitch"].get<double>());
+  // A combination: one axis alone reaches its whole range; a bad axis name is an error.
+  const Outcome one = run("workspace --platform dim-hexapod --combination z --out " + out.string());
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(read_json(out / "workspace.json")["box_scale"]["combination"]["scale"], 1.0);
+  const Outcome two =
+      run("workspace --platform dim-hexapod --combination y,roll --out " + out.string());
+  ASSERT_EQ(two.exit_code, 0) << two.output;
+  const nlohmann::json w2 = read_json(out / "workspace.json");
+  EXPECT_NEAR(w2["box_scale"]["combination"]["scale"].get<double>(),
+              w2["box_scale"]["sway_roll"].get<double>(), 1e-12);
+  const Outcome axis = run("workspace --platform dim-hexapod --combination x,heave");
+  EXPECT_EQ(axis.exit_code, 1);
+  EXPECT_NE(axis.output.find("unknown axis 'heave'"), std::string::npos) << axis.output;
+  // A Cartesian-only platform has no workspace to compute.
+  const Outcome bad = run("workspace --platform generic-mid --out " + out.string());
+  EXPECT_EQ(bad.exit_code, 1);
+  EXPECT_NE(bad.output.find("no hexapod geometry"), std::string::npos) << bad.output;
+  EXPECT_NE(bad.output.find("generic-hexapod"), std::string::npos) << bad.output;  // the choices
+}
+
+TEST(HexapodCli, PlatformFilesRoundTripAndRunWithTheRadiusAngleForm) {
+  const fs::path dir = fresh_dir("files");
+  fs::create_directories(dir);
+  // The printed preset reads back to the same geometry.
+  const Outcome shown = run("platforms --show dim-hexapod");
+  ASSERT_EQ(shown.exit_code, 0) << shown.output;
+  std::ofstream(dir / "dim.toml") << shown.output;
+  const mpcue::PlatformDescription back =
+      mpcue::resolve_platform_description((dir / "dim.toml").string());
+  ASSERT_TRUE(back.hexapod);
+  const mpcue::HexapodGeometry g = mpcue::dim_hexapod_geometry();
+  for (int i = 0; i < mpcue::kLegs; ++i) {
+    EXPECT_EQ(back.hexapod->base_joints[i], g.base_joints[i]);
+    EXPECT_EQ(back.hexapod->platform_joints[i], g.platform_joints[i]);
+    EXPECT_EQ(back.hexapod->actuators[i].max_jerk, g.actuators[i].max_jerk);
+  }
+  EXPECT_EQ(back.hexapod->neutral_height, g.neutral_height);
+  EXPECT_EQ(back.limits.axes[4].min_position, mpcue::dim_hexapod_limits().axes[4].min_position);
+  // A file with the radius/angle form, a neutral leg length and no Cartesian tables (derived).
+  const std::string rig = R"(name = "my-rig"
+[hexapod]
+base_radius = 1.0
+base_angles_deg = [-10, 10, 110, 130, 230, 250]
+platform_radius = 0.6
+platform_angles_deg = [-50, 50, 70, 170, 190, 290]
+neutral_leg_length = 1.3
+motion_reference_point = [0.0, 0.0, 0.6]
+park = [0, 0, -0.22, 0, 0, 0]
+[hexapod.actuator]
+min_length = 1.1
+max_length = 1.5
+max_velocity = 0.8
+max_acceleration = 10.0
+max_jerk = 400.0
+)";
+  std::ofstream(dir / "rig.toml") << rig;
+  const mpcue::PlatformDescription r =
+      mpcue::resolve_platform_description((dir / "rig.toml").string());
+  ASSERT_TRUE(r.hexapod);
+  // The radius/angle form and the neutral leg length give the generic hexapod's geometry (built
+  // in code from joint coordinates), and so its derived box.
+  const mpcue::HexapodGeometry generic = mpcue::generic_hexapod_geometry();
+  for (int i = 0; i < mpcue::kLegs; ++i) {
+    EXPECT_LT((r.hexapod->base_joints[i] - generic.base_joints[i]).norm(), 1e-12) << i;
+    EXPECT_LT((r.hexapod->platform_joints[i] - generic.platform_joints[i]).norm(), 1e-12) << i;
+  }
+  EXPECT_NEAR(r.hexapod->neutral_height, generic.neutral_height, 1e-12);
+  const mpcue::PlatformLimits derived = mpcue::generic_hexapod_limits();
+  for (int k = 0; k < mpcue::kAxes; ++k)
+    EXPECT_NEAR(r.limits.axes[k].max_position, derived.axes[k].max_position, 1e-9);
+  const fs::path out = dir / "run";
+  const Outcome o =
+      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+          "--quiet --platform " +
+          (dir / "rig.toml").string() + " --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_TRUE(read_csv(out / "trajectory.csv").count("leg_6"));
+  // Clear errors: neutral outside the stroke, unknown keys, missing actuator table.
+  const auto expect_error = [&](const std::string& text, const std::string& fragment) {
+    std::ofstream(dir / "bad.toml") << text;
+    const Outcome b = run("run --scenario double-s --algorithm washout --quiet --platform " +
+                          (dir / "bad.toml").string() + " --out " + out.string());
+    EXPECT_EQ(b.exit_code, 1) << text;
+    EXPECT_NE(b.output.find(fragment), std::string::npos) << b.output;
+  };
+  std::string outside = rig;
+  outside.replace(outside.find("max_length = 1.5"), 16, "max_length = 1.2");
+  expect_error(outside, "neutral pose outside the stroke");
+  std::string unknown = rig;
+  unknown.replace(unknown.find("base_radius"), 11, "base_radiuz");
+  expect_error(unknown, "unknown key 'hexapod.base_radiuz'");
+  expect_error(rig.substr(0, rig.find("[hexapod.actuator]")), "missing table [hexapod.actuator]");
+}
+
+TEST(HexapodCli, PlatformsListsTheHexapods) {
+  const Outcome o = run("platforms");
+  ASSERT_EQ(o.exit_code, 0);
+  for (const char* n : {"generic-mid", "dim-hexapod", "generic-hexapod"})
+    EXPECT_NE(o.output.find(n), std::string::npos) << n;
+}
+
+}  // namespace
