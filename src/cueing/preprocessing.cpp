@@ -1,10 +1,11 @@
 #include "mpcue/cueing/preprocessing.hpp"
 
-#include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
+
+#include "mpcue/signals/attitude.hpp"
 
 namespace mpcue {
 
@@ -36,11 +37,7 @@ SideSlipSignals side_slip_decomposition(const VehicleSample& s, double fade_spee
   // Kinematic acceleration in body axes: a = f + g_body, g_body = R^T (0, 0, -g).
   Eigen::Vector3d a = s.specific_force;
   if (s.has_attitude) {
-    const Eigen::Matrix3d R = (Eigen::AngleAxisd(s.attitude.z(), Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(s.attitude.y(), Eigen::Vector3d::UnitY()) *
-                               Eigen::AngleAxisd(s.attitude.x(), Eigen::Vector3d::UnitX()))
-                                  .toRotationMatrix();
-    a += R.transpose() * Eigen::Vector3d(0.0, 0.0, -kGravity);
+    a -= gravity_reaction_in_body(s.attitude.x(), s.attitude.y());
   } else {
     a.z() -= kGravity;  // flat ground
   }

@@ -1,32 +1,8 @@
 #include "mpcue/evaluation/kinematics.hpp"
 
 #include <Eigen/Geometry>  // cross()
-#include <cmath>
 
 namespace mpcue {
-
-Eigen::Matrix3d rotation_from_euler(double roll, double pitch, double yaw) {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), sp = std::sin(pitch);
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  Eigen::Matrix3d r;
-  // Rz(yaw) * Ry(pitch) * Rx(roll), multiplied out.
-  r << cy * cp, cy * sp * sr - sy * cr, cy * sp * cr + sy * sr,  //
-      sy * cp, sy * sp * sr + cy * cr, sy * sp * cr - cy * sr,   //
-      -sp, cp * sr, cp * cr;
-  return r;
-}
-
-Eigen::Matrix3d euler_rates_to_body_rates(double roll, double pitch) {
-  const double cr = std::cos(roll), sr = std::sin(roll);
-  const double cp = std::cos(pitch), sp = std::sin(pitch);
-  Eigen::Matrix3d e;
-  // omega_body = roll' e_x + Rx^T (pitch' e_y) + Rx^T Ry^T (yaw' e_z).
-  e << 1.0, 0.0, -sp,    //
-      0.0, cr, sr * cp,  //
-      0.0, -sr, cr * cp;
-  return e;
-}
 
 HeadMotion platform_motion_at_head(const PlatformCommand& command) {
   const double roll = command[Axis::kRoll].position;

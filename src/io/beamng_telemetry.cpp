@@ -5,9 +5,9 @@
 #include <array>
 #include <cmath>
 
-#include "body_gravity.hpp"
 #include "little_endian.hpp"
 #include "mpcue/io/telemetry_adapter.hpp"
+#include "mpcue/signals/attitude.hpp"
 
 namespace mpcue {
 
@@ -50,7 +50,7 @@ DecodeStatus decode_beamng_telemetry(std::span<const std::uint8_t> bytes,
   // Vehicle frame X right, Y forward, Z up -> ISO x = Y, y = -X, z = Z; no gravity included.
   const Eigen::Vector3d acceleration(at(kAcceleration + 4), -at(kAcceleration),
                                      at(kAcceleration + 8));
-  s.specific_force = acceleration + detail::gravity_reaction_in_body(angles.x(), angles.y());
+  s.specific_force = acceleration + gravity_reaction_in_body(angles.x(), angles.y());
   // Only the world-frame velocity is sent: its magnitude is taken as the forward speed (side
   // slip cannot be had from this packet).
   s.velocity = {Eigen::Vector3d(at(kVelocity), at(kVelocity + 4), at(kVelocity + 8)).norm(), 0.0,

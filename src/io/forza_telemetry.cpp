@@ -5,9 +5,9 @@
 #include <array>
 #include <cmath>
 
-#include "body_gravity.hpp"
 #include "little_endian.hpp"
 #include "mpcue/io/telemetry_adapter.hpp"
+#include "mpcue/signals/attitude.hpp"
 
 namespace mpcue {
 
@@ -60,7 +60,7 @@ DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
   const Eigen::Vector3d acceleration(at(kAcceleration + 8), -at(kAcceleration),
                                      at(kAcceleration + 4));
   // The game reports kinematic acceleration (zero at rest): add gravity's reaction.
-  s.specific_force = acceleration + detail::gravity_reaction_in_body(roll, pitch);
+  s.specific_force = acceleration + gravity_reaction_in_body(roll, pitch);
   s.velocity = {at(kVelocity + 8), -at(kVelocity), at(kVelocity + 4)};
   s.angular_velocity = {-at(kAngularVelocity + 8), at(kAngularVelocity), -at(kAngularVelocity + 4)};
   s.attitude = {roll, pitch, yaw};

@@ -1,8 +1,6 @@
 #include "mpcue/io/torcs.hpp"
 
-#include <cmath>
-
-#include <Eigen/Geometry>
+#include "mpcue/signals/attitude.hpp"
 
 namespace mpcue {
 
@@ -21,26 +19,15 @@ TorcsRecord TorcsRecord::from_columns(const std::array<double, 19>& v) noexcept 
 VehicleSample to_vehicle_sample(const TorcsRecord& record) noexcept {
   const double roll = record.attitude.x();
   const double pitch = record.attitude.y();
-  const double sr = std::sin(roll), cr = std::cos(roll);
-  const double sp = std::sin(pitch), cp = std::cos(pitch);
 
   // Body -> heading frame: the attitude without its yaw, R = Rz(yaw) * tilt.
-  const Eigen::Matrix3d tilt = (Eigen::AngleAxisd(pitch, Eigen::Vector3d::UnitY()) *
-                                Eigen::AngleAxisd(roll, Eigen::Vector3d::UnitX()))
-                                   .toRotationMatrix();
+  const Eigen::Matrix3d tilt = tilt_rotation(roll, pitch);
 
   // Euler rates -> body angular velocity for Z-Y-X angles: omega = E * (roll', pitch', yaw').
-  Eigen::Matrix3d e;
-  e << 1.0, 0.0, -sp,    //
-      0.0, cr, sr * cp,  //
-      0.0, -sr, cr * cp;
+  const Eigen::Matrix3d e = euler_rates_to_body_rates(roll, pitch);
   const Eigen::Vector3d& rates = record.euler_rates;
-  const double roll_rate = rates.x(), pitch_rate = rates.y();
   // dE/dt, for the angular acceleration omega' = E * rates' + E' * rates.
-  Eigen::Matrix3d e_dot;
-  e_dot << 0.0, 0.0, -cp * pitch_rate,                                   //
-      0.0, -sr * roll_rate, cr * cp * roll_rate - sr * sp * pitch_rate,  //
-      0.0, -cr * roll_rate, -sr * cp * roll_rate - cr * sp * pitch_rate;
+  const Eigen::Matrix3d e_dot = euler_rate_map_derivative(roll, pitch, rates.x(), rates.y());
 
   VehicleSample s;
   s.t = record.t;

@@ -5,10 +5,13 @@
 #include <stdexcept>
 #include <string>
 
+#include "mpcue/signals/attitude.hpp"
+
 namespace mpcue {
 namespace {
 
-// Elementary rotations and their first and second derivatives with respect to the angle.
+// Elementary rotations and their first and second derivatives with respect to the angle, for
+// the Jacobian and the leg rates (product rule on R = Z Y X); R itself is signals/attitude.hpp.
 enum class RotationAxis { kX, kY, kZ };
 
 Eigen::Matrix3d elementary(RotationAxis axis, double angle, int derivative) noexcept {
@@ -84,7 +87,7 @@ Core core_of(const HexapodGeometry& g) {
 }
 
 LegVector lengths(const Core& c, const PoseVector& q) noexcept {
-  const Eigen::Matrix3d R = rotation(q[3], q[4], q[5]);
+  const Eigen::Matrix3d R = rotation_from_euler(q[3], q[4], q[5]);
   const Eigen::Vector3d m = c.m0 + q.head<3>();
   LegVector L;
   for (int i = 0; i < kLegs; ++i) L[i] = (m + R * c.r[i] - c.b[i]).norm();
@@ -119,11 +122,6 @@ std::string prefix(const HexapodGeometry& g) {
 bool finite(const Eigen::Vector3d& v) { return v.allFinite(); }
 
 }  // namespace
-
-Eigen::Matrix3d rotation(double roll, double pitch, double yaw) noexcept {
-  return elementary(RotationAxis::kZ, yaw, 0) * elementary(RotationAxis::kY, pitch, 0) *
-         elementary(RotationAxis::kX, roll, 0);
-}
 
 std::array<Eigen::Vector3d, kLegs> joints_on_circle(double radius,
                                                     const std::array<double, kLegs>& angles,
@@ -233,7 +231,7 @@ HexapodKinematics::HexapodKinematics(HexapodGeometry geometry) : geometry_(std::
 }
 
 LegVector HexapodKinematics::leg_lengths(const PoseVector& pose) const noexcept {
-  const Eigen::Matrix3d R = rotation(pose[3], pose[4], pose[5]);
+  const Eigen::Matrix3d R = rotation_from_euler(pose[3], pose[4], pose[5]);
   const Eigen::Vector3d m = m0_ + pose.head<3>();
   LegVector L;
   for (int i = 0; i < kLegs; ++i) L[i] = (m + R * r_[i] - geometry_.base_joints[i]).norm();

@@ -9,6 +9,7 @@
 #include <Eigen/Core>
 
 #include "mpcue/platform/platform.hpp"
+#include "mpcue/signals/attitude.hpp"  // R = Rz Ry Rx and the Euler-rate map E
 #include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {
@@ -18,13 +19,6 @@ struct HeadMotion {
   Eigen::Vector3d specific_force = Eigen::Vector3d::Zero();    ///< m/s^2
   Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  ///< rad/s (p, q, r)
 };
-
-/// R = Rz(yaw) Ry(pitch) Rx(roll): maps platform (body) axes to world (neutral-pose) axes.
-Eigen::Matrix3d rotation_from_euler(double roll, double pitch, double yaw);
-
-/// E(roll, pitch) with omega_body = E * (roll', pitch', yaw') for the ZYX sequence above:
-///   [1, 0, -sin(pitch); 0, cos(roll), sin(roll) cos(pitch); 0, -sin(roll), cos(roll) cos(pitch)].
-Eigen::Matrix3d euler_rates_to_body_rates(double roll, double pitch);
 
 /// The platform's motion at the motion reference point (the command's origin, at the head).
 /// The command's linear accelerations are world-frame; the result is in platform axes:

@@ -77,9 +77,6 @@ struct HexapodGeometry {
 /// the ratio of its largest to smallest singular value below 1e6).
 void validate(const HexapodGeometry& geometry);
 
-/// R = Rz(yaw) Ry(pitch) Rx(roll).
-[[nodiscard]] Eigen::Matrix3d rotation(double roll, double pitch, double yaw) noexcept;
-
 /// Inverse and forward kinematics of a validated geometry. All methods are real-time safe
 /// (fixed-size Eigen types, no allocation, no exceptions, bounded loops).
 class HexapodKinematics {

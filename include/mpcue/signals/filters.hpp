@@ -3,6 +3,7 @@
 // low-pass prototypes of order 1..3, integrators, rate and magnitude limiters.
 
 #include "mpcue/signals/lti.hpp"
+#include "mpcue/signals/units.hpp"  // hz_to_rad_s
 
 namespace mpcue {
 
@@ -16,8 +17,6 @@ TransferFunction high_pass(int order, double omega, double zeta = 1.0, double om
 TransferFunction low_pass(int order, double omega, double zeta = 1.0, double omega_b = 0.0);
 /// 1/s^n.
 TransferFunction integrator(int n);
-/// Hz -> rad/s.
-constexpr double hz_to_rad_s(double hz) { return 2.0 * 3.14159265358979323846 * hz; }
 
 /// SISO filter: a DiscreteLti with a one-line API. No allocation in step().
 class LinearFilter {

@@ -5,9 +5,9 @@
 
 #include <Eigen/Core>
 
-namespace mpcue {
+#include "mpcue/signals/units.hpp"  // kGravity
 
-inline constexpr double kGravity = 9.81;  // m/s^2, the value used everywhere in mpcue
+namespace mpcue {
 
 struct VehicleSample {
   double t = 0.0;  ///< s
