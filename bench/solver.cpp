@@ -21,6 +21,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <numbers>
 #include <vector>
 
 #include "mpcue/solver/riccati_qp.hpp"
@@ -180,17 +181,18 @@ double reference(int shape, int tick) {
       if (t < 4.0) return 2.5;
       if (t < 5.0) return 0.0;
       if (t < 7.0) return -4.0;
-      return 1.5 * std::sin(2.0 * M_PI * 0.8 * (t - 7.0));
+      return 1.5 * std::sin(2.0 * std::numbers::pi * 0.8 * (t - 7.0));
     case kLateral:  // long constant-radius corner, then a slalom
       if (t < 0.5) return 0.0;
       if (t < 4.5) return 3.0;
-      return 4.0 * std::sin(2.0 * M_PI * 0.5 * (t - 4.5));
+      return 4.0 * std::sin(2.0 * std::numbers::pi * 0.5 * (t - 4.5));
     case kVertical:  // kerbs and road roughness
-      return (std::fmod(t, 2.0) < 0.3 ? 2.0 : 0.0) + 0.8 * std::sin(2.0 * M_PI * 1.7 * t);
+      return (std::fmod(t, 2.0) < 0.3 ? 2.0 : 0.0) +
+             0.8 * std::sin(2.0 * std::numbers::pi * 1.7 * t);
     default:  // yaw rate of a corner sequence
       if (t < 1.0) return 0.0;
       if (t < 5.0) return 0.4;
-      return 0.5 * std::sin(2.0 * M_PI * 0.5 * (t - 5.0));
+      return 0.5 * std::sin(2.0 * std::numbers::pi * 0.5 * (t - 5.0));
   }
 }
 

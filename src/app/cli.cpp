@@ -23,6 +23,7 @@
 #include "mpcue/app/workspace_report.hpp"
 #include "mpcue/io/telemetry_adapter.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/signals/units.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
 
 #include <unistd.h>
@@ -470,9 +471,8 @@ int run_cli(int argc, char** argv) {
                               range(box.axes[static_cast<std::size_t>(a)], 1.0, 3));
         line += "m, ";
         for (int a = 3; a < kAxes; ++a)
-          line += fmt::format(
-              "{} {} ", kAxisNames[static_cast<std::size_t>(a)],
-              range(box.axes[static_cast<std::size_t>(a)], 180.0 / std::numbers::pi, 1));
+          line += fmt::format("{} {} ", kAxisNames[static_cast<std::size_t>(a)],
+                              range(box.axes[static_cast<std::size_t>(a)], rad_to_deg(1.0), 1));
         line += "deg";
         if (hexapod) {
           const HexapodGeometry g = hexapod_preset(name);

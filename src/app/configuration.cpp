@@ -8,6 +8,7 @@
 #include <functional>
 #include <iostream>
 #include <map>
+#include <numbers>
 #include <set>
 #include <sstream>
 #include <variant>
@@ -54,7 +55,7 @@ const R kLowPassHz{.min = 0.0,
                    .unit = "Hz"};
 const R kCornerRadS{.min = 0.0,
                     .min_open = true,
-                    .nyquist = M_PI,
+                    .nyquist = std::numbers::pi,
                     .warn_min = 0.01,
                     .warn_max = 30.0,
                     .warn_why = "far from any washout corner in use",

@@ -10,6 +10,7 @@
 #include "mpcue/app/configuration.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 namespace {
@@ -94,7 +95,7 @@ std::array<Eigen::Vector3d, kLegs> joints(const toml::table& h, const std::strin
   const auto deg =
       numbers(h.get(angles_key), kLegs, fmt::format("{}: hexapod.{}", file, angles_key));
   std::array<double, kLegs> rad{};
-  for (int i = 0; i < kLegs; ++i) rad[i] = deg[i] * std::numbers::pi / 180.0;
+  for (int i = 0; i < kLegs; ++i) rad[i] = deg_to_rad(deg[i]);
   return joints_on_circle(r, rad);
 }
 

@@ -4,11 +4,12 @@
 
 #include "mpcue/app/run_report.hpp"
 #include "mpcue/io/plot.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 namespace {
 
-constexpr double kRadToDeg = 57.29577951308232;
+constexpr double kRadToDeg = rad_to_deg(1.0);
 
 const Rgb kRunColours[] = {{214, 39, 40},   {31, 119, 180}, {44, 160, 44},
                            {148, 103, 189}, {255, 127, 14}, {23, 190, 207}};

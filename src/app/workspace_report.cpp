@@ -13,11 +13,12 @@
 #include "mpcue/io/plot.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 namespace {
 
-constexpr double kRadToDeg = 180.0 / std::numbers::pi;
+constexpr double kRadToDeg = rad_to_deg(1.0);
 
 double shown(int axis, double v) { return axis < 3 ? v : v * kRadToDeg; }
 const char* unit(int axis) { return axis < 3 ? "m" : "deg"; }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <stdexcept>
 
 namespace mpcue {
@@ -63,7 +64,7 @@ VehicleSample InputValidator::step(const VehicleSample& raw) noexcept {
     out.angular_acceleration[i] =
         limit_value(raw.angular_acceleration[i], last_.angular_acceleration[i], 0.0,
                     limits_.max_angular_acceleration, 0.0, counters_);
-    out.attitude[i] = limit_value(raw.attitude[i], last_.attitude[i], 0.0, 10.0 * 3.14159265358979,
+    out.attitude[i] = limit_value(raw.attitude[i], last_.attitude[i], 0.0, 10.0 * std::numbers::pi,
                                   0.0, counters_);
   }
   if (!std::isfinite(raw.t)) {

@@ -1,4 +1,5 @@
 #include "mpcue/perception/vestibular.hpp"
+#include "mpcue/signals/units.hpp"
 
 #include <cmath>
 #include <stdexcept>
@@ -7,7 +8,7 @@
 namespace mpcue {
 namespace {
 
-constexpr double kDegToRad = 3.14159265358979323846 / 180.0;
+constexpr double kDegToRad = deg_to_rad(1.0);
 
 void check_axis(int axis, const char* what) {
   if (axis < 0 || axis > 2)

@@ -5,12 +5,13 @@
 
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/workspace.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 
 namespace {
 
-constexpr double deg(double d) { return d * std::numbers::pi / 180.0; }
+constexpr double deg(double d) { return deg_to_rad(d); }
 
 // Velocities and accelerations shared by both presets (docs/literature.md §7, generic Stewart
 // hexapod, indicative): linear velocity 0.5-1 m/s, angular velocity 30-40 deg/s, linear

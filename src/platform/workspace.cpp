@@ -1,4 +1,5 @@
 #include "mpcue/platform/workspace.hpp"
+#include "mpcue/signals/units.hpp"
 
 #include <cmath>
 #include <numbers>
@@ -45,7 +46,7 @@ bool reachable(const HexapodKinematics& hexapod, const PoseVector& pose) noexcep
 WorkspaceRanges single_axis_ranges(const HexapodKinematics& hexapod, double tolerance) {
   WorkspaceRanges r{};
   for (int k = 0; k < kAxes; ++k) {
-    const double step = linear(k) ? 1e-3 : 0.05 * std::numbers::pi / 180.0;
+    const double step = linear(k) ? 1e-3 : deg_to_rad(0.05);
     const double reach = linear(k) ? 2.0 : 0.5 * std::numbers::pi;
     PoseVector d = PoseVector::Zero();
     d[k] = 1.0;
@@ -92,7 +93,7 @@ PairBoundary pair_boundary(const HexapodKinematics& hexapod, Axis along, Axis ac
   PairBoundary p;
   p.along = along;
   p.across = across;
-  const double step = linear(a) ? 1e-3 : 0.05 * std::numbers::pi / 180.0;
+  const double step = linear(a) ? 1e-3 : deg_to_rad(0.05);
   const double reach = linear(a) ? 2.0 : 0.5 * std::numbers::pi;
   PoseVector d = PoseVector::Zero();
   d[a] = 1.0;

@@ -1,4 +1,5 @@
 #include "mpcue/vehicle/scenarios.hpp"
+#include "mpcue/signals/units.hpp"
 
 #include <cmath>
 #include <functional>
@@ -8,7 +9,7 @@
 namespace mpcue {
 
 namespace {
-constexpr double kDeg = std::numbers::pi / 180.0;
+constexpr double kDeg = deg_to_rad(1.0);
 constexpr double kApexSpeed = 14.6;
 constexpr double kExitSpeed = 16.0;
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <numbers>
 #include <sstream>
 
 #include "mpcue/app/platform_file.hpp"
@@ -26,7 +27,7 @@ TEST(Configuration, DefaultsAreTable1AndTheDesignsValues) {
   EXPECT_EQ(c.preprocessing.k_direct_lateral, 0.5);
   EXPECT_EQ(c.preprocessing.centrifugal.gain, 0.5);
   EXPECT_EQ(c.preprocessing.centrifugal.high_pass_hz, 0.5);
-  EXPECT_NEAR(c.washout.tilt.max_rate, 3.0 * M_PI / 180.0, 1e-9);  // 3 deg/s
+  EXPECT_NEAR(c.washout.tilt.max_rate, 3.0 * std::numbers::pi / 180.0, 1e-9);  // 3 deg/s
   EXPECT_EQ(c.evaluation.vestibular_model, "telban-cardullo");
 }
 

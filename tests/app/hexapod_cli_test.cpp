@@ -9,6 +9,7 @@
 #include <fstream>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <numbers>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -153,7 +154,8 @@ TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {
       use[static_cast<std::size_t>(a)] =
           std::max(use[static_cast<std::size_t>(a)],
                    q[a] >= 0 ? q[a] / l.max_position : q[a] / l.min_position);
-      if (std::abs(q[a] - col("desired_" + axis, k)) > (a < 3 ? 2e-3 : 0.1 * M_PI / 180)) {
+      if (std::abs(q[a] - col("desired_" + axis, k)) >
+          (a < 3 ? 2e-3 : 0.1 * std::numbers::pi / 180)) {
         ++rows_off_desired;
         // Off the algorithm's pose only where the final limiter or the envelope intervened.
         EXPECT_TRUE(col("actuator_limited", k) == 1.0 || col("limited", k) == 1.0) << "row " << k;

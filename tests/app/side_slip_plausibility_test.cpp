@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <vector>
 
 #include "mpcue/app/offline_run.hpp"
@@ -105,7 +106,7 @@ TEST(SideSlipPlausibility, BankedStraightRoadSentWithoutAttitudeBarelyYaws) {
   // is read as a lasting v_y' (flat ground assumed), while nothing yaws. Before the fix the
   // platform yawed 0.134 rad; baseline mode does not yaw at all.
   std::vector<VehicleSample> drive;
-  const double bank = 10.0 * M_PI / 180.0;
+  const double bank = 10.0 * std::numbers::pi / 180.0;
   for (int k = 0; k * kDt < 20.0; ++k) {
     VehicleSample v;
     v.t = k * kDt;

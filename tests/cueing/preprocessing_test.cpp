@@ -7,6 +7,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -130,7 +131,7 @@ TEST(Preprocessing, BaselineHighPassesTheLateralAcceleration) {
   s.specific_force = {0.0, 4.0, kGravity};
   for (int k = 0; k < 300; ++k) {
     const CueingReference ref = pre.step(s);
-    EXPECT_NEAR(ref.specific_force.y(), 0.5 * 4.0 * std::exp(-M_PI * k * kDt), 1e-9);
+    EXPECT_NEAR(ref.specific_force.y(), 0.5 * 4.0 * std::exp(-std::numbers::pi * k * kDt), 1e-9);
   }
 }
 
@@ -233,8 +234,10 @@ TEST(Preprocessing, OversteerTransientGivesAYawCueIntoTheTurn) {
     const double t = k * kDt;
     // v_y = -1.5 sin^2(pi (t - 10) / 1) on [10, 10.5] then held: beta about -0.075 rad.
     const double phase = std::clamp((t - 10.0) / 1.0, 0.0, 0.5);
-    const double vy = -1.5 * std::pow(std::sin(M_PI * phase), 2);
-    const double vy_dot = t > 10.0 && t < 10.5 ? -1.5 * M_PI * std::sin(2 * M_PI * phase) : 0.0;
+    const double vy = -1.5 * std::pow(std::sin(std::numbers::pi * phase), 2);
+    const double vy_dot = t > 10.0 && t < 10.5
+                              ? -1.5 * std::numbers::pi * std::sin(2 * std::numbers::pi * phase)
+                              : 0.0;
     const double r = r0 + (t > 10.0 && t < 10.5 ? -vy_dot / vx : 0.0);  // the nose swings in
     VehicleSample s;
     s.velocity = {vx, vy, 0.0};
@@ -312,7 +315,7 @@ TEST(InputValidation, ReplacesNonFiniteClampsAndSlewLimitsSpikes) {
   InputValidator v2(InputLimits{}, kDt);
   for (int k = 0; k < 200; ++k) {
     VehicleSample abs = s;
-    abs.specific_force.x() = -8.0 + 5.0 * std::sin(2 * M_PI * 12.0 * k * kDt);
+    abs.specific_force.x() = -8.0 + 5.0 * std::sin(2 * std::numbers::pi * 12.0 * k * kDt);
     EXPECT_DOUBLE_EQ(v2.step(abs).specific_force.x(), abs.specific_force.x());
   }
 }

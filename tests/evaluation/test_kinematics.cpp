@@ -5,6 +5,7 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <numbers>
 
 #include "mpcue/evaluation/kinematics.hpp"
 
@@ -103,7 +104,7 @@ TEST(Kinematics, PlatformLinearAccelerationInWorldFrame) {
   EXPECT_NEAR(m.specific_force.x(), 1.5, 1e-15);
   EXPECT_NEAR(m.specific_force.z(), 0.5, 1e-15);
   // Yawed 90 deg left, the world x acceleration is to the platform's right: f_y = -1.5.
-  c[Axis::kYaw].position = M_PI / 2.0;
+  c[Axis::kYaw].position = std::numbers::pi / 2.0;
   m = platform_motion_at_head(c);
   EXPECT_NEAR(m.specific_force.x(), 0.0, 1e-12);
   EXPECT_NEAR(m.specific_force.y(), -1.5, 1e-12);

@@ -6,6 +6,7 @@
 #include <complex>
 #include <functional>
 #include <limits>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -31,16 +32,16 @@ TEST(Rmse, KnownOffsetsAndSineDifference) {
   EXPECT_NEAR(rmse(alternating, ref), 0.2, 1e-12);
   // A sine error of amplitude A over whole periods: A / sqrt(2). Period 1 s = 100 samples.
   const std::vector<double> a =
-      sampled(1000, [](double t) { return 1.5 * std::sin(2 * M_PI * t); });
+      sampled(1000, [](double t) { return 1.5 * std::sin(2 * std::numbers::pi * t); });
   const std::vector<double> zero(1000, 0.0);
   EXPECT_NEAR(rmse(a, zero), 1.5 / std::sqrt(2.0), 1e-12);
   EXPECT_EQ(rmse(std::vector<double>{}, std::vector<double>{}), 0.0);
 }
 
 TEST(Correlation, PhaseShiftedSinesCorrelateAsCosineOfThePhase) {
-  const double w = 2.0 * M_PI;  // 1 Hz, 1000 samples = 10 whole periods
+  const double w = 2.0 * std::numbers::pi;  // 1 Hz, 1000 samples = 10 whole periods
   const std::vector<double> ref = sampled(1000, [&](double t) { return std::sin(w * t); });
-  for (const double phase : {0.0, 0.3, 1.0, M_PI / 2.0, 2.5}) {
+  for (const double phase : {0.0, 0.3, 1.0, std::numbers::pi / 2.0, 2.5}) {
     const std::vector<double> sig =
         sampled(1000, [&](double t) { return 0.7 * std::sin(w * t - phase) + 4.0; });
     EXPECT_NEAR(pearson_correlation(sig, ref), std::cos(phase), 1e-10) << phase;
@@ -62,7 +63,7 @@ TEST(Correlation, ConstantSeriesGiveZeroNotNaN) {
 
 TEST(Delay, ShiftedCopyGivesTheShift) {
   // 0.5 Hz sine (period 2 s), searched within +-0.8 s so the answer is unambiguous.
-  const double w = M_PI;
+  const double w = std::numbers::pi;
   const std::vector<double> ref = sampled(3000, [&](double t) { return std::sin(w * t); });
   for (const int shift : {0, 1, 25, -25, 60}) {
     const double d = shift * kTs;
@@ -127,7 +128,7 @@ TEST(FalseCues, ImperceptibleReferenceMakesSpuriousNotFalseCues) {
 TEST(ChannelMetrics, ScaledDelayedPlatform) {
   // Vehicle: 0.5 Hz sine. Reference: the same scaled by 0.5 (what the algorithm tracked).
   // Platform: the reference delayed by 0.1 s. 20 whole periods.
-  const double w = M_PI, d = 0.1;
+  const double w = std::numbers::pi, d = 0.1;
   const int n = 4000;
   const std::vector<double> vehicle = sampled(n, [&](double t) { return std::sin(w * t); });
   const std::vector<double> reference = sampled(n, [&](double t) { return 0.5 * std::sin(w * t); });

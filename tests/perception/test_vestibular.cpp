@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <stdexcept>
 #include <vector>
 
@@ -83,10 +84,10 @@ TEST(PerceptionThresholds, BensonValuesInSi) {
   EXPECT_DOUBLE_EQ(t.specific_force.x(), 0.063);
   EXPECT_DOUBLE_EQ(t.specific_force.y(), 0.057);
   EXPECT_DOUBLE_EQ(t.specific_force.z(), 0.154);
-  EXPECT_NEAR(t.angular_velocity.x(), 2.04 * M_PI / 180.0, 1e-15);
-  EXPECT_NEAR(t.angular_velocity.y(), 2.07 * M_PI / 180.0, 1e-15);
-  EXPECT_NEAR(t.angular_velocity.z(), 1.5 * M_PI / 180.0, 1e-15);
-  EXPECT_NEAR(t.tilt_rate, 3.0 * M_PI / 180.0, 1e-15);
+  EXPECT_NEAR(t.angular_velocity.x(), 2.04 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(t.angular_velocity.y(), 2.07 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(t.angular_velocity.z(), 1.5 * std::numbers::pi / 180.0, 1e-15);
+  EXPECT_NEAR(t.tilt_rate, 3.0 * std::numbers::pi / 180.0, 1e-15);
 }
 
 TEST(Vestibular, DcGains) {

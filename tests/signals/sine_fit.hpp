@@ -6,6 +6,7 @@
 #include <cmath>
 #include <complex>
 #include <functional>
+#include <numbers>
 
 namespace mpcue::testing {
 
@@ -20,7 +21,7 @@ struct SineFit {
 /// `settle_s` seconds, then fits over an integer number of periods spanning at least `fit_s`.
 inline SineFit fit_sine_response(const std::function<double(double)>& step, double omega,
                                  double sample_time, double settle_s, double fit_s) {
-  const double period = 2.0 * M_PI / omega;
+  const double period = 2.0 * std::numbers::pi / omega;
   const long settle = std::lround(settle_s / sample_time);
   const double periods = std::ceil(fit_s / period);
   const long fit = std::lround(periods * period / sample_time);
@@ -58,6 +59,8 @@ inline std::complex<double> zoh_expected(std::complex<double> h, double feedthro
 }
 
 /// Wrapped difference of two angles, in (-pi, pi].
-inline double angle_difference(double a, double b) { return std::remainder(a - b, 2.0 * M_PI); }
+inline double angle_difference(double a, double b) {
+  return std::remainder(a - b, 2.0 * std::numbers::pi);
+}
 
 }  // namespace mpcue::testing

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <complex>
+#include <numbers>
 #include <stdexcept>
 
 #include "mpcue/signals/filters.hpp"
@@ -32,10 +33,10 @@ TEST(TransferFunction, FirstOrderCornerIsMinus3dBAndMinus45Degrees) {
   const double w = 3.0;
   const cd lp = low_pass(1, w).frequency_response(w);
   EXPECT_NEAR(std::abs(lp), 1.0 / std::sqrt(2.0), 1e-14);
-  EXPECT_NEAR(std::arg(lp), -M_PI / 4.0, 1e-14);
+  EXPECT_NEAR(std::arg(lp), -std::numbers::pi / 4.0, 1e-14);
   const cd hp = high_pass(1, w).frequency_response(w);
   EXPECT_NEAR(std::abs(hp), 1.0 / std::sqrt(2.0), 1e-14);
-  EXPECT_NEAR(std::arg(hp), M_PI / 4.0, 1e-14);
+  EXPECT_NEAR(std::arg(hp), std::numbers::pi / 4.0, 1e-14);
   // Double integrator: 1/(jw)^2 = -1/w^2.
   const cd ii = integrator(2).frequency_response(2.0);
   EXPECT_NEAR(ii.real(), -0.25, 1e-15);
@@ -46,7 +47,7 @@ TEST(TransferFunction, SecondOrderLowPassAtCornerIsOneOverTwoZetaAndMinus90Degre
   for (const double zeta : {0.3, 0.7, 1.0}) {
     const cd h = low_pass(2, 2.0, zeta).frequency_response(2.0);
     EXPECT_NEAR(std::abs(h), 1.0 / (2.0 * zeta), 1e-14) << zeta;
-    EXPECT_NEAR(std::arg(h), -M_PI / 2.0, 1e-14) << zeta;
+    EXPECT_NEAR(std::arg(h), -std::numbers::pi / 2.0, 1e-14) << zeta;
   }
 }
 

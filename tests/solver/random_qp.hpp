@@ -9,6 +9,7 @@
 #include <array>
 #include <cmath>
 #include <limits>
+#include <numbers>
 #include <random>
 #include <string>
 
@@ -133,8 +134,8 @@ inline QpDump make_random_qp(std::mt19937& rng, const RandomQpShape& shape) {
   Eigen::VectorXd amp(ny), w(ny), ph(ny);
   for (int i = 0; i < ny; ++i) {
     amp(i) = uni(0.5, 5.0);
-    w(i) = uni(0.2, 3.0) * 2.0 * M_PI;
-    ph(i) = uni(0.0, 2.0 * M_PI);
+    w(i) = uni(0.2, 3.0) * 2.0 * std::numbers::pi;
+    ph(i) = uni(0.0, 2.0 * std::numbers::pi);
   }
   auto yref = [&](int k) {
     Eigen::VectorXd y(ny);

@@ -49,11 +49,11 @@ struct WashoutParameters {
   };
   // Shipped tuning: tools/tune_washout.py (docs/washout.md), a fair baseline that stays inside
   // the generic-mid limits on every shipped drive without the final limiter.
-  Translation surge{0.2, 3.0, 1.0, 0.5};
-  Translation sway{0.3, 1.5, 1.0, 0.5};
-  Translation heave{1.0, 4.0, 1.0, 1.0};
+  Translation surge{.gain = 0.2, .omega_n = 3.0, .zeta = 1.0, .omega_b = 0.5};
+  Translation sway{.gain = 0.3, .omega_n = 1.5, .zeta = 1.0, .omega_b = 0.5};
+  Translation heave{.gain = 1.0, .omega_n = 4.0, .zeta = 1.0, .omega_b = 1.0};
   Rotation roll, pitch;
-  Rotation yaw{0.5, 0.6, 1.0, 0.02};
+  Rotation yaw{.gain = 0.5, .omega_n = 0.6, .zeta = 1.0, .smoothing_time = 0.02};
   Tilt tilt;
 };
 

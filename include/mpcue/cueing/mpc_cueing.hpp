@@ -58,10 +58,38 @@ struct MpcParameters {
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
   std::string vestibular_model = "telban-cardullo";
-  MpcWeights longitudinal{1.0, 10.0, 4.0, 1.0, 1.0, 1.0, 1e-3, 1e-2};
-  MpcWeights lateral{1.0, 10.0, 1.0, 1.0, 1.0, 1.0, 1e-3, 1e-2};
-  MpcWeights vertical{1.0, 0.0, 10.0, 1.0, 0.0, 0.0, 1e-3, 0.0};
-  MpcWeights yaw{0.0, 20.0, 0.0, 0.0, 1.0, 0.1, 0.0, 1e-3};
+  MpcWeights longitudinal{.perceived_force = 1.0,
+                          .perceived_rate = 10.0,
+                          .position = 4.0,
+                          .velocity = 1.0,
+                          .angle = 1.0,
+                          .rate = 1.0,
+                          .linear_input = 1e-3,
+                          .angular_input = 1e-2};
+  MpcWeights lateral{.perceived_force = 1.0,
+                     .perceived_rate = 10.0,
+                     .position = 1.0,
+                     .velocity = 1.0,
+                     .angle = 1.0,
+                     .rate = 1.0,
+                     .linear_input = 1e-3,
+                     .angular_input = 1e-2};
+  MpcWeights vertical{.perceived_force = 1.0,
+                      .perceived_rate = 0.0,
+                      .position = 10.0,
+                      .velocity = 1.0,
+                      .angle = 0.0,
+                      .rate = 0.0,
+                      .linear_input = 1e-3,
+                      .angular_input = 0.0};
+  MpcWeights yaw{.perceived_force = 0.0,
+                 .perceived_rate = 20.0,
+                 .position = 0.0,
+                 .velocity = 0.0,
+                 .angle = 1.0,
+                 .rate = 0.1,
+                 .linear_input = 0.0,
+                 .angular_input = 1e-3};
   /// Terminal cost: this times the infinite-horizon cost-to-go of the stage cost (DARE).
   double terminal_scale = 1.0;
   /// Roll and pitch rates are kept below this (tilt-rate perception threshold, 3 deg/s).

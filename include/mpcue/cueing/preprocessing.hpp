@@ -59,13 +59,15 @@ struct ChannelShaping {
 struct PreprocessingParameters {
   PreprocessingMode mode = PreprocessingMode::kSideSlip;
   // Table 1, baseline (w/o yaw dynamics): a_y^p = k_ay HP a_y, psi'^p = k_psi' HP psi'.
-  ChannelShaping lateral{0.5, 0.5, 0.0};
-  ChannelShaping yaw_rate{1.0, 0.5, 0.0};
+  ChannelShaping lateral{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
+  ChannelShaping yaw_rate{.gain = 1.0, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
   // Table 1, side-slip feature (w/i yaw dynamics), eq. 14.
-  double k_direct_lateral = 0.5;              ///< k_vy
-  ChannelShaping centrifugal{0.5, 0.5, 0.0};  ///< k_vxpsi, HP_vxpsi
-  ChannelShaping course_rate{1.0, 0.5, 0.0};  ///< k_nu, HP_nu
-  double k_side_slip_rate = 1.0;              ///< k_beta
+  double k_direct_lateral = 0.5;  ///< k_vy
+  /// k_vxpsi, HP_vxpsi
+  ChannelShaping centrifugal{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
+  /// k_nu, HP_nu
+  ChannelShaping course_rate{.gain = 1.0, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
+  double k_side_slip_rate = 1.0;  ///< k_beta
   /// Below fade_speed_low the side-slip path fades into the baseline path (m/s).
   double fade_speed_low = 3.0;
   double fade_speed_high = 6.0;
@@ -82,10 +84,11 @@ struct PreprocessingParameters {
   double side_slip_fade_angle_low = 0.08;
   double side_slip_fade_angle_high = 0.15;
   // Other axes: scaling and filtering as in the MPC MCA literature.
-  ChannelShaping longitudinal{0.5, 0.0, 5.0};  ///< low-pass takes the ABS pulsing (~12 Hz) out
-  ChannelShaping vertical{0.5, 0.5, 5.0};      ///< on f_z - g
-  ChannelShaping roll_rate{0.5, 0.5, 0.0};
-  ChannelShaping pitch_rate{0.5, 0.5, 0.0};
+  /// The low-pass takes the ABS pulsing (~12 Hz) out.
+  ChannelShaping longitudinal{.gain = 0.5, .high_pass_hz = 0.0, .low_pass_hz = 5.0};
+  ChannelShaping vertical{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 5.0};  ///< on f_z - g
+  ChannelShaping roll_rate{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
+  ChannelShaping pitch_rate{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
   /// Table 1 presets.
   static PreprocessingParameters baseline();
   static PreprocessingParameters side_slip();

@@ -10,6 +10,7 @@
 #include <array>
 #include <cstddef>
 #include <cstdint>
+#include <numbers>
 
 #include "mpcue/vehicle/vehicle_sample.hpp"
 
@@ -45,13 +46,13 @@ struct DecodeCounters {
 /// Physical bounds of a vehicle sample: a road vehicle stays far inside them (TORCS kerb strikes
 /// reach 60 m/s^2, fast corners 45 m/s^2), so anything beyond is a broken sender, not motion.
 struct SampleBounds {
-  double max_specific_force = 200.0;         ///< m/s^2 per component (about 20 g)
-  double max_angular_velocity = 20.0;        ///< rad/s per component
-  double max_velocity = 200.0;               ///< m/s per component (720 km/h)
-  double max_angular_acceleration = 1e3;     ///< rad/s^2 per component
-  double max_tilt = 3.14159265358979323846;  ///< rad, |roll| and |pitch|
-  double max_yaw = 1e4;                      ///< rad: some simulators do not wrap the heading
-  double max_time = 1e9;                     ///< s, |t|
+  double max_specific_force = 200.0;      ///< m/s^2 per component (about 20 g)
+  double max_angular_velocity = 20.0;     ///< rad/s per component
+  double max_velocity = 200.0;            ///< m/s per component (720 km/h)
+  double max_angular_acceleration = 1e3;  ///< rad/s^2 per component
+  double max_tilt = std::numbers::pi;     ///< rad, |roll| and |pitch|
+  double max_yaw = 1e4;                   ///< rad: some simulators do not wrap the heading
+  double max_time = 1e9;                  ///< s, |t|
 };
 inline constexpr SampleBounds kSampleBounds{};
 

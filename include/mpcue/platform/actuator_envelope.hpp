@@ -25,15 +25,16 @@
 
 #include "mpcue/platform/hexapod.hpp"
 #include "mpcue/platform/platform.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 
 struct EnvelopeConfig {
   /// Natural frequency (rad/s) of the jerk tracker (triple pole) that follows the desired legs
   /// while the envelope intervenes.
-  double tracking_frequency = 2.0 * 3.14159265358979323846 * 2.0;
+  double tracking_frequency = hz_to_rad_s(2.0);
   /// Natural frequency (rad/s) of the gentle return to neutral after a non-finite command.
-  double neutral_frequency = 2.0 * 3.14159265358979323846 * 0.25;
+  double neutral_frequency = hz_to_rad_s(0.25);
   /// Bisection steps between the tracking jerk and the braking jerk when the first is not
   /// admissible (each costs one viability check).
   int bisection_steps = 6;

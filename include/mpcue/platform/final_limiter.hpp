@@ -13,15 +13,16 @@
 
 #include "mpcue/platform/braking_envelope.hpp"
 #include "mpcue/platform/platform.hpp"
+#include "mpcue/signals/units.hpp"
 
 namespace mpcue {
 
 struct LimiterConfig {
   /// Natural frequency (rad/s) of the critically damped tracking of the desired command while
   /// intervening. Exact discrete pole placement, so any value is stable at any sample time.
-  double tracking_frequency = 2.0 * 3.14159265358979323846 * 2.0;
+  double tracking_frequency = hz_to_rad_s(2.0);
   /// Natural frequency (rad/s) of the gentle return to neutral after a non-finite command.
-  double neutral_frequency = 2.0 * 3.14159265358979323846 * 0.25;
+  double neutral_frequency = hz_to_rad_s(0.25);
 };
 
 /// Critically damped discrete tracking of one axis: the acceleration that, fed forward with the
