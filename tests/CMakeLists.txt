@@ -2,6 +2,18 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The QP oracle (tests/solver/oracle_qp.py) needs numpy and scipy, which Debian's /usr/bin/python3
+# has; the first python3 on PATH may be another interpreter without them (pyenv), so Debian's is
+# the default when it exists. -DPython3_EXECUTABLE=... chooses another.
+if(NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 for the oracle tests (numpy, scipy)")
+endif()
+find_package(Python3 COMPONENTS Interpreter)
+if(NOT Python3_Interpreter_FOUND)
+  message(WARNING "No Python 3 interpreter found: the oracle tests need one")
+  set(Python3_EXECUTABLE python3)
+endif()
+
 # Shared test support (allocation counter), linked into every test program.
 add_library(mpcue_test_support STATIC support/allocation_counter.cpp)
 target_include_directories(mpcue_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
@@ -23,7 +35,7 @@ foreach(stage IN LISTS MPCUE_STAGES)
       MPCUE_DATA_DIR="${CMAKE_SOURCE_DIR}/data"
       MPCUE_TOOLS_DIR="${CMAKE_SOURCE_DIR}/tools"
       MPCUE_CLI_PATH="${CMAKE_BINARY_DIR}/mpcue"
-      MPCUE_PYTHON="/usr/bin/python3")
+      MPCUE_PYTHON="${Python3_EXECUTABLE}")
     if(stage STREQUAL "app")
       # The live TORCS test (tests/app/live_torcs_test.cpp) keeps real time for a whole lap: it
       # runs alone (RUN_SERIAL), so that the other tests' load does not count as its jitter.
