@@ -29,6 +29,12 @@ foreach(stage IN LISTS MPCUE_STAGES)
     # The allocation-counting tests replace global operator new/delete with malloc/free; GCC 12
     # flags the inlined pair as mismatched in optimised builds, which is a false positive here.
     target_compile_options(test_${stage} PRIVATE -Wno-mismatched-new-delete)
+    # GCC 12 with -fsanitize=address at -O2 reports libstdc++'s own std::regex automaton
+    # (std::function moved in _State) as maybe-uninitialized: a known false positive, in
+    # the tests' use of std::regex only (the library does not use it).
+    if(MPCUE_SANITIZE)
+      target_compile_options(test_${stage} PRIVATE -Wno-maybe-uninitialized)
+    endif()
     target_compile_definitions(test_${stage} PRIVATE
       MPCUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"
       MPCUE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
