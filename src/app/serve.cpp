@@ -382,7 +382,7 @@ int serve(const ServeOptions& o) {
       continue;
     }
     const bool missed = wake - next > 0.5 * T;  // started more than half a period late
-    // Telemetry: everything waiting (bounded), the newest valid sample wins.
+    // Telemetry: everything waiting (bounded), every valid sample into the anti-alias filter.
     sockaddr_in from{};
     for (int i = 0; i < 256; ++i) {
       const long n = input.receive(buffer, from);

@@ -1,10 +1,10 @@
 #pragma once
 // `mpcue serve`: the real-time loop around MotionServer (motion_server.hpp). UDP in (the
-// simulator's telemetry, newest wins), a fixed-rate tick on an absolute monotonic clock, UDP out
-// (native output packets), a text control port (commands from 127.0.0.1 or --control-source
-// only; every waiting datagram read each tick, a stop winning), a status line once a second and
-// the same as JSON lines, a clean park on SIGINT/SIGTERM, an error when no output packet can be
-// sent. docs/protocol.md describes the packets.
+// simulator's telemetry, every valid sample anti-alias filtered to the control rate), a fixed-rate
+// tick on an absolute monotonic clock, UDP out (native output packets), a text control port
+// (commands from 127.0.0.1 or --control-source only; every waiting datagram read each tick, a stop
+// winning), a status line once a second and the same as JSON lines, a clean park on SIGINT/SIGTERM,
+// an error when no output packet can be sent. docs/protocol.md describes the packets.
 
 #include <cstdint>
 #include <span>

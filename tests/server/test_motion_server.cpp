@@ -47,6 +47,14 @@ MotionServer server(const std::string& platform, const std::string& algorithm = 
                       ServerSettings{});
 }
 
+// The recorded TORCS lap shipped in data/ (empty when it is missing).
+std::vector<VehicleSample> repository_lap() {
+  const std::filesystem::path log =
+      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  return std::filesystem::exists(log) ? read_vehicle_log(log).samples
+                                      : std::vector<VehicleSample>{};
+}
+
 // A steady left turn for `ticks` ticks from tick k (advanced), every packet marked `paused`.
 void turn_left_for(MotionServer& s, int& k, int ticks, bool paused) {
   for (int i = 0; i < ticks; ++i, ++k) {
@@ -200,13 +208,11 @@ namespace {
 TEST(MotionServer, SoakTenMinutesOfRealTelemetryWithLossBurstsAndGarbage) {
   // Ten simulated minutes at 100 Hz (60 000 ticks) of the recorded TORCS lap (data/), looped, sent
   // as native packets through the MPC on a hexapod, with packet loss, bursts (several packets in
-  // one period: the newest wins), reordering, garbage and gaps that trip the watchdog. Every
-  // output must be finite with its legs inside their strokes, and while cueing its pose inside
-  // the box.
-  const std::filesystem::path log =
-      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
-  ASSERT_TRUE(std::filesystem::exists(log)) << "the repository's TORCS lap is missing: " << log;
-  const std::vector<VehicleSample> lap = read_vehicle_log(log).samples;
+  // one period: averaged by the anti-alias filter), reordering, garbage and gaps that trip the
+  // watchdog. Every output must be finite with its legs inside their strokes, and while cueing its
+  // pose inside the box.
+  const std::vector<VehicleSample> lap = repository_lap();
+  ASSERT_FALSE(lap.empty()) << "the repository's TORCS lap (data/) is missing";
   ASSERT_GT(lap.size(), 1000u);
   const PlatformDescription platform = resolve_platform_description("generic-hexapod");
   MotionServer s(default_configuration(), "mpc", platform, ServerSettings{});
@@ -281,10 +287,8 @@ namespace {
 // the motion is smoother for it: the step from the last packet before a tick to the tick is a
 // fraction of the step between ticks that a controller holding each command would see.
 TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTheSteps) {
-  const std::filesystem::path log =
-      std::filesystem::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
-  ASSERT_TRUE(std::filesystem::exists(log)) << "the repository's TORCS lap is missing: " << log;
-  const std::vector<VehicleSample> lap = read_vehicle_log(log).samples;
+  const std::vector<VehicleSample> lap = repository_lap();
+  ASSERT_FALSE(lap.empty()) << "the repository's TORCS lap (data/) is missing";
   for (const std::string platform_name : {"generic-mid", "generic-hexapod"}) {
     SCOPED_TRACE(platform_name);
     const PlatformDescription platform = resolve_platform_description(platform_name);

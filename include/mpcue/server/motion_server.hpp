@@ -100,9 +100,9 @@ class MotionServer {
   AntiAliasDecimator intake_;       // the valid samples since the last tick
   SequenceFilter sequence_filter_;  // newest wins; follows a restarted sender
   PauseDebounce pause_;             // the paused flag counts once it has lasted pause_after
-  VehicleSample last_sample_;       // the newest valid sample used
+  VehicleSample last_sample_;       // the last control-rate sample the intake gave
   bool has_sample_ = false;
-  double input_age_ = 0.0;  // s since the newest valid sample
+  double input_age_ = 0.0;  // s since the last tick that had a valid sample
   bool stale_ = true;
   bool parked_by_operator_ = false;
   bool stopped_ = false;  // emergency stop (Cartesian platforms: washed out and held)
