@@ -186,19 +186,33 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "k_beta (Table 1: 1), side-slip only", kGain});
   b.push_back({"preprocessing", "side_slip_washout_time", &p.side_slip_washout_time,
                "washout of v_y' and beta': a sustained one decays with this, s",
-               R{.min = 0.05, .max = 10.0, .unit = "s"}});
+               R{.min = PreprocessingParameters::kSideSlipWashoutTimeMin,
+                 .max = PreprocessingParameters::kSideSlipWashoutTimeMax,
+                 .unit = "s"}});
   b.push_back({"preprocessing", "max_direct_lateral_acceleration",
                &p.max_direct_lateral_acceleration, "bound of the cued v_y', m/s^2",
-               R{.min = 0.0, .max = 50.0, .min_open = true, .unit = "m/s^2"}});
+               R{.min = 0.0,
+                 .max = PreprocessingParameters::kMaxDirectLateralAccelerationLimit,
+                 .min_open = true,
+                 .unit = "m/s^2"}});
   b.push_back({"preprocessing", "max_side_slip_rate", &p.max_side_slip_rate,
                "bound of the cued beta', rad/s",
-               R{.min = 0.0, .max = 10.0, .min_open = true, .unit = "rad/s"}});
+               R{.min = 0.0,
+                 .max = PreprocessingParameters::kMaxSideSlipRateLimit,
+                 .min_open = true,
+                 .unit = "rad/s"}});
   b.push_back({"preprocessing", "side_slip_fade_angle_low", &p.side_slip_fade_angle_low,
                "implied side-slip angle where the side-slip terms start to fade, rad",
-               R{.min = 0.0, .max = 1.5, .min_open = true, .unit = "rad"}});
+               R{.min = 0.0,
+                 .max = PreprocessingParameters::kSideSlipFadeAngleLimit,
+                 .min_open = true,
+                 .unit = "rad"}});
   b.push_back({"preprocessing", "side_slip_fade_angle_high", &p.side_slip_fade_angle_high,
                "implied side-slip angle beyond which they are off, rad (above the low angle)",
-               R{.min = 0.0, .max = 1.5, .min_open = true, .unit = "rad"}});
+               R{.min = 0.0,
+                 .max = PreprocessingParameters::kSideSlipFadeAngleLimit,
+                 .min_open = true,
+                 .unit = "rad"}});
   bind_channel(b, "preprocessing.lateral", p.lateral, "a_y (baseline; Table 1: 0.5, HP 0.5 Hz)");
   bind_channel(b, "preprocessing.yaw_rate", p.yaw_rate,
                "yaw rate (baseline; Table 1: 1, HP 0.5 Hz)");

@@ -106,16 +106,19 @@ Preprocessor::Preprocessor(const PreprocessingParameters& p, double sample_time)
         "preprocessing.fade_speed_low and fade_speed_high must satisfy 0 <= low < high m/s");
   // Valid ranges of the plausibility settings (docs/preprocessing.md). A washout much shorter
   // than a side-slip transient would cue nothing; much longer, a lasting mismatch for seconds.
-  if (!(p.side_slip_washout_time >= 0.05 && p.side_slip_washout_time <= 10.0))
+  using P = PreprocessingParameters;
+  if (!(p.side_slip_washout_time >= P::kSideSlipWashoutTimeMin &&
+        p.side_slip_washout_time <= P::kSideSlipWashoutTimeMax))
     throw std::invalid_argument("preprocessing.side_slip_washout_time must be in [0.05, 10] s");
-  if (!(p.max_direct_lateral_acceleration > 0.0 && p.max_direct_lateral_acceleration <= 50.0))
+  if (!(p.max_direct_lateral_acceleration > 0.0 &&
+        p.max_direct_lateral_acceleration <= P::kMaxDirectLateralAccelerationLimit))
     throw std::invalid_argument(
         "preprocessing.max_direct_lateral_acceleration must be in (0, 50] m/s^2");
-  if (!(p.max_side_slip_rate > 0.0 && p.max_side_slip_rate <= 10.0))
+  if (!(p.max_side_slip_rate > 0.0 && p.max_side_slip_rate <= P::kMaxSideSlipRateLimit))
     throw std::invalid_argument("preprocessing.max_side_slip_rate must be in (0, 10] rad/s");
   if (!(p.side_slip_fade_angle_low > 0.0 &&
         p.side_slip_fade_angle_high > p.side_slip_fade_angle_low &&
-        p.side_slip_fade_angle_high <= 1.5))
+        p.side_slip_fade_angle_high <= P::kSideSlipFadeAngleLimit))
     throw std::invalid_argument(
         "preprocessing.side_slip_fade_angle_low and side_slip_fade_angle_high must satisfy "
         "0 < low < high <= 1.5 rad");

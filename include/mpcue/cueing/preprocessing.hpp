@@ -71,6 +71,12 @@ struct PreprocessingParameters {
   /// Below fade_speed_low the side-slip path fades into the baseline path (m/s).
   double fade_speed_low = 3.0;
   double fade_speed_high = 6.0;
+  /// Valid ranges of the plausibility settings below: checked by Preprocessor and, with the key
+  /// names, by the configuration (one place for the numbers).
+  static constexpr double kSideSlipWashoutTimeMin = 0.05, kSideSlipWashoutTimeMax = 10.0;  // s
+  static constexpr double kMaxDirectLateralAccelerationLimit = 50.0;  ///< m/s^2; and > 0
+  static constexpr double kMaxSideSlipRateLimit = 10.0;               ///< rad/s; and > 0
+  static constexpr double kSideSlipFadeAngleLimit = 1.5;              ///< rad; 0 < low < high
   // Plausibility of the side-slip transients (docs/preprocessing.md). A car's v_y and beta are
   // bounded, so v_y' and beta' are transients; a lasting mismatch between a_y and v_x r (a wrong
   // yaw-rate sign, a banked road sent without attitude) is not side slip and must not be cued.
