@@ -16,14 +16,18 @@ void check_lengths(std::span<const double> a, std::span<const double> b, const c
                                 ")");
 }
 
+}  // namespace
+
 // Constant within rounding: a mean-removed constant is rounding noise, and correlating noise
 // gives an arbitrary number, so such a series correlates with nothing.
-bool is_constant(std::span<const double> x) {
+bool is_constant_series(std::span<const double> x) {
   if (x.empty()) return true;
   const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
   const double scale = std::max(std::abs(*lo), std::abs(*hi));
   return *hi - *lo <= 1e-12 * scale;
 }
+
+namespace {
 
 double mean(std::span<const double> x) {
   double s = 0.0;
@@ -33,7 +37,7 @@ double mean(std::span<const double> x) {
 
 // Pearson correlation of two equal-length spans (no checks).
 double correlation(std::span<const double> a, std::span<const double> b) {
-  if (is_constant(a) || is_constant(b)) return 0.0;
+  if (is_constant_series(a) || is_constant_series(b)) return 0.0;
   const double ma = mean(a), mb = mean(b);
   double sab = 0.0, saa = 0.0, sbb = 0.0;
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -66,11 +70,16 @@ double pearson_correlation(std::span<const double> a, std::span<const double> b)
 
 double delay_seconds(std::span<const double> signal, std::span<const double> reference,
                      double sample_time, double max_lag_s) {
+  return delay_estimate(signal, reference, sample_time, max_lag_s).seconds;
+}
+
+DelayEstimate delay_estimate(std::span<const double> signal, std::span<const double> reference,
+                             double sample_time, double max_lag_s) {
   check_lengths(signal, reference, "delay_seconds");
   if (!(sample_time > 0.0) || !(max_lag_s >= 0.0))
     throw std::invalid_argument("delay_seconds: sample time must be positive, max lag >= 0");
   const long n = static_cast<long>(signal.size());
-  if (n < 2) return 0.0;
+  if (n < 2) return {};
   const long max_lag = std::min<long>(std::lround(max_lag_s / sample_time), n / 2);
   // rho(k) = corr(reference[t], signal[t + k]) over the overlap.
   const auto rho = [&](long k) {
@@ -90,15 +99,16 @@ double delay_seconds(std::span<const double> signal, std::span<const double> ref
       best = k;
     }
   }
-  if (best_rho == 0.0) return 0.0;  // nothing correlates at any lag
+  if (best_rho == 0.0) return {};  // nothing correlates at any lag
   double lag = static_cast<double>(best);
+  const bool inside = best > -max_lag && best < max_lag;
   // Sub-sample peak: vertex of the parabola through (best - 1, best, best + 1).
-  if (best > -max_lag && best < max_lag) {
+  if (inside) {
     const double rm = rho(best - 1), rp = rho(best + 1);
     const double curvature = rm - 2.0 * best_rho + rp;
     if (curvature < 0.0) lag += std::clamp(0.5 * (rm - rp) / curvature, -0.5, 0.5);
   }
-  return lag * sample_time;
+  return {lag * sample_time, inside};
 }
 
 double peak_error(std::span<const double> signal, std::span<const double> reference) {
@@ -142,10 +152,16 @@ ChannelMetrics channel_metrics(std::span<const double> vehicle, std::span<const 
   ChannelMetrics m;
   m.rmse = rmse(platform, vehicle);
   m.correlation = pearson_correlation(platform, vehicle);
-  m.delay_s = delay_seconds(platform, vehicle, sample_time, max_lag_s);
+  m.correlation_defined = !is_constant_series(platform) && !is_constant_series(vehicle);
+  const DelayEstimate delay = delay_estimate(platform, vehicle, sample_time, max_lag_s);
+  m.delay_s = delay.seconds;
+  m.delay_found = m.correlation_defined && delay.found;
   m.reference_rmse = rmse(platform, reference);
   m.reference_correlation = pearson_correlation(platform, reference);
-  m.reference_delay_s = delay_seconds(platform, reference, sample_time, max_lag_s);
+  m.reference_correlation_defined = !is_constant_series(platform) && !is_constant_series(reference);
+  const DelayEstimate reference_delay = delay_estimate(platform, reference, sample_time, max_lag_s);
+  m.reference_delay_s = reference_delay.seconds;
+  m.reference_delay_found = m.reference_correlation_defined && reference_delay.found;
   m.false_cue_share = mpcue::false_cue_share(platform, vehicle, threshold);
   m.spurious_cue_share = mpcue::spurious_cue_share(platform, vehicle, threshold);
   m.peak_error = peak_error(platform, vehicle);

@@ -30,14 +30,6 @@ double threshold(const VestibularParameters& v, int c) {
   return c < 3 ? v.thresholds.specific_force[c] : v.thresholds.angular_velocity[c - 3];
 }
 
-// Constant within rounding (the rule of evaluation/metrics.cpp): a correlation with such a series
-// is undefined, and metrics.json says so (null) rather than writing the 0 the metric returns.
-bool is_constant(std::span<const double> x) {
-  if (x.empty()) return true;
-  const auto [lo, hi] = std::minmax_element(x.begin(), x.end());
-  return *hi - *lo <= 1e-12 * std::max(std::abs(*lo), std::abs(*hi));
-}
-
 OversteerMetrics oversteer_metrics(const RunResult& run) {
   OversteerMetrics m;
   m.threshold = run.settings.config.evaluation.oversteer_threshold;
@@ -71,13 +63,14 @@ OversteerMetrics oversteer_metrics(const RunResult& run) {
     m.platform_yaw_rate_vs_side_slip_rate_correlation = NAN;
     return m;
   }
-  m.platform_fy_vs_direct_lateral_correlation = is_constant(platform_fy) || is_constant(direct)
-                                                    ? NAN
-                                                    : pearson_correlation(platform_fy, direct);
+  m.platform_fy_vs_direct_lateral_correlation =
+      is_constant_series(platform_fy) || is_constant_series(direct)
+          ? NAN
+          : pearson_correlation(platform_fy, direct);
   // The side-slip feature subtracts beta' from the yaw rate reference (eq. 14): look at -beta'.
   for (double& b : beta_rate) b = -b;
   m.platform_yaw_rate_vs_side_slip_rate_correlation =
-      is_constant(platform_r) || is_constant(beta_rate)
+      is_constant_series(platform_r) || is_constant_series(beta_rate)
           ? NAN
           : pearson_correlation(platform_r, beta_rate);
   return m;
@@ -85,37 +78,6 @@ OversteerMetrics oversteer_metrics(const RunResult& run) {
 
 nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
-}
-
-// What metrics.json can say of one channel's correlations and delays beyond their numbers: a
-// correlation with a constant series is undefined, and a delay is found only when both series
-// vary and the cross-correlation peaks inside the searched lags (at the bound, the true peak may
-// lie beyond it: the bound is not a measurement).
-struct ChannelFindings {
-  bool correlation_defined = false, reference_correlation_defined = false;
-  bool delay_found = false, reference_delay_found = false;
-};
-
-ChannelFindings channel_findings(const RunResult& run, int c, const ChannelMetrics& cm) {
-  const bool vehicle_constant = is_constant(
-      series(run, [c](const TickRecord& t) { return channel(t.perceived_vehicle, c); }));
-  const bool reference_constant = is_constant(
-      series(run, [c](const TickRecord& t) { return channel(t.perceived_reference, c); }));
-  const bool platform_constant = is_constant(
-      series(run, [c](const TickRecord& t) { return channel(t.perceived_platform, c); }));
-  // The searched lags, as delay_seconds() bounds them: max_delay_s, at most half the series.
-  const double dt = run.settings.config.sample_time;
-  const long bound = std::min<long>(std::lround(run.settings.config.evaluation.max_delay_s / dt),
-                                    static_cast<long>(run.ticks.size()) / 2);
-  const auto inside = [&](double delay_s) {
-    return std::isfinite(delay_s) && std::abs(delay_s) < (static_cast<double>(bound) - 0.5) * dt;
-  };
-  ChannelFindings f;
-  f.correlation_defined = !platform_constant && !vehicle_constant;
-  f.reference_correlation_defined = !platform_constant && !reference_constant;
-  f.delay_found = f.correlation_defined && inside(cm.delay_s);
-  f.reference_delay_found = f.reference_correlation_defined && inside(cm.reference_delay_s);
-  return f;
 }
 
 }  // namespace
@@ -175,19 +137,18 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
     const ChannelMetrics& cm = m.channels[static_cast<std::size_t>(c)];
     // Not found or undefined is null (with a *_found flag for delays), never a number that
     // could be read as measured (the search bound, or the 0 of a constant series).
-    const ChannelFindings f = channel_findings(run, c, cm);
     const auto unless = [](bool valid, double v) { return valid ? number(v) : nlohmann::json(); };
     j["channels"][kChannelNames[static_cast<std::size_t>(c)]] = {
         {"rmse", number(cm.rmse)},
-        {"correlation", unless(f.correlation_defined, cm.correlation)},
-        {"delay_s", unless(f.delay_found, cm.delay_s)},
-        {"delay_found", f.delay_found},
+        {"correlation", unless(cm.correlation_defined, cm.correlation)},
+        {"delay_s", unless(cm.delay_found, cm.delay_s)},
+        {"delay_found", cm.delay_found},
         {"peak_error", number(cm.peak_error)},
         {"reference_rmse", number(cm.reference_rmse)},
         {"reference_correlation",
-         unless(f.reference_correlation_defined, cm.reference_correlation)},
-        {"reference_delay_s", unless(f.reference_delay_found, cm.reference_delay_s)},
-        {"reference_delay_found", f.reference_delay_found},
+         unless(cm.reference_correlation_defined, cm.reference_correlation)},
+        {"reference_delay_s", unless(cm.reference_delay_found, cm.reference_delay_s)},
+        {"reference_delay_found", cm.reference_delay_found},
         {"false_cue_share", number(cm.false_cue_share)},
         {"spurious_cue_share", number(cm.spurious_cue_share)}};
   }

@@ -94,6 +94,28 @@ TEST(Delay, ConstantOrTinySeries) {
   EXPECT_THROW(delay_seconds(ref, ref, 0.0, 0.5), std::invalid_argument);
 }
 
+TEST(Delay, FoundOnlyInsideTheSearchedLagsAndWhenSomethingCorrelates) {
+  // A 0.5 Hz sine delayed by 0.3 s: found inside +-0.8 s; searched only within +-0.1 s the best
+  // lag is the bound, which is not a measurement. A constant series correlates with nothing.
+  const double w = std::numbers::pi;
+  const std::vector<double> ref = sampled(3000, [&](double t) { return std::sin(w * t); });
+  const std::vector<double> sig = sampled(3000, [&](double t) { return std::sin(w * (t - 0.3)); });
+  const DelayEstimate inside = delay_estimate(sig, ref, kTs, 0.8);
+  EXPECT_TRUE(inside.found);
+  EXPECT_NEAR(inside.seconds, 0.3, 0.05 * kTs);
+  const DelayEstimate at_bound = delay_estimate(sig, ref, kTs, 0.1);
+  EXPECT_FALSE(at_bound.found);
+  EXPECT_NEAR(at_bound.seconds, 0.1, 1e-12);
+  EXPECT_FALSE(delay_estimate(std::vector<double>(3000, 1.0), ref, kTs, 0.8).found);
+  // channel_metrics carries the same findings, and a constant platform has no correlation.
+  const ChannelMetrics m = channel_metrics(ref, ref, std::vector<double>(3000, 0.0), 0.1, kTs);
+  EXPECT_FALSE(m.correlation_defined);
+  EXPECT_FALSE(m.delay_found);
+  const ChannelMetrics moving = channel_metrics(ref, ref, sig, 0.1, kTs, 0.8);
+  EXPECT_TRUE(moving.correlation_defined && moving.delay_found);
+  EXPECT_TRUE(moving.reference_correlation_defined && moving.reference_delay_found);
+}
+
 TEST(PeakError, FindsTheSpike) {
   std::vector<double> ref = sampled(300, [](double t) { return std::cos(t); });
   std::vector<double> sig = ref;

@@ -14,8 +14,12 @@ namespace mpcue {
 /// sqrt(mean((signal - reference)^2)).
 double rmse(std::span<const double> signal, std::span<const double> reference);
 
-/// Pearson correlation cov(a, b) / (sigma_a sigma_b); 0 when either series is constant (its
-/// range within 1e-12 of its magnitude), never NaN.
+/// Constant within rounding: its range within 1e-12 of its magnitude (or empty). A correlation
+/// with such a series is undefined (mean-removed, it is rounding noise).
+bool is_constant_series(std::span<const double> x);
+
+/// Pearson correlation cov(a, b) / (sigma_a sigma_b); 0 when either series is constant
+/// (is_constant_series), never NaN.
 double pearson_correlation(std::span<const double> a, std::span<const double> b);
 
 /// Lag, in seconds, that maximises the Pearson correlation of reference(t) with signal(t + lag)
@@ -25,6 +29,15 @@ double pearson_correlation(std::span<const double> a, std::span<const double> b)
 /// (both constant). Cost O(n * lags).
 double delay_seconds(std::span<const double> signal, std::span<const double> reference,
                      double sample_time, double max_lag_s);
+
+/// delay_seconds() and whether it is a measurement: found when something correlates and the peak
+/// lies inside the searched lags (at the bound the true peak may lie beyond it).
+struct DelayEstimate {
+  double seconds = 0.0;
+  bool found = false;
+};
+DelayEstimate delay_estimate(std::span<const double> signal, std::span<const double> reference,
+                             double sample_time, double max_lag_s);
 
 /// max |signal - reference|.
 double peak_error(std::span<const double> signal, std::span<const double> reference);
@@ -53,6 +66,10 @@ struct ChannelMetrics {
   double false_cue_share = 0.0;     ///< vs vehicle, see false_cue_share()
   double spurious_cue_share = 0.0;  ///< vs vehicle, see spurious_cue_share()
   double peak_error = 0.0;          ///< platform vs vehicle
+  /// What the numbers above can say: a correlation with a constant series is undefined (its 0
+  /// means nothing), and a delay at the search bound is not found (delay_estimate()).
+  bool correlation_defined = false, reference_correlation_defined = false;
+  bool delay_found = false, reference_delay_found = false;
 };
 
 /// All series perceived (through the same vestibular models) and of equal length.
