@@ -10,9 +10,8 @@ namespace mpcue {
 PlatformOutput::PlatformOutput(const PlatformLimits& limits,
                                const std::optional<HexapodGeometry>& hexapod, double sample_time,
                                PlatformStart start, const SupervisorConfig& supervisor,
-                               const EnvelopeConfig& envelope)
-    : limits_(limits), sample_time_(sample_time) {
-  validate(limits_);
+                               const EnvelopeConfig& envelope) {
+  validate(limits);
   if (!(std::isfinite(sample_time) && sample_time > 0.0 && sample_time <= 1.0))
     throw std::invalid_argument("platform output: sample time must be finite and in (0, 1] s");
   if (hexapod) {

@@ -61,12 +61,8 @@ class PlatformOutput {
   /// The envelope's interventions (all zero on a Cartesian platform, whose interventions are the
   /// final limiter's, counted by the chain).
   [[nodiscard]] const ActuatorHits& interventions() const noexcept;
-  [[nodiscard]] const PlatformLimits& limits() const noexcept { return limits_; }
-  [[nodiscard]] double sample_time() const noexcept { return sample_time_; }
 
  private:
-  PlatformLimits limits_;
-  double sample_time_;
   std::optional<MotionSupervisor> supervisor_;  // hexapods only
   ActuatorCommand cartesian_;                   // a Cartesian platform's last output
   ActuatorHits no_hits_;
