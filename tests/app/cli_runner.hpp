@@ -65,9 +65,17 @@ class BackgroundCommand {
   std::thread thread_;  // last: starts once the rest is initialised
 };
 
-/// An empty folder path under the test's temporary directory (removed if it exists).
+/// An empty directory for one test's outputs. Its name carries the running test's own name,
+/// since ctest runs the tests in parallel and two tests may ask for the same prefix and name.
 inline fs::path fresh_dir(const std::string& prefix, const std::string& name) {
-  const fs::path d = fs::path(testing::TempDir()) / (prefix + name);
+  const testing::TestInfo* test = testing::UnitTest::GetInstance()->current_test_info();
+  std::string owner = test == nullptr ? std::string("outside_a_test")
+                                      : std::string(test->test_suite_name()) + "." + test->name();
+  for (char& c : owner) {
+    if (c == '/') c = '_';  // parameterised tests are named Suite/Test/Param
+  }
+  const fs::path d = fs::path(testing::TempDir()) / owner / (prefix + name);
+  fs::create_directories(d.parent_path());
   fs::remove_all(d);
   return d;
 }
