@@ -1,20 +1,12 @@
 #pragma once
 // `--platform PRESET|FILE`: a named preset or a TOML platform description (docs/platform.md).
 
-#include <optional>
 #include <string>
 
-#include "mpcue/platform/hexapod.hpp"
 #include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/platform_description.hpp"
 
 namespace mpcue {
-
-/// A platform: the Cartesian limits the cueing algorithms respect and, for a hexapod, the
-/// geometry and actuator limits the actuator envelope enforces.
-struct PlatformDescription {
-  PlatformLimits limits;
-  std::optional<HexapodGeometry> hexapod;
-};
 
 /// A preset name (all_platform_preset_names()) or the path of a TOML file: `name`, a table per
 /// axis (x, y, z, roll, pitch, yaw) holding min_position, max_position, max_velocity,

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/config/platform_file.hpp"
+#include "mpcue/platform/platform_description.hpp"
 
 namespace mpcue {
 
