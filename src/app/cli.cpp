@@ -22,6 +22,7 @@
 #include "mpcue/report/workspace_report.hpp"
 #include "mpcue/run/drive.hpp"
 #include "mpcue/run/offline_run.hpp"
+#include "mpcue/run/run_evaluation.hpp"
 #include "mpcue/signals/units.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"

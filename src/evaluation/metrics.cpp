@@ -194,4 +194,18 @@ std::array<double, kAxes> workspace_use(std::span<const PlatformCommand> command
   return use;
 }
 
+Spread spread(std::vector<double> v) {
+  Spread s;
+  if (v.empty()) return s;
+  std::sort(v.begin(), v.end());
+  const auto at = [&](double q) {
+    return v[std::min(v.size() - 1, static_cast<std::size_t>(
+                                        std::floor(q * static_cast<double>(v.size() - 1) + 0.5)))];
+  };
+  s.median = at(0.5);
+  s.p99 = at(0.99);
+  s.max = v.back();
+  return s;
+}
+
 }  // namespace mpcue

@@ -13,117 +13,11 @@
 namespace mpcue {
 namespace {
 
-// Channel c (0..5: f_x, f_y, f_z, omega_x, omega_y, omega_z) of a head-motion-like pair.
-template <typename Motion>
-double channel(const Motion& m, int c) {
-  return c < 3 ? m.specific_force[c] : m.angular_velocity[c - 3];
-}
-
-std::vector<double> series(const RunResult& run, auto&& get) {
-  std::vector<double> out;
-  out.reserve(run.ticks.size());
-  for (const TickRecord& t : run.ticks) out.push_back(get(t));
-  return out;
-}
-
-double threshold(const VestibularParameters& v, int c) {
-  return c < 3 ? v.thresholds.specific_force[c] : v.thresholds.angular_velocity[c - 3];
-}
-
-OversteerMetrics oversteer_metrics(const RunResult& run) {
-  OversteerMetrics m;
-  m.threshold = run.settings.config.evaluation.oversteer_threshold;
-  const std::size_t n = run.ticks.size();
-  const double dt = run.settings.config.sample_time;
-  // Windows: |v_y'| above the threshold (at cueing speed), widened by 0.2 s on each side.
-  std::vector<char> in(n, 0);
-  const auto widen = static_cast<std::ptrdiff_t>(std::lround(0.2 / dt));
-  for (std::size_t i = 0; i < n; ++i) {
-    const SideSlipSignals& s = run.ticks[i].side_slip;
-    if (s.weight > 0.5 && std::abs(s.direct_lateral_acceleration) > m.threshold) {
-      const auto lo = std::max<std::ptrdiff_t>(0, static_cast<std::ptrdiff_t>(i) - widen);
-      const auto hi = std::min<std::ptrdiff_t>(static_cast<std::ptrdiff_t>(n) - 1,
-                                               static_cast<std::ptrdiff_t>(i) + widen);
-      for (auto j = lo; j <= hi; ++j) in[static_cast<std::size_t>(j)] = 1;
-    }
-  }
-  std::vector<double> platform_fy, direct, platform_r, beta_rate;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!in[i]) continue;
-    if (i == 0 || !in[i - 1]) ++m.events;
-    const TickRecord& t = run.ticks[i];
-    platform_fy.push_back(t.platform_at_head.specific_force.y());
-    direct.push_back(t.side_slip.direct_lateral_acceleration);
-    platform_r.push_back(t.platform_at_head.angular_velocity.z());
-    beta_rate.push_back(t.side_slip.side_slip_rate);
-  }
-  m.window_s = static_cast<double>(platform_fy.size()) * dt;
-  if (platform_fy.size() < 3) {
-    m.platform_fy_vs_direct_lateral_correlation = NAN;
-    m.platform_yaw_rate_vs_side_slip_rate_correlation = NAN;
-    return m;
-  }
-  m.platform_fy_vs_direct_lateral_correlation =
-      is_constant_series(platform_fy) || is_constant_series(direct)
-          ? NAN
-          : pearson_correlation(platform_fy, direct);
-  // The side-slip feature subtracts beta' from the yaw rate reference (eq. 14): look at -beta'.
-  for (double& b : beta_rate) b = -b;
-  m.platform_yaw_rate_vs_side_slip_rate_correlation =
-      is_constant_series(platform_r) || is_constant_series(beta_rate)
-          ? NAN
-          : pearson_correlation(platform_r, beta_rate);
-  return m;
-}
-
 nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
 }  // namespace
-
-RunMetrics evaluate_run(const RunResult& run) {
-  RunMetrics m;
-  const RunConfiguration& cfg = run.settings.config;
-  const VestibularParameters vestibular =
-      VestibularParameters::from_name(cfg.evaluation.vestibular_model);
-  for (int c = 0; c < 6; ++c) {
-    const auto vehicle =
-        series(run, [c](const TickRecord& t) { return channel(t.perceived_vehicle, c); });
-    const auto reference =
-        series(run, [c](const TickRecord& t) { return channel(t.perceived_reference, c); });
-    const auto platform =
-        series(run, [c](const TickRecord& t) { return channel(t.perceived_platform, c); });
-    ChannelMetrics& cm = m.channels[static_cast<std::size_t>(c)];
-    cm = channel_metrics(vehicle, reference, platform, threshold(vestibular, c), cfg.sample_time,
-                         cfg.evaluation.max_delay_s);
-    // The false-cue share is judged against what the algorithm was asked to reproduce.
-    cm.false_cue_share = false_cue_share(platform, reference, threshold(vestibular, c));
-  }
-  std::vector<PlatformCommand> commands;
-  commands.reserve(run.ticks.size());
-  for (const TickRecord& t : run.ticks) commands.push_back(t.platform);
-  m.workspace_use = workspace_use(commands, run.settings.platform);
-  m.limit_hits = run.limit_hits;
-  m.limit_violations = run.limit_violations;
-  m.non_finite_commands = run.non_finite_commands;
-  m.samples = run.ticks.size();
-  m.oversteer = oversteer_metrics(run);
-  m.input = run.input_counters;
-  m.hexapod = run.settings.hexapod.has_value();
-  if (m.hexapod) {
-    m.actuator_hits = run.actuator_hits;
-    m.actuator_violations = run.actuator_violations;
-    m.leg_min.fill(INFINITY);
-    m.leg_max.fill(-INFINITY);
-    for (const TickRecord& t : run.ticks)
-      for (int i = 0; i < kLegs; ++i) {
-        m.leg_min[i] = std::min(m.leg_min[i], t.legs[i].length);
-        m.leg_max[i] = std::max(m.leg_max[i], t.legs[i].length);
-      }
-  }
-  return m;
-}
 
 std::string metrics_json(const RunResult& run, const RunMetrics& m) {
   nlohmann::ordered_json j;
@@ -133,7 +27,7 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
   j["platform"] = run.settings.platform.name;
   j["sample_time_s"] = run.settings.config.sample_time;
   j["samples"] = m.samples;
-  for (int c = 0; c < 6; ++c) {
+  for (int c = 0; c < kChannels; ++c) {
     const ChannelMetrics& cm = m.channels[static_cast<std::size_t>(c)];
     // Not found or undefined is null (with a *_found flag for delays), never a number that
     // could be read as measured (the search bound, or the 0 of a constant series).
@@ -221,20 +115,6 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
   return j.dump(2) + "\n";
 }
 
-Spread spread(std::vector<double> v) {
-  Spread s;
-  if (v.empty()) return s;
-  std::sort(v.begin(), v.end());
-  const auto at = [&](double q) {
-    return v[std::min(v.size() - 1, static_cast<std::size_t>(
-                                        std::floor(q * static_cast<double>(v.size() - 1) + 0.5)))];
-  };
-  s.median = at(0.5);
-  s.p99 = at(0.99);
-  s.max = v.back();
-  return s;
-}
-
 namespace {
 
 CsvTable trajectory_table(const RunResult& run) {
@@ -274,10 +154,9 @@ CsvTable trajectory_table(const RunResult& run) {
     row.push_back(t.side_slip.course_rate);
     row.push_back(t.side_slip.direct_lateral_acceleration);
     row.push_back(t.side_slip.centrifugal_acceleration);
-    for (int c = 0; c < 6; ++c) {
+    for (int c = 0; c < kChannels; ++c) {
       row.push_back(channel(t.vehicle_at_head, c));
-      row.push_back(c < 3 ? t.chain.reference.specific_force[c]
-                          : t.chain.reference.angular_velocity[c - 3]);
+      row.push_back(channel(t.chain.reference, c));
       row.push_back(channel(t.platform_at_head, c));
       row.push_back(channel(t.perceived_vehicle, c));
       row.push_back(channel(t.perceived_reference, c));

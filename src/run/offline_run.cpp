@@ -11,6 +11,7 @@
 #include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/platform_output.hpp"
+#include "mpcue/run/run_evaluation.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 
 namespace mpcue {
@@ -85,11 +86,7 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
   double slowest = -1.0;
   std::vector<solver::QpDump> slowest_dumps;
   const std::filesystem::path dump_dir = settings.dump_qp_dir;
-  const VestibularParameters vestibular =
-      VestibularParameters::from_name(cfg.evaluation.vestibular_model);
-  VestibularSystem vehicle_perception(vestibular, cfg.sample_time);
-  VestibularSystem reference_perception(vestibular, cfg.sample_time);
-  VestibularSystem platform_perception(vestibular, cfg.sample_time);
+  EvaluationPerception perception = evaluation_perception(cfg);
 
   // The same tail as serve's, cueing from neutral from the first tick (no rig to start).
   PlatformOutput output(settings.platform, settings.hexapod, cfg.sample_time,
@@ -133,9 +130,6 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
       }
     }
     r.side_slip = chain.preprocessor().side_slip();
-    // The unscaled vehicle as the driver would feel it in the car: the validated sample (a kerb
-    // spike the chain clipped is not a motion the platform is asked to feel either).
-    r.vehicle_at_head = vehicle_motion_at_head(r.chain.vehicle, cfg.evaluation.head_offset);
     const ActuatorCommand& a = output.tick(&r.chain.command, r.chain.limited);
     r.platform = a.pose;
     if (output.has_hexapod()) {
@@ -144,13 +138,13 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
       r.legs_within_limits = inside(*settings.hexapod, a.legs);
       if (!r.legs_within_limits) ++result.actuator_violations;
     }
-    r.platform_at_head = platform_motion_at_head(r.platform);
-    r.perceived_vehicle = vehicle_perception.step(r.vehicle_at_head.specific_force,
-                                                  r.vehicle_at_head.angular_velocity);
-    r.perceived_reference = reference_perception.step(r.chain.reference.specific_force,
-                                                      r.chain.reference.angular_velocity);
-    r.perceived_platform = platform_perception.step(r.platform_at_head.specific_force,
-                                                    r.platform_at_head.angular_velocity);
+    // The unscaled vehicle as the driver would feel it in the car is the validated sample.
+    const PerceivedTick p = perception.step(r.chain.vehicle, r.chain.reference, r.platform);
+    r.vehicle_at_head = p.vehicle_at_head;
+    r.platform_at_head = p.platform_at_head;
+    r.perceived_vehicle = p.perceived_vehicle;
+    r.perceived_reference = p.perceived_reference;
+    r.perceived_platform = p.perceived_platform;
     r.within_limits = contains(settings.platform, r.chain.command, 1e-9);
     if (!r.within_limits) ++result.limit_violations;
     if (!is_finite(r.chain.command)) ++result.non_finite_commands;

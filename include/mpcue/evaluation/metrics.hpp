@@ -6,6 +6,7 @@
 
 #include <array>
 #include <span>
+#include <vector>
 
 #include "mpcue/platform/platform.hpp"
 
@@ -76,6 +77,13 @@ struct ChannelMetrics {
 ChannelMetrics channel_metrics(std::span<const double> vehicle, std::span<const double> reference,
                                std::span<const double> platform, double threshold,
                                double sample_time, double max_lag_s = 1.0);
+
+/// Median, 99th percentile and maximum of a series (0 for an empty one); a quantile q is the
+/// sorted value at index round(q (n - 1)).
+struct Spread {
+  double median = 0.0, p99 = 0.0, max = 0.0;
+};
+[[nodiscard]] Spread spread(std::vector<double> values);
 
 /// Workspace use of one axis: max over the series of position / max_position for positive
 /// positions and position / min_position for negative ones (so 1 = the limit on that side was

@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/report/run_report.hpp"
+#include "mpcue/evaluation/run_metrics.hpp"
 #include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {

@@ -12,8 +12,7 @@
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/cueing/algorithm_factory.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
-#include "mpcue/evaluation/kinematics.hpp"
-#include "mpcue/perception/vestibular.hpp"
+#include "mpcue/evaluation/evaluation_perception.hpp"
 #include "mpcue/platform/actuator_envelope.hpp"
 #include "mpcue/run/drive.hpp"
 
@@ -60,6 +59,8 @@ struct TickRecord {
   /// command itself, bit for bit, on ticks the envelope left every leg alone).
   PlatformCommand platform;
   HeadMotion platform_at_head;  ///< from `platform`
+  /// What the driver perceives of the vehicle, of the chain's reference and of the platform
+  /// (EvaluationPerception, evaluation/evaluation_perception.hpp).
   PerceivedMotion perceived_vehicle;
   PerceivedMotion perceived_reference;
   PerceivedMotion perceived_platform;
