@@ -1,28 +1,25 @@
 // A minimal client of mpcue's native protocol (docs/protocol.md): sends input packets (a car in
 // a slalom, synthesised) at a fixed rate to the server and prints the output packets it gets
-// back. POSIX sockets, no dependencies besides mpcue_io.
+// back. mpcue's UdpSocket (include/mpcue/telemetry/udp_socket.hpp), no dependencies besides
+// mpcue_telemetry.
 //
 //   udp_client [--send 127.0.0.1:5601] [--listen 127.0.0.1:5602] [--rate 100] [--seconds 5]
 //
 // The defaults are `mpcue serve`'s own (it listens on 5601 and sends to 5602), so that
 // `build/mpcue serve` and `build/examples/udp_client` talk to each other with no option.
 
-#include <arpa/inet.h>
-#include <netinet/in.h>
-#include <poll.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <numbers>
+#include <optional>
+#include <stdexcept>
 #include <string>
 #include <thread>
 
 #include "mpcue/telemetry/native_protocol.hpp"
+#include "mpcue/telemetry/udp_socket.hpp"
 
 namespace {
 
@@ -50,18 +47,14 @@ double parse_number(const std::string& key, const std::string& text, double lo, 
   return v;
 }
 
-sockaddr_in parse_address(const std::string& text) {
-  const auto colon = text.rfind(':');
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  if (colon == std::string::npos ||
-      inet_pton(AF_INET, text.substr(0, colon).c_str(), &a.sin_addr) != 1) {
-    std::fprintf(stderr, "udp_client: bad address '%s' (want IPv4:PORT)\n", text.c_str());
+// HOST:PORT (IPv4) or a one-line error naming the option (exit 2).
+mpcue::UdpEndpoint parse_address(const char* key, const std::string& text) {
+  try {
+    return mpcue::parse_udp_endpoint(text);
+  } catch (const std::invalid_argument& e) {
+    std::fprintf(stderr, "udp_client: %s: %s (want IPv4:PORT)\n", key, e.what());
     std::exit(2);
   }
-  const double port = parse_number("the port of '" + text + "'", text.substr(colon + 1), 1, 65535);
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  return a;
 }
 
 }  // namespace
@@ -93,15 +86,19 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const sockaddr_in server = parse_address(send_to), local = parse_address(listen_on);
+  const mpcue::UdpEndpoint server = parse_address("--send", send_to),
+                           local = parse_address("--listen", listen_on);
   std::printf("udp_client: input to %s, output expected on %s, %g Hz for %g s\n", send_to.c_str(),
               listen_on.c_str(), rate, seconds);
   std::fflush(stdout);
-  const int sock = socket(AF_INET, SOCK_DGRAM, 0);
-  if (sock < 0 || bind(sock, reinterpret_cast<const sockaddr*>(&local), sizeof local) != 0) {
-    std::perror("socket/bind");
+  std::optional<mpcue::UdpSocket> bound;
+  try {
+    bound.emplace(local);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "udp_client: %s\n", e.what());
     return 1;
   }
+  const mpcue::UdpSocket& sock = *bound;
 
   using Clock = std::chrono::steady_clock;
   const auto period = std::chrono::duration<double>(1.0 / rate);
@@ -119,21 +116,19 @@ int main(int argc, char** argv) {
     in.sample.specific_force = {0.0, 20.0 * r, mpcue::kGravity};
     std::array<std::uint8_t, mpcue::native::kInputPacketSize> bytes{};
     mpcue::native::encode_input(in, bytes);
-    sendto(sock, bytes.data(), bytes.size(), 0, reinterpret_cast<const sockaddr*>(&server),
-           sizeof server);
+    (void)sock.send(bytes, server);
 
     // Read what has come back until the next send time.
     const auto next = start + std::chrono::duration_cast<Clock::duration>(period * (k + 1));
     for (;;) {
       const auto left = std::chrono::duration_cast<std::chrono::milliseconds>(next - Clock::now());
-      pollfd fd{sock, POLLIN, 0};
-      if (left.count() <= 0 || poll(&fd, 1, static_cast<int>(left.count())) <= 0) break;
+      if (left.count() <= 0 || !sock.wait_readable(static_cast<int>(left.count()))) break;
       std::array<std::uint8_t, 2048> buffer{};
-      const ssize_t n = recv(sock, buffer.data(), buffer.size(), 0);
-      if (n < 0) break;
+      const mpcue::UdpReceipt n = sock.receive(buffer);
+      if (!n.has_datagram()) break;
       mpcue::native::OutputPacket out;
       const mpcue::DecodeStatus status =
-          mpcue::native::decode_output(std::span(buffer.data(), static_cast<std::size_t>(n)), out);
+          mpcue::native::decode_output(std::span(buffer.data(), n.size), out);
       received.record(status);
       if (status == mpcue::DecodeStatus::kOk && out.sequence % 50 == 0) {
         std::printf("out #%u t=%.2f state=%u y=%.4f m roll=%.4f rad leg1=%.4f m status=0x%x\n",
@@ -154,6 +149,5 @@ int main(int argc, char** argv) {
     }
   }
   std::printf("\n");
-  close(sock);
   return 0;
 }

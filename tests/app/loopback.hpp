@@ -1,76 +1,52 @@
 #pragma once
 // UDP on the loopback interface for the tests that play simulator and platform controller
-// around a running `mpcue serve`.
-#include <arpa/inet.h>
-#include <fcntl.h>
-#include <netinet/in.h>
-#include <sys/socket.h>
-#include <unistd.h>
-
+// around a running `mpcue serve`: mpcue's own UdpSocket (non-blocking), bound or sending to
+// 127.0.0.1.
 #include <cstdint>
+#include <optional>
 #include <span>
+#include <stdexcept>
 #include <string_view>
+
+#include "mpcue/telemetry/udp_socket.hpp"
 
 namespace mpcue::loopback {
 
-/// A non-blocking UDP socket, bound to 127.0.0.1:port when port > 0 (-1 if that fails), with a
-/// receive buffer large enough that a test thread descheduled for a while loses nothing.
-inline int udp_socket(int port) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  const int buffer = 4 << 20;
-  (void)setsockopt(fd, SOL_SOCKET, SO_RCVBUF, &buffer, sizeof buffer);
-  if (port > 0) {
-    sockaddr_in a{};
-    a.sin_family = AF_INET;
-    a.sin_port = htons(static_cast<std::uint16_t>(port));
-    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-    if (bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-      close(fd);
-      return -1;
-    }
+/// 127.0.0.1:port.
+inline UdpEndpoint at(int port) { return {kLoopbackAddress, static_cast<std::uint16_t>(port)}; }
+
+/// A socket bound to 127.0.0.1:port when port > 0 (throws std::runtime_error naming the port if
+/// that fails; unbound otherwise), with a receive buffer large enough that a test thread
+/// descheduled for a while loses nothing.
+inline UdpSocket udp_socket(int port) {
+  UdpSocket s = port > 0 ? UdpSocket(at(port)) : UdpSocket();
+  (void)s.set_receive_buffer(4 << 20);
+  return s;
+}
+
+/// A socket bound to `address` (a loopback address such as 127.0.0.2, to play a sender on
+/// another host) and an ephemeral port; nothing if that fails.
+inline std::optional<UdpSocket> udp_socket_from(const char* address) {
+  try {
+    return UdpSocket(UdpEndpoint{parse_ipv4_address(address), 0});
+  } catch (const std::exception&) {
+    return std::nullopt;
   }
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
-  return fd;
 }
 
-/// A non-blocking UDP socket bound to `address` (a loopback address such as 127.0.0.2, to play
-/// a sender on another host) and an ephemeral port; -1 if that fails.
-inline int udp_socket_from(const char* address) {
-  const int fd = socket(AF_INET, SOCK_DGRAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  if (inet_pton(AF_INET, address, &a.sin_addr) != 1 ||
-      bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a) != 0) {
-    close(fd);
-    return -1;
-  }
-  fcntl(fd, F_SETFL, fcntl(fd, F_GETFL, 0) | O_NONBLOCK);
-  return fd;
+/// One datagram from `socket` to 127.0.0.1:port (a failed send is the test's to notice).
+inline void send_to(const UdpSocket& socket, int port, std::span<const std::uint8_t> bytes) {
+  (void)socket.send(bytes, at(port));
 }
 
-/// One datagram from `fd` to 127.0.0.1:port.
-inline void send_to(int fd, int port, std::span<const std::uint8_t> bytes) {
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_port = htons(static_cast<std::uint16_t>(port));
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  (void)sendto(fd, bytes.data(), bytes.size(), 0, reinterpret_cast<sockaddr*>(&a), sizeof a);
-}
-
-/// One text datagram from `fd` to 127.0.0.1:port.
-inline void send_text(int fd, int port, std::string_view text) {
-  send_to(fd, port,
+/// One text datagram from `socket` to 127.0.0.1:port.
+inline void send_text(const UdpSocket& socket, int port, std::string_view text) {
+  send_to(socket, port,
           std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()),
                                         text.size()));
 }
 
 /// One text datagram (a control command) to 127.0.0.1:port, from a socket of its own.
-inline void send_text(int port, std::string_view text) {
-  const int fd = udp_socket(0);
-  send_to(fd, port,
-          std::span<const std::uint8_t>(reinterpret_cast<const std::uint8_t*>(text.data()),
-                                        text.size()));
-  close(fd);
-}
+inline void send_text(int port, std::string_view text) { send_text(UdpSocket(), port, text); }
 
 }  // namespace mpcue::loopback

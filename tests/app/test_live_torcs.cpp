@@ -7,8 +7,6 @@
 // pitches nose up under acceleration) and against an offline `mpcue run` of the same lap (the
 // telemetry TORCS recorded while it streamed), and the park at the end. Skipped, saying so, where
 // TORCS is not installed (scripts/install-deps.sh --with-torcs installs it). About 110 s.
-#include <poll.h>
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -25,6 +23,7 @@
 #include <fstream>
 #include <iostream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -75,8 +74,8 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
 
   const int base = 30000 + static_cast<int>(getpid() % 10000) * 3;
   const int telemetry_port = base, output_port = base + 1, control_port = base + 2;
-  const int receiver = loopback::udp_socket(output_port);
-  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
+  // Throws, naming the port, if it is taken.
+  std::optional<UdpSocket> receiver = loopback::udp_socket(output_port);
   const fs::path dir = cli_test::fresh_dir("live_torcs_", track.substr(track.find('/') + 1));
   fs::create_directories(dir);
   const fs::path status = dir / "status.jsonl", telemetry_csv = dir / "telemetry.csv";
@@ -87,14 +86,13 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   };
   const auto drain = [&](int timeout_ms) {
-    pollfd p{receiver, POLLIN, 0};
-    if (poll(&p, 1, timeout_ms) <= 0) return;
+    if (!receiver->wait_readable(timeout_ms)) return;
     std::array<std::uint8_t, 512> buf{};
     for (;;) {
-      const ssize_t n = recv(receiver, buf.data(), buf.size(), MSG_DONTWAIT);
-      if (n < 0) break;
+      const UdpReceipt n = receiver->receive(buf);
+      if (!n.has_datagram()) break;
       Received r{now(), {}};
-      ASSERT_EQ(native::decode_output(std::span<const std::uint8_t>(buf.data(), n), r.packet),
+      ASSERT_EQ(native::decode_output(std::span<const std::uint8_t>(buf.data(), n.size), r.packet),
                 DecodeStatus::kOk)
           << "output packet " << received.size() << " does not decode (or is not finite)";
       received.push_back(r);
@@ -116,7 +114,7 @@ TEST(LiveTorcs, ServesAWholeLapInsideTheLimits) {
   loopback::send_text(control_port, "quit");  // the operator: park and exit
   while (!server->done() && now() < 430.0) drain(20);
   drain(50);
-  close(receiver);
+  receiver.reset();
   ASSERT_TRUE(torcs->done() && server->done()) << "no end after 430 s";
   ASSERT_EQ(torcs->exit_code(), 0) << torcs->output();
   ASSERT_EQ(server->exit_code(), 0) << server->output();

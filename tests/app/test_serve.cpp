@@ -2,7 +2,6 @@
 // left turn at 100 Hz with lost, duplicated and garbage datagrams) and the platform controller
 // (it receives the output packets). Checks: the rate, every output finite and inside the
 // limits, the cue's sign, the status stream, and the clean park at the end.
-#include <sys/socket.h>
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -16,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <random>
 #include <string>
 #include <string_view>
@@ -52,18 +52,19 @@ std::array<std::uint8_t, native::kInputPacketSize> left_turn_packet(int k) {
 }
 
 // Every output packet waiting on the (non-blocking) receiver, decoded.
-void drain(int receiver, std::vector<native::OutputPacket>& outputs) {
+void drain(const UdpSocket& receiver, std::vector<native::OutputPacket>& outputs) {
   std::array<std::uint8_t, 512> buf{};
-  for (ssize_t n; (n = recv(receiver, buf.data(), buf.size(), 0)) >= 0;) {
+  for (UdpReceipt r; (r = receiver.receive(buf)).has_datagram();) {
     native::OutputPacket p;
-    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), n), p) == DecodeStatus::kOk)
+    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), r.size), p) ==
+        DecodeStatus::kOk)
       outputs.push_back(p);
   }
 }
 
 // Keeps receiving until the server has exited (the socket buffer holds only a few hundred
 // packets), then checks that it exited cleanly.
-void receive_until_exit(const cli_test::BackgroundCommand& server, int receiver,
+void receive_until_exit(const cli_test::BackgroundCommand& server, const UdpSocket& receiver,
                         std::vector<native::OutputPacket>& outputs) {
   while (!server.done()) {
     drain(receiver, outputs);
@@ -76,9 +77,8 @@ void receive_until_exit(const cli_test::BackgroundCommand& server, int receiver,
 TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
   const int base = 20000 + static_cast<int>(getpid() % 20000);
   const int telemetry_port = base, output_port = base + 1;
-  const int receiver = udp_socket(output_port);
-  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
-  const int sender = udp_socket(0);
+  const UdpSocket receiver = udp_socket(output_port);  // throws, naming the port, if taken
+  const UdpSocket sender = udp_socket(0);
   const std::filesystem::path status =
       std::filesystem::path(testing::TempDir()) / "mpcue_serve_status.jsonl";
   std::filesystem::remove(status);
@@ -106,8 +106,6 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
     }
     receive_until_exit(server, receiver, outputs);
   }
-  close(sender);
-  close(receiver);
 
   // 4 s plus the 3 s wash-out before exit at 100 Hz; loose bounds for a loaded machine.
   EXPECT_GT(outputs.size(), 450u);
@@ -152,9 +150,8 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
 TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
   const int base = 24000 + static_cast<int>(getpid() % 20000);
   const int telemetry_port = base, output_port = base + 1;
-  const int receiver = udp_socket(output_port);
-  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
-  const int sender = udp_socket(0);
+  const UdpSocket receiver = udp_socket(output_port);  // throws, naming the port, if taken
+  const UdpSocket sender = udp_socket(0);
   std::vector<native::OutputPacket> outputs;
   {
     const cli_test::BackgroundCommand server(
@@ -170,8 +167,6 @@ TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
     }
     receive_until_exit(server, receiver, outputs);
   }
-  close(sender);
-  close(receiver);
   // 2 s plus the 3 s wash-out at 500 packets a second; loose for a loaded machine.
   ASSERT_GT(outputs.size(), 2000u);
   EXPECT_LT(outputs.size(), 2700u);
@@ -197,11 +192,10 @@ TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
 TEST(Serve, StopActsWithinATickUnderAControlFloodAndForeignCommandsAreRefused) {
   const int base = 28000 + static_cast<int>(getpid() % 10000);
   const int telemetry_port = base, output_port = base + 1, control_port = base + 2;
-  const int receiver = udp_socket(output_port);
-  ASSERT_GE(receiver, 0) << "cannot bind the receiver on port " << output_port;
-  const int operator_socket = udp_socket(0);  // 127.0.0.1, the allowed address
-  const int foreign = loopback::udp_socket_from("127.0.0.2");
-  if (foreign < 0) GTEST_SKIP() << "cannot bind a socket to 127.0.0.2";
+  const UdpSocket receiver = udp_socket(output_port);  // throws, naming the port, if taken
+  const UdpSocket operator_socket = udp_socket(0);     // 127.0.0.1, the allowed address
+  const std::optional<UdpSocket> foreign = loopback::udp_socket_from("127.0.0.2");
+  if (!foreign) GTEST_SKIP() << "cannot bind a socket to 127.0.0.2";
   const std::filesystem::path status =
       std::filesystem::path(testing::TempDir()) / "mpcue_serve_control_status.jsonl";
   std::filesystem::remove(status);
@@ -230,17 +224,14 @@ TEST(Serve, StopActsWithinATickUnderAControlFloodAndForeignCommandsAreRefused) {
     sent_at = static_cast<std::uint32_t>(last_sequence_seen(outputs));
     loopback::send_text(operator_socket, control_port, "stop");
     flood(30);
-    loopback::send_text(foreign, control_port, "resume");
-    loopback::send_text(foreign, control_port, "quit");
+    loopback::send_text(*foreign, control_port, "resume");
+    loopback::send_text(*foreign, control_port, "quit");
     std::this_thread::sleep_for(std::chrono::milliseconds(300));
     drain(receiver, outputs);
     before_quit = static_cast<std::uint32_t>(last_sequence_seen(outputs));
     loopback::send_text(operator_socket, control_port, "quit");
     receive_until_exit(server, receiver, outputs);
   }
-  close(foreign);
-  close(operator_socket);
-  close(receiver);
   ASSERT_GT(sent_at, 0u);
   std::uint32_t first_stopped = 0;
   for (const native::OutputPacket& p : outputs) {
