@@ -5,12 +5,15 @@
 // (commands from 127.0.0.1 or --control-source only; every waiting datagram read each tick, a stop
 // winning), a status line once a second and the same as JSON lines, a clean park on SIGINT/SIGTERM,
 // an error when no output packet can be sent. docs/protocol.md describes the packets.
+//
+// The pieces are the server stage's (include/mpcue/server/: TelemetryInput, ControlPort,
+// OutputLink, StatusReporter, real_time.hpp); this command checks the options, wires them and
+// keeps the schedule.
 
-#include <cstdint>
-#include <span>
 #include <string>
 #include <vector>
 
+#include "mpcue/server/control_port.hpp"
 #include "mpcue/server/motion_server.hpp"
 
 namespace mpcue {
@@ -38,22 +41,5 @@ struct ServeOptions {
 /// Runs until a signal, "quit" or the duration; returns the process exit code. Throws
 /// std::invalid_argument / ConfigError for bad options (before any motion).
 int serve(const ServeOptions& options);
-
-/// A control-port datagram: "park", "resume", "stop" (emergency stop) or "quit", surrounding
-/// white space ignored; anything else is kNone. Real-time safe (no allocation).
-enum class ControlCommand { kNone, kPark, kResume, kEmergencyStop, kQuit };
-[[nodiscard]] ControlCommand parse_control_command(std::span<const std::uint8_t> datagram) noexcept;
-
-/// Of two motion commands received in the same tick, the one that is obeyed, in either order:
-/// a stop wins over everything, a park over a resume; kQuit and kNone give kNone (a quit is
-/// obeyed besides). Real-time safe.
-[[nodiscard]] ControlCommand prevailing_command(ControlCommand held, ControlCommand next) noexcept;
-
-/// "HOST:PORT" (IPv4 dotted quad or "localhost") -> host and port; throws std::invalid_argument.
-struct Endpoint {
-  std::string host;
-  int port = 0;
-};
-[[nodiscard]] Endpoint parse_endpoint(const std::string& text);
 
 }  // namespace mpcue
