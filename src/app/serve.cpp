@@ -1,6 +1,5 @@
 #include "serve.hpp"
 
-#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
