@@ -16,6 +16,7 @@
 #include <fmt/format.h>
 
 #include "mpcue/config/configuration.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/server/control_port.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/output_link.hpp"

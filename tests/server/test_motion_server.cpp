@@ -15,6 +15,7 @@
 #include <random>
 #include <vector>
 
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"

@@ -9,6 +9,7 @@
 #include <cmath>
 #include <string>
 
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/server/motion_server.hpp"
 #include "support/hexapod_truth.hpp"

@@ -25,7 +25,7 @@
 #include <string>
 
 #include "mpcue/config/configuration.hpp"
-#include "mpcue/config/platform_file.hpp"
+#include "mpcue/platform/platform_description.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/platform/platform_output.hpp"
 #include "mpcue/server/input_guards.hpp"
