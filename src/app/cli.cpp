@@ -253,9 +253,10 @@ int run_cli(int argc, char** argv) {
       ->delimiter(',');
   run_cmd
       ->add_option("--preprocess", run.preprocess,
-                   "baseline | side-slip | both (default: the config's, side-slip)")
+                   "baseline | side-slip | both (Table 1) | vehicle (the unscaled vehicle) "
+                   "(default: the config's, side-slip)")
       ->delimiter(',')
-      ->check(CLI::IsMember({"baseline", "side-slip", "both"}));
+      ->check(CLI::IsMember({"baseline", "side-slip", "both", "vehicle"}));
   run_cmd
       ->add_option("--platform", run.platform,
                    "platform preset (see `mpcue platforms`) or TOML file")

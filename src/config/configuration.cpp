@@ -172,8 +172,9 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                slew_range(1e5, 5.0, "rad/s^2")});
 
   PreprocessingParameters& p = c.preprocessing;
-  b.push_back(
-      {"preprocessing", "mode", &p.mode, "\"baseline\" or \"side-slip\" (--preprocess overrides)"});
+  b.push_back({"preprocessing", "mode", &p.mode,
+               "\"baseline\" or \"side-slip\" (Table 1), or \"vehicle\" (unscaled; "
+               "--preprocess overrides)"});
   const R fade_speed{.min = 0.0, .max = 100.0, .unit = "m/s"};
   b.push_back({"preprocessing", "fade_speed_low", &p.fade_speed_low,
                "below this planar speed the side-slip path is off (classical path), m/s",
@@ -593,11 +594,11 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
             **s = *v;
           } else if (auto* m = std::get_if<PreprocessingMode*>(&target)) {
             const auto v = node.value<std::string>();
-            if (!v) throw wrong("\"baseline\" or \"side-slip\"");
+            if (!v) throw wrong("\"baseline\", \"side-slip\" or \"vehicle\"");
             try {
               **m = preprocessing_mode_from_string(*v);
             } catch (const std::invalid_argument&) {
-              throw wrong("\"baseline\" or \"side-slip\"");
+              throw wrong("\"baseline\", \"side-slip\" or \"vehicle\"");
             }
           } else if (auto* i = std::get_if<int*>(&target)) {
             const auto v = node.value<int64_t>();

@@ -10,14 +10,23 @@
 namespace mpcue {
 
 std::string_view to_string(PreprocessingMode mode) noexcept {
-  return mode == PreprocessingMode::kBaseline ? "baseline" : "side-slip";
+  switch (mode) {
+    case PreprocessingMode::kBaseline:
+      return "baseline";
+    case PreprocessingMode::kSideSlip:
+      return "side-slip";
+    case PreprocessingMode::kVehicle:
+      return "vehicle";
+  }
+  return "side-slip";
 }
 
 PreprocessingMode preprocessing_mode_from_string(std::string_view name) {
   if (name == "baseline") return PreprocessingMode::kBaseline;
   if (name == "side-slip") return PreprocessingMode::kSideSlip;
+  if (name == "vehicle") return PreprocessingMode::kVehicle;
   throw std::invalid_argument("unknown pre-processing '" + std::string(name) +
-                              "' (known: baseline, side-slip)");
+                              "' (known: baseline, side-slip, vehicle)");
 }
 
 PreprocessingParameters PreprocessingParameters::baseline() {
@@ -29,6 +38,12 @@ PreprocessingParameters PreprocessingParameters::baseline() {
 PreprocessingParameters PreprocessingParameters::side_slip() {
   PreprocessingParameters p;
   p.mode = PreprocessingMode::kSideSlip;
+  return p;
+}
+
+PreprocessingParameters PreprocessingParameters::vehicle() {
+  PreprocessingParameters p;
+  p.mode = PreprocessingMode::kVehicle;
   return p;
 }
 
@@ -170,7 +185,7 @@ Preprocessor::ChannelInputs Preprocessor::channel_inputs(const VehicleSample& in
   c.pitch_rate = in.angular_velocity.y();
   const double a_y = in.specific_force.y();
   const double r = in.angular_velocity.z();
-  if (parameters_.mode == PreprocessingMode::kBaseline) {
+  if (parameters_.mode != PreprocessingMode::kSideSlip) {
     c.lateral = a_y;
     c.yaw = r;
   } else {
@@ -191,6 +206,12 @@ Preprocessor::ChannelInputs Preprocessor::channel_inputs(const VehicleSample& in
 CueingReference Preprocessor::apply(Channels& ch, const ChannelInputs& c,
                                     double transient_scale) const noexcept {
   CueingReference ref;
+  if (parameters_.mode == PreprocessingMode::kVehicle) {
+    // The unscaled vehicle: what the driver would feel in the car is what is asked for.
+    ref.specific_force = {c.longitudinal, c.lateral, c.vertical};
+    ref.angular_velocity = {c.roll_rate, c.pitch_rate, c.yaw};
+    return ref;
+  }
   ref.specific_force.x() = ch.longitudinal.step(c.longitudinal);
   ref.specific_force.z() = ch.vertical.step(c.vertical);
   ref.angular_velocity.x() = ch.roll_rate.step(c.roll_rate);

@@ -117,6 +117,17 @@ TEST(PlatformFile, PresetsAndFilesRoundTrip) {
 namespace mpcue {
 namespace {
 
+TEST(Configuration, PreprocessingModeVehicleIsAcceptedAndAMisspeltModeRefused) {
+  const RunConfiguration c =
+      parse_configuration("[preprocessing]\nmode = \"vehicle\"\n", "ok.toml");
+  EXPECT_EQ(c.preprocessing.mode, PreprocessingMode::kVehicle);
+  EXPECT_EQ(parse_configuration(to_toml(c), "back.toml").preprocessing.mode,
+            PreprocessingMode::kVehicle);
+  expect_error("[preprocessing]\nmode = \"vehicles\"\n", "[preprocessing] mode");
+  expect_error("[preprocessing]\nmode = \"unscaled\"\n", "\"vehicle\"");
+  expect_error("[preprocessing]\nmode = 1\n", "[preprocessing] mode");
+}
+
 TEST(Configuration, ShippedTable1FilesGiveThePaperPresets) {
   const std::string dir = std::string(MPCUE_SOURCE_DIR) + "/config/";
   const RunConfiguration b = load_configuration(dir + "table1-baseline.toml");

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <random>
@@ -320,5 +321,84 @@ TEST(InputValidation, ReplacesNonFiniteClampsAndSlewLimitsSpikes) {
   }
 }
 
+// The perceived unscaled vehicle mode: the reference is the vehicle's own motion (physical truth
+// of a steady turn: f_y = v^2 / R, r = v / R, f_z = g), no gain, no filter.
+TEST(Preprocessing, VehicleModeReferenceIsTheUnscaledVehicleOnASteadyTurn) {
+  constexpr double kSpeed = 20.0, kRadius = 50.0;         // m/s, m: 8 m/s^2, 0.4 rad/s
+  constexpr double kForceNoise = 0.2, kRateNoise = 0.01;  // sensor noise, m/s^2 and rad/s
+  std::mt19937 rng(11);
+  std::normal_distribution<double> force_noise(0.0, kForceNoise), rate_noise(0.0, kRateNoise);
+  Preprocessor vehicle(PreprocessingParameters::vehicle(), kDt);
+  Preprocessor paper(PreprocessingParameters::side_slip(), kDt);      // Table 1, eq. 14
+  const Eigen::Vector3d f_true(0.0, kSpeed * kSpeed / kRadius, 0.0);  // 1 g removed from z
+  const Eigen::Vector3d w_true(0.0, 0.0, kSpeed / kRadius);
+  Eigen::Vector3d f_mean = Eigen::Vector3d::Zero(), w_mean = Eigen::Vector3d::Zero();
+  double f_square_error = 0.0, paper_fy = 0.0;
+  int n = 0;
+  for (int k = 0; k < 1000; ++k) {  // 10 s in the turn
+    VehicleSample s;
+    s.t = k * kDt;
+    s.velocity = {kSpeed, 0.0, 0.0};
+    s.specific_force =
+        f_true + Eigen::Vector3d(force_noise(rng), force_noise(rng), kGravity + force_noise(rng));
+    s.angular_velocity =
+        w_true + Eigen::Vector3d(rate_noise(rng), rate_noise(rng), rate_noise(rng));
+    const CueingReference ref = vehicle.step(s);
+    const CueingReference table1 = paper.step(s);
+    if (s.t < 5.0) continue;  // the last 5 s: the Table 1 high-pass has long decayed
+    f_mean += ref.specific_force;
+    w_mean += ref.angular_velocity;
+    f_square_error += (ref.specific_force - f_true).squaredNorm();
+    paper_fy += table1.specific_force.y();
+    ++n;
+  }
+  f_mean /= n;
+  w_mean /= n;
+  // Means within 4 standard errors of the noise; the error is the noise, no more.
+  const double f_se = 4.0 * kForceNoise / std::sqrt(n), w_se = 4.0 * kRateNoise / std::sqrt(n);
+  for (int i = 0; i < 3; ++i) {
+    EXPECT_NEAR(f_mean[i], f_true[i], f_se) << "axis " << i;
+    EXPECT_NEAR(w_mean[i], w_true[i], w_se) << "axis " << i;
+  }
+  EXPECT_LT(std::sqrt(f_square_error / (3.0 * n)), 1.1 * kForceNoise);
+  // The paper's preset throws the sustained force away: its 0.5 Hz high-pass leaves nothing.
+  EXPECT_LT(std::abs(paper_fy / n), 0.1);
+  EXPECT_EQ(vehicle.plausible_side_slip().direct_lateral_acceleration, 0.0);
+}
+
+TEST(Preprocessing, VehicleModeIgnoresTheChannelGainsAndFilters) {
+  // Sustained braking of 6 m/s^2 on a straight: reproduced whole, whatever the shaping keys say
+  // (the defaults halve f_x and low-pass it; Table 1's roll and pitch rates are halved too).
+  PreprocessingParameters p = PreprocessingParameters::vehicle();
+  p.longitudinal = {0.25, 0.5, 2.0};
+  p.roll_rate = {0.5, 0.5, 0.0};
+  Preprocessor pre(p, kDt);
+  VehicleSample s;
+  s.velocity = {30.0, 0.0, 0.0};
+  s.specific_force = {-6.0, 0.0, kGravity};
+  s.angular_velocity = {0.05, -0.02, 0.0};
+  CueingReference ref;
+  for (int k = 0; k < 300; ++k) ref = pre.step(s);
+  EXPECT_DOUBLE_EQ(ref.specific_force.x(), -6.0);
+  EXPECT_DOUBLE_EQ(ref.specific_force.z(), 0.0);
+  EXPECT_DOUBLE_EQ(ref.angular_velocity.x(), 0.05);
+  EXPECT_DOUBLE_EQ(ref.angular_velocity.y(), -0.02);
+  // Its prediction is the vehicle's motion held (the MPC decides what it can follow).
+  std::array<CueingReference, 20> future{};
+  pre.predict(future, 0.3);
+  for (const CueingReference& f : future) {
+    EXPECT_DOUBLE_EQ(f.specific_force.x(), -6.0);
+    EXPECT_DOUBLE_EQ(f.angular_velocity.x(), 0.05);
+  }
+}
+
+TEST(Preprocessing, VehicleModeIsNamedVehicle) {
+  EXPECT_EQ(PreprocessingParameters::vehicle().mode, PreprocessingMode::kVehicle);
+  EXPECT_EQ(preprocessing_mode_from_string("vehicle"), PreprocessingMode::kVehicle);
+  EXPECT_EQ(to_string(PreprocessingMode::kVehicle), "vehicle");
+  EXPECT_EQ(to_string(PreprocessingMode::kBaseline), "baseline");
+  EXPECT_EQ(to_string(PreprocessingMode::kSideSlip), "side-slip");
+  EXPECT_THROW((void)preprocessing_mode_from_string("unscaled"), std::invalid_argument);
+}
 }  // namespace
 }  // namespace mpcue

@@ -2,7 +2,7 @@
 // Pre-processing (docs/design.md §3.2, paper eqs. 12-14 and Table 1): turns a validated vehicle
 // sample into the reference the cueing algorithm tracks, by scaling and filtering, and, with the
 // side-slip feature, by splitting the lateral acceleration and the yaw rate into their side-slip
-// parts.
+// parts; or, in the perceived unscaled vehicle mode, hands the vehicle's own motion on unchanged.
 
 #include <span>
 #include <string_view>
@@ -13,9 +13,14 @@
 
 namespace mpcue {
 
-enum class PreprocessingMode { kBaseline, kSideSlip };
+/// kBaseline, kSideSlip: the paper's Table 1 (scaled and high-passed; eq. 14 for side slip).
+/// kVehicle: the perceived unscaled vehicle. The reference is the vehicle's specific force (1 g
+/// removed from z) and angular velocity as they are, no gain, no filter, so the sustained force
+/// of a long corner stays in it; only the cueing algorithm (the MPC's optimisation, inside the
+/// workspace) decides what it cannot follow. The channel shapings and side-slip keys do not apply.
+enum class PreprocessingMode { kBaseline, kSideSlip, kVehicle };
 [[nodiscard]] std::string_view to_string(PreprocessingMode mode) noexcept;
-/// "baseline" or "side-slip"; throws std::invalid_argument otherwise.
+/// "baseline", "side-slip" or "vehicle"; throws std::invalid_argument otherwise.
 [[nodiscard]] PreprocessingMode preprocessing_mode_from_string(std::string_view name);
 
 /// The side-slip decomposition of one sample, computed algebraically (no differentiation).
@@ -95,9 +100,11 @@ struct PreprocessingParameters {
   ChannelShaping vertical{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 5.0};  ///< on f_z - g
   ChannelShaping roll_rate{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
   ChannelShaping pitch_rate{.gain = 0.5, .high_pass_hz = 0.5, .low_pass_hz = 0.0};
-  /// Table 1 presets.
+  /// Table 1 presets (the paper's).
   static PreprocessingParameters baseline();
   static PreprocessingParameters side_slip();
+  /// The perceived unscaled vehicle (PreprocessingMode::kVehicle).
+  static PreprocessingParameters vehicle();
 };
 
 /// A channel's shaping as a real-time filter.
@@ -124,7 +131,7 @@ class Preprocessor {
   [[nodiscard]] CueingReference step(const VehicleSample& sample) noexcept;
   void reset() noexcept;
   [[nodiscard]] const SideSlipSignals& side_slip() const noexcept { return side_slip_; }
-  /// What the side-slip path cued at the last step() (zero in baseline mode).
+  /// What the side-slip path cued at the last step() (zero in the other modes).
   [[nodiscard]] const PlausibleSideSlip& plausible_side_slip() const noexcept { return plausible_; }
   [[nodiscard]] const PreprocessingParameters& parameters() const noexcept { return parameters_; }
   /// Predicts the references of the next ticks from the vehicle's state at the last step(): the
