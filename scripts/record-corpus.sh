@@ -64,7 +64,11 @@ done < <(tail -n +2 "$manifest" | tr -d '\r')
   { echo "$manifest has no drive $only" >&2; exit 2; }
 
 if [ $list = 1 ]; then
-  printf '%s\n' "${lines[@]}" | column -t -s,
+  for line in "${lines[@]}"; do
+    IFS=, read -r name track robot index car laps decim split <<<"$line"
+    printf '%-22s %-17s %-9s %2s %-12s %s laps  1/%s  %s\n' \
+      "$name" "$track" "$robot" "$index" "$car" "$laps" "$decim" "$split"
+  done
   exit 0
 fi
 mkdir -p "$out"
