@@ -10,6 +10,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <numbers>
 #include <optional>
 #include <string_view>
@@ -17,11 +18,13 @@
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "mpcue/report/bound_report.hpp"
 #include "mpcue/report/results_table.hpp"
 #include "mpcue/report/run_report.hpp"
 #include "mpcue/report/workspace_report.hpp"
 #include "mpcue/run/drive.hpp"
 #include "mpcue/run/offline_run.hpp"
+#include "mpcue/run/run_bound.hpp"
 #include "mpcue/signals/units.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
@@ -47,6 +50,7 @@ struct RunOptions {
   std::string dump_qp;
   int dump_every = 100;
   bool quiet = false;
+  bool bound = false;  // also the achievable bound and the gap closed (docs/bound.md)
 };
 
 // The progress line of `mpcue run`: on stderr when it is a terminal, never with --quiet;
@@ -78,6 +82,29 @@ RunProgress progress_line(const std::string& label, double sample_time,
     std::cerr.flush();
   };
   return p;
+}
+
+// The bound's progress on the same line: its QPs solved (one per channel and target).
+BoundProgress bound_progress_line(const std::string& label,
+                                  std::chrono::steady_clock::time_point start) {
+  return [label, start](int done, int total) {
+    const std::string line = fmt::format(
+        "  {:<22} bound: {:2d} of {} whole-drive QPs  {:.1f} s elapsed", label, done, total,
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::cerr << '\r' << line;
+    if (done == total) std::cerr << '\r' << std::string(line.size(), ' ') << '\r';
+    std::cerr.flush();
+  };
+}
+
+// The drive of --scenario or --input (double-s when neither is given).
+Drive load_drive(const std::string& scenario, const std::string& input,
+                 const RunConfiguration& config) {
+  if (!scenario.empty() && !input.empty())
+    throw std::invalid_argument("give --scenario or --input, not both");
+  return input.empty()
+             ? load_scenario_drive(scenario.empty() ? "double-s" : scenario, config.sample_time)
+             : load_log_drive(input, config.sample_time, config.input.max_gap);
 }
 
 // A command-line number checked against its valid range (check_setting, the same rules as the
@@ -133,12 +160,7 @@ int run_command(const RunOptions& o) {
       o.config.empty() ? default_configuration() : load_configuration(o.config);
   const PlatformDescription description = resolve_platform_description(o.platform);
   const PlatformLimits& platform = description.limits;
-  if (!o.scenario.empty() && !o.input.empty())
-    throw std::invalid_argument("give --scenario or --input, not both");
-  const Drive drive =
-      o.input.empty()
-          ? load_scenario_drive(o.scenario.empty() ? "double-s" : o.scenario, config.sample_time)
-          : load_log_drive(o.input, config.sample_time, config.input.max_gap);
+  const Drive drive = load_drive(o.scenario, o.input, config);
   // Replaced values change what is cued: say so, one line per column (docs/input-format.md).
   for (const NonFiniteColumn& c : drive.non_finite_columns)
     std::cerr << fmt::format(
@@ -173,6 +195,7 @@ int run_command(const RunOptions& o) {
                              platform.name);
   std::vector<RunResult> runs;
   std::vector<RunMetrics> metrics;
+  std::map<PreprocessingMode, AchievableBound> bounds;
   const bool show_progress = progress_wanted(o.quiet);
   for (const std::string& algorithm : algorithms) {
     for (PreprocessingMode mode : modes) {
@@ -192,6 +215,21 @@ int run_command(const RunOptions& o) {
         progress = progress_line(variant_name(algorithm, mode), config.sample_time, start);
       runs.push_back(run_offline(drive, settings, progress ? &*progress : nullptr));
       metrics.push_back(evaluate_run(runs.back()));
+      if (o.bound) {
+        // One bound per pre-processing mode: the tracking target depends on it, not on the
+        // algorithm.
+        auto known = bounds.find(mode);
+        if (known == bounds.end())
+          known =
+              bounds
+                  .emplace(mode, run_bound(runs.back(),
+                                           show_progress ? bound_progress_line(
+                                                               variant_name(algorithm, mode), start)
+                                                         : BoundProgress{})
+                                     .bound)
+                  .first;
+        metrics.back().bound = run_bound(runs.back(), known->second);
+      }
       const std::filesystem::path dir = several ? out / variant_name(algorithm, mode) : out;
       write_run_outputs(runs.back(), metrics.back(), dir);
       const double seconds =
@@ -199,6 +237,8 @@ int run_command(const RunOptions& o) {
       if (!o.quiet)
         std::cout << fmt::format("  {:<22} {:.2f} s  -> {}\n", variant_name(algorithm, mode),
                                  seconds, dir.string());
+      if (!o.quiet && metrics.back().bound)
+        print_bound_table(std::cout, *metrics.back().bound, true);
     }
   }
   if (several) {
@@ -221,6 +261,53 @@ int run_command(const RunOptions& o) {
       std::cerr << "mpcue: error: a command left the platform limits (a bug: please report it)\n";
       return 3;
     }
+  return 0;
+}
+
+struct BoundOptions {
+  std::string scenario, input, preprocess, platform = "generic-mid", config, out;
+  bool quiet = false;
+};
+
+// `mpcue bound`: the drive's targets from a (cheap) washout run, whose own figures are not
+// shown: the targets do not depend on the algorithm.
+int bound_command(const BoundOptions& o) {
+  RunConfiguration config =
+      o.config.empty() ? default_configuration() : load_configuration(o.config);
+  if (!o.preprocess.empty())
+    config.preprocessing.mode = preprocessing_mode_from_string(o.preprocess);
+  const PlatformDescription description = resolve_platform_description(o.platform);
+  const Drive drive = load_drive(o.scenario, o.input, config);
+  RunSettings settings;
+  settings.algorithm = "washout";
+  settings.config = config;
+  settings.platform = description.limits;
+  settings.hexapod = description.hexapod;
+  const auto start = std::chrono::steady_clock::now();
+  const bool show_progress = progress_wanted(o.quiet);
+  const std::string label = fmt::format("{} {}", drive.name, to_string(config.preprocessing.mode));
+  std::optional<RunProgress> progress;
+  if (show_progress) progress = progress_line(label, config.sample_time, start);
+  const RunResult run = run_offline(drive, settings, progress ? &*progress : nullptr);
+  const RunBound bound =
+      run_bound(run, show_progress ? bound_progress_line(label, start) : BoundProgress{});
+  if (!o.out.empty()) {
+    std::filesystem::create_directories(o.out);
+    const std::filesystem::path path = std::filesystem::path(o.out) / "bound.json";
+    std::ofstream f(path);
+    if (!(f << bound_json(bound))) throw std::runtime_error("cannot write " + path.string());
+  }
+  if (!o.quiet) {
+    std::cout << fmt::format(
+        "mpcue: achievable bound of '{}' ({} samples, {:.1f} s{}), platform '{}', {} "
+        "pre-processing: {:.2f} s\n",
+        drive.name, drive.samples.size(), drive.samples.size() * config.sample_time,
+        drive_notes(drive), description.limits.name, to_string(config.preprocessing.mode),
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count());
+    std::cout << "  perceived RMSE (linear model; joint: the per-channel optima as one motion, "
+                 "full kinematics; docs/bound.md)\n";
+    print_bound_table(std::cout, bound, false);
+  }
   return 0;
 }
 
@@ -273,6 +360,28 @@ int run_cli(int argc, char** argv) {
       ->check(setting_range("--dump-every", {.min = 0.0, .max = 1e9, .unit = "ticks"}))
       ->capture_default_str();
   run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing but errors");
+  run_cmd->add_flag("--bound", run.bound,
+                    "also the achievable bound per channel and the share of its gap each run "
+                    "closed (metrics.json \"bound\", docs/bound.md)");
+
+  BoundOptions bound;
+  CLI::App* bound_cmd = app.add_subcommand(
+      "bound",
+      "The achievable bound of a drive: per channel, the least perceived RMSE any algorithm\n"
+      "could reach inside the MPC's limits knowing the whole drive, against the pre-processed\n"
+      "reference (tracking) and the unscaled vehicle (fidelity); docs/bound.md.");
+  bound_cmd->add_option("--scenario", bound.scenario, "built-in scenario; default double-s");
+  bound_cmd->add_option("--input", bound.input, "vehicle log (mpcue CSV or TORCS CSV)")
+      ->check(CLI::ExistingFile);
+  bound_cmd
+      ->add_option("--preprocess", bound.preprocess,
+                   "baseline | side-slip (default: the config's, side-slip)")
+      ->check(CLI::IsMember({"baseline", "side-slip"}));
+  bound_cmd->add_option("--platform", bound.platform, "platform preset or TOML file")
+      ->capture_default_str();
+  bound_cmd->add_option("--config", bound.config, "TOML configuration")->check(CLI::ExistingFile);
+  bound_cmd->add_option("--out", bound.out, "also write bound.json into this directory");
+  bound_cmd->add_flag("--quiet,-q", bound.quiet, "print nothing but errors");
 
   CLI::App* scenarios_cmd = app.add_subcommand("scenarios", "List the built-in driving scenarios.");
   std::string show_platform;
@@ -441,6 +550,7 @@ int run_cli(int argc, char** argv) {
                                           workspace_out, workspace_combination);
       return 0;
     }
+    if (*bound_cmd) return bound_command(bound);
     if (*serve_cmd) return serve(serve_options);
     if (*config_cmd) {
       const std::string text = to_toml(default_configuration());

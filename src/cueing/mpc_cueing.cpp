@@ -169,6 +169,46 @@ struct MpcCueing::Subsystem {
   bool solved_once = false;
 };
 
+MpcSubsystemBounds mpc_subsystem_bounds(const MpcSubsystemModel& m, const PlatformLimits& limits,
+                                        const MpcParameters& p) {
+  const double keep = 1.0 - p.limit_margin;
+  MpcSubsystemBounds out;
+  for (int idx : {m.position, m.velocity, m.angle, m.rate})
+    if (idx >= 0) out.idxbx.push_back(idx);
+  const auto nbx = static_cast<Eigen::Index>(out.idxbx.size());
+  out.lbx.resize(nbx);
+  out.ubx.resize(nbx);
+  int b = 0;
+  if (m.position >= 0) {
+    const AxisLimits& l = limits[m.linear_axis];
+    out.lbx(b) = keep * l.min_position;
+    out.ubx(b++) = keep * l.max_position;
+    out.lbx(b) = -keep * l.max_velocity;
+    out.ubx(b++) = keep * l.max_velocity;
+  }
+  if (m.angle >= 0) {
+    const AxisLimits& l = limits[m.angular_axis];
+    out.lbx(b) = keep * l.min_position;
+    out.ubx(b++) = keep * l.max_position;
+    const double rate = m.kind == MpcSubsystemKind::kYaw
+                            ? l.max_velocity
+                            : std::min(p.max_tilt_rate, l.max_velocity);
+    out.lbx(b) = -keep * rate;
+    out.ubx(b++) = keep * rate;
+  }
+  out.lbu.resize(m.inputs());
+  out.ubu.resize(m.inputs());
+  if (m.linear_input >= 0) {
+    out.lbu(m.linear_input) = -keep * limits[m.linear_axis].max_acceleration;
+    out.ubu(m.linear_input) = keep * limits[m.linear_axis].max_acceleration;
+  }
+  if (m.angular_input >= 0) {
+    out.lbu(m.angular_input) = -keep * limits[m.angular_axis].max_acceleration;
+    out.ubu(m.angular_input) = keep * limits[m.angular_axis].max_acceleration;
+  }
+  return out;
+}
+
 MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, double sample_time)
     : parameters_(p), sample_time_(sample_time) {
   layout_ = mpc_stage_layout(p, sample_time);
@@ -188,7 +228,6 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   const int N = layout_.stages;
   const int horizon = layout_.horizon_periods;  // control periods
   const double stage_time = sample_time * layout_.block_periods;
-  const double keep = 1.0 - p.limit_margin;
 
   solver::Settings settings;
   settings.max_iterations = p.max_iterations;
@@ -243,8 +282,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
       throw std::invalid_argument(weights +
                                   " give no finite terminal cost (keep the weights "
                                   "within 0..1e12, plausible <= 1e4)");
-    for (int idx : {m.position, m.velocity, m.angle, m.rate})
-      if (idx >= 0) sub.data.idxbx.push_back(idx);
+    const MpcSubsystemBounds bounds = mpc_subsystem_bounds(m, limits, p);
+    sub.data.idxbx = bounds.idxbx;
     sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
     sub.data.Dg = Eigen::MatrixXd::Zero(0, nu);
     try {
@@ -258,40 +297,12 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.solution = solver::make_solution(sub.data, N);
 
     // Hard constraints from the platform limits (shrunk by the margin).
-    Eigen::VectorXd lbx(sub.data.nbx()), ubx(sub.data.nbx());
-    int b = 0;
-    if (m.position >= 0) {
-      const AxisLimits& l = limits[m.linear_axis];
-      lbx(b) = keep * l.min_position;
-      ubx(b++) = keep * l.max_position;
-      lbx(b) = -keep * l.max_velocity;
-      ubx(b++) = keep * l.max_velocity;
-    }
-    if (m.angle >= 0) {
-      const AxisLimits& l = limits[m.angular_axis];
-      lbx(b) = keep * l.min_position;
-      ubx(b++) = keep * l.max_position;
-      const double rate = m.kind == MpcSubsystemKind::kYaw
-                              ? l.max_velocity
-                              : std::min(p.max_tilt_rate, l.max_velocity);
-      lbx(b) = -keep * rate;
-      ubx(b++) = keep * rate;
-    }
-    Eigen::VectorXd lbu(nu), ubu(nu);
-    if (m.linear_input >= 0) {
-      lbu(m.linear_input) = -keep * limits[m.linear_axis].max_acceleration;
-      ubu(m.linear_input) = keep * limits[m.linear_axis].max_acceleration;
-    }
-    if (m.angular_input >= 0) {
-      lbu(m.angular_input) = -keep * limits[m.angular_axis].max_acceleration;
-      ubu(m.angular_input) = keep * limits[m.angular_axis].max_acceleration;
-    }
     for (int k = 0; k <= N; ++k) {
-      sub.stage.lbx[static_cast<std::size_t>(k)] = lbx;
-      sub.stage.ubx[static_cast<std::size_t>(k)] = ubx;
+      sub.stage.lbx[static_cast<std::size_t>(k)] = bounds.lbx;
+      sub.stage.ubx[static_cast<std::size_t>(k)] = bounds.ubx;
       if (k < N) {
-        sub.stage.lbu[static_cast<std::size_t>(k)] = lbu;
-        sub.stage.ubu[static_cast<std::size_t>(k)] = ubu;
+        sub.stage.lbu[static_cast<std::size_t>(k)] = bounds.lbu;
+        sub.stage.ubu[static_cast<std::size_t>(k)] = bounds.ubu;
       }
     }
 

@@ -7,6 +7,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "bound_json.hpp"
 #include "mpcue/logs/csv_table.hpp"
 #include "mpcue/logs/input_error.hpp"
 
@@ -218,6 +219,7 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
                         .horizon_periods},
         {"prediction", std::string(to_string(run.settings.config.mpc.prediction))}};
   }
+  if (m.bound) j["bound"] = detail::bound_object(*m.bound, true);
   return j.dump(2) + "\n";
 }
 

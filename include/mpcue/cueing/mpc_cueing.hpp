@@ -121,6 +121,19 @@ struct MpcStageLayout {
 inline constexpr int kMaxMpcStages = 200;
 inline constexpr int kMaxMpcHorizonPeriods = 20000;
 
+/// The hard constraints of one subsystem's QP: the platform limits shrunk by limit_margin, the
+/// roll and pitch rates also kept below max_tilt_rate. State bounds in the order of `idxbx`
+/// (position, velocity, angle, rate, those the subsystem has), input bounds in the model's input
+/// order. The one definition the MPC and the achievable bound (evaluation/achievable_bound.hpp)
+/// share, so that the bound is inside exactly the MPC's limits.
+struct MpcSubsystemBounds {
+  std::vector<int> idxbx;
+  Eigen::VectorXd lbx, ubx, lbu, ubu;
+};
+[[nodiscard]] MpcSubsystemBounds mpc_subsystem_bounds(const MpcSubsystemModel& model,
+                                                      const PlatformLimits& limits,
+                                                      const MpcParameters& parameters);
+
 class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
  public:
   /// Set-up (allocates, throws std::invalid_argument on invalid parameters).

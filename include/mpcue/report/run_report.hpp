@@ -4,11 +4,13 @@
 
 #include <array>
 #include <filesystem>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "mpcue/evaluation/metrics.hpp"
 #include "mpcue/run/offline_run.hpp"
+#include "mpcue/run/run_bound.hpp"
 
 namespace mpcue {
 
@@ -45,6 +47,8 @@ struct RunMetrics {
   ActuatorHits actuator_hits;
   std::size_t actuator_violations = 0;
   std::array<double, kLegs> leg_min{}, leg_max{};
+  /// `mpcue run --bound`: the run against the achievable bound (metrics.json "bound").
+  std::optional<RunBound> bound;
 };
 
 /// Median, 99th percentile and maximum of a series (0 for an empty one).

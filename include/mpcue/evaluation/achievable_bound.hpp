@@ -1,0 +1,125 @@
+#pragma once
+// The achievable bound (docs/bound.md): for each perceived channel of a drive, the least RMSE
+// against a target that any cueing algorithm could reach inside the limits the MPC respects
+// (positions, velocities, accelerations, the tilt rate, all shrunk by limit_margin), knowing the
+// whole future. One QP over the whole drive per channel: one stage per tick, the MPC's linear
+// model of that channel's subsystem (cueing/mpc_model.hpp), tracking that channel only, solved
+// by the Riccati interior-point solver (linear in the stages).
+//
+// Channels 0..5 = f_x, f_y, f_z, omega_x, omega_y, omega_z; their subsystems: f_x and omega_y
+// longitudinal/pitch, f_y and omega_x lateral/roll, f_z vertical, omega_z yaw.
+//
+// Offline code: allocates, throws std::invalid_argument on invalid input.
+
+#include <array>
+#include <functional>
+#include <optional>
+#include <span>
+#include <string_view>
+#include <vector>
+
+#include "mpcue/cueing/mpc_cueing.hpp"
+#include "mpcue/perception/vestibular.hpp"
+#include "mpcue/platform/hexapod.hpp"
+#include "mpcue/platform/platform.hpp"
+#include "mpcue/solver/riccati_qp.hpp"
+
+namespace mpcue {
+
+inline constexpr int kBoundChannels = 6;
+
+/// What the platform's perceived motion is compared with.
+enum class BoundTarget : int {
+  kTracking = 0,  ///< the perceived pre-processed reference (what the algorithm is asked for)
+  kFidelity = 1,  ///< the perceived unscaled vehicle at the head (what the driver would feel)
+};
+inline constexpr int kBoundTargets = 2;
+[[nodiscard]] std::string_view to_string(BoundTarget target) noexcept;
+
+/// One perceived series per channel, one value per tick, all of the same length.
+using PerceivedSeries = std::array<std::vector<double>, kBoundChannels>;
+
+/// The model, limits and solver of the bound.
+struct BoundSettings {
+  double sample_time = 0.01;
+  PlatformLimits platform;
+  /// limit_margin and max_tilt_rate are used (the MPC's hard constraints,
+  /// mpc_subsystem_bounds()); the weights, horizon and prediction are not.
+  MpcParameters mpc;
+  /// The perception model of the bound and of its measurements: the evaluation's (the targets
+  /// are perceived with it), not necessarily the MPC's own.
+  VestibularParameters vestibular = VestibularParameters::telban_cardullo();
+  /// Regularisation of the pure tracking cost (R must be positive definite): eps (|x|^2 + |u|^2)
+  /// per tick, in SI units. The bound is the exact optimum of the regularised cost; its RMSE
+  /// exceeds the unregularised optimum's by a relative ~1e-6 at most on the drives measured.
+  double regularisation = 1e-6;
+  /// Interior-point tolerances (primal, dual; complementarity a tenth of it).
+  double tolerance = 1e-9;
+  int max_iterations = 200;
+};
+
+/// The QP of one channel's bound, as the Riccati solver takes it (horizon = ticks - 1; the state
+/// at tick 0 is at rest), and the model it is built on.
+struct ChannelBoundQp {
+  MpcSubsystemModel model;
+  solver::LqProblemData data;
+  solver::StageData stage;
+  int horizon = 0;
+};
+[[nodiscard]] ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
+                                              const BoundSettings& settings);
+
+/// One channel's whole-drive optimum.
+struct ChannelBound {
+  double bound_rmse = 0.0;    ///< the optimum's RMSE against the target (linear model)
+  double nothing_rmse = 0.0;  ///< the platform at rest: the target's RMS
+  solver::Status status = solver::Status::kSolved;
+  int iterations = 0;
+  /// The optimum's platform motion, per tick: the subsystem's axes set, the others at rest.
+  std::vector<PlatformCommand> trajectory;
+};
+[[nodiscard]] ChannelBound channel_bound(int channel, std::span<const double> target,
+                                         const BoundSettings& settings);
+
+/// The RMSE of a platform motion's channel against a target in the bound's linear model: at each
+/// tick the model's platform states are the motion's (position, velocity, angle, rate), the
+/// vestibular states run on, driven between ticks by the motion's accelerations held over the
+/// tick. For a motion that double-integrates its accelerations (the final limiter's commands,
+/// the bound's own optimum) this is the model's exact response, so a run measured so and the
+/// bound are measured the same way.
+[[nodiscard]] double linear_model_rmse(int channel, std::span<const PlatformCommand> motion,
+                                       std::span<const double> target,
+                                       const BoundSettings& settings);
+
+/// (nothing - run) / (nothing - bound): 0 for doing nothing, 1 for the bound. NaN when the bound
+/// is not below doing nothing by more than a relative 1e-9 (nothing to close).
+[[nodiscard]] double gap_closed(double nothing_rmse, double bound_rmse, double run_rmse) noexcept;
+
+/// Progress of the whole computation for a terminal: (QPs solved, QPs in all).
+using BoundProgress = std::function<void(int, int)>;
+
+/// Every channel for both targets, and the per-channel optima put together.
+struct AchievableBound {
+  BoundSettings settings;
+  std::array<std::array<ChannelBound, kBoundChannels>, kBoundTargets> channels;
+  /// Per target, one platform motion of the force optima (f_x: surge and pitch, f_y: sway and
+  /// roll, f_z: heave) with the omega_z optimum (yaw): the per-channel optima are not jointly
+  /// reachable in general (omega_x, omega_y need other tilts than the forces' optima; yaw turns
+  /// world x into body y; together they may exceed a hexapod's legs). Its perceived RMSE per
+  /// channel through the evaluation's full kinematics (platform_motion_at_head, the vestibular
+  /// system) says how far the joint motion is from the per-channel bounds.
+  std::array<std::vector<PlatformCommand>, kBoundTargets> joint;
+  std::array<std::array<double, kBoundChannels>, kBoundTargets> joint_rmse{};
+  /// With a hexapod: ticks of the joint motion whose legs leave their stroke (inverse
+  /// kinematics of the pose); nullopt for a Cartesian platform.
+  std::array<std::optional<std::size_t>, kBoundTargets> joint_ticks_outside_legs{};
+  double solve_seconds = 0.0;  ///< wall time of all the QPs
+};
+
+/// targets[t][c]: target t, channel c, per tick (all series of one length). Throws
+/// std::invalid_argument on series of different lengths, non-finite values or invalid settings.
+[[nodiscard]] AchievableBound achievable_bound(
+    const std::array<PerceivedSeries, kBoundTargets>& targets, const BoundSettings& settings,
+    const std::optional<HexapodGeometry>& hexapod = {}, const BoundProgress& progress = {});
+
+}  // namespace mpcue

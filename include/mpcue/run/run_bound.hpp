@@ -1,0 +1,39 @@
+#pragma once
+// The achievable bound of a run's drive (evaluation/achievable_bound.hpp, docs/bound.md) and how
+// much of the gap between doing nothing and the bound the run closed, each channel measured the
+// same way: in the bound's linear model, with the platform motion the run recorded.
+
+#include <array>
+
+#include "mpcue/evaluation/achievable_bound.hpp"
+#include "mpcue/run/offline_run.hpp"
+
+namespace mpcue {
+
+/// One channel and target of a run against its bound.
+struct ChannelGap {
+  double bound_rmse = 0.0;
+  double nothing_rmse = 0.0;
+  double run_rmse = 0.0;    ///< the run's platform motion in the bound's linear model
+  double gap_closed = 0.0;  ///< gap_closed(nothing, bound, run); NaN when there is no gap
+  double joint_rmse = 0.0;  ///< AchievableBound::joint_rmse (evaluation chain)
+};
+
+struct RunBound {
+  AchievableBound bound;
+  std::array<std::array<ChannelGap, kBoundChannels>, kBoundTargets> gaps{};
+};
+
+/// The bound's settings for a run: its sample time, platform, the MPC's limit margin and tilt
+/// rate, the evaluation's vestibular model.
+[[nodiscard]] BoundSettings bound_settings(const RunSettings& settings);
+/// The run's targets: perceived reference (tracking) and perceived vehicle (fidelity), per tick.
+[[nodiscard]] std::array<PerceivedSeries, kBoundTargets> bound_targets(const RunResult& run);
+
+/// Computes the bound of the run's drive (with the run's hexapod, if any) and measures the run.
+[[nodiscard]] RunBound run_bound(const RunResult& run, const BoundProgress& progress = {});
+/// Measures the run against a bound already computed for the same drive, platform and
+/// pre-processing (throws std::invalid_argument if the lengths differ).
+[[nodiscard]] RunBound run_bound(const RunResult& run, const AchievableBound& bound);
+
+}  // namespace mpcue

@@ -1,0 +1,258 @@
+#include "mpcue/evaluation/achievable_bound.hpp"
+
+#include <chrono>
+#include <cmath>
+#include <stdexcept>
+#include <string>
+
+#include "mpcue/evaluation/kinematics.hpp"
+#include "mpcue/evaluation/metrics.hpp"
+
+namespace mpcue {
+namespace {
+
+struct ChannelModel {
+  MpcSubsystemKind kind;
+  bool force;  // the channel is the subsystem's perceived force (else its perceived rate)
+};
+
+ChannelModel channel_model(int channel) {
+  switch (channel) {
+    case 0:
+      return {MpcSubsystemKind::kLongitudinalPitch, true};
+    case 1:
+      return {MpcSubsystemKind::kLateralRoll, true};
+    case 2:
+      return {MpcSubsystemKind::kVertical, true};
+    case 3:
+      return {MpcSubsystemKind::kLateralRoll, false};
+    case 4:
+      return {MpcSubsystemKind::kLongitudinalPitch, false};
+    case 5:
+      return {MpcSubsystemKind::kYaw, false};
+    default:
+      throw std::invalid_argument("bound: channel " + std::to_string(channel) +
+                                  " is not one of 0..5 (f_x f_y f_z omega_x omega_y omega_z)");
+  }
+}
+
+void validate(const BoundSettings& s) {
+  if (!(s.sample_time > 0.0) || !std::isfinite(s.sample_time))
+    throw std::invalid_argument("bound: the sample time must be positive");
+  if (!(s.mpc.limit_margin >= 0.0 && s.mpc.limit_margin < 0.5))
+    throw std::invalid_argument("bound: mpc limit_margin must be in [0, 0.5)");
+  if (!(s.mpc.max_tilt_rate > 0.0))
+    throw std::invalid_argument("bound: mpc max_tilt_rate must be positive");
+  if (!(s.regularisation > 0.0) || !(s.tolerance > 0.0) || s.max_iterations < 1)
+    throw std::invalid_argument("bound: regularisation, tolerance and max_iterations must be > 0");
+}
+
+void validate_target(std::span<const double> target) {
+  for (double v : target)
+    if (!std::isfinite(v)) throw std::invalid_argument("bound: the target has non-finite values");
+}
+
+// The model's state at a tick: the platform part from the motion, the rest carried on.
+void set_platform_states(const MpcSubsystemModel& m, const PlatformCommand& c, Eigen::VectorXd& x) {
+  if (m.position >= 0) {
+    x(m.position) = c[m.linear_axis].position;
+    x(m.velocity) = c[m.linear_axis].velocity;
+  }
+  if (m.angle >= 0) {
+    x(m.angle) = c[m.angular_axis].position;
+    x(m.rate) = c[m.angular_axis].velocity;
+  }
+}
+
+Eigen::VectorXd inputs_of(const MpcSubsystemModel& m, const PlatformCommand& c) {
+  Eigen::VectorXd u = Eigen::VectorXd::Zero(m.inputs());
+  if (m.linear_input >= 0) u(m.linear_input) = c[m.linear_axis].acceleration;
+  if (m.angular_input >= 0) u(m.angular_input) = c[m.angular_axis].acceleration;
+  return u;
+}
+
+double rms(std::span<const double> x) {
+  double sum = 0.0;
+  for (double v : x) sum += v * v;
+  return x.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(x.size()));
+}
+
+}  // namespace
+
+std::string_view to_string(BoundTarget target) noexcept {
+  return target == BoundTarget::kTracking ? "tracking" : "fidelity";
+}
+
+ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
+                                const BoundSettings& s) {
+  validate(s);
+  validate_target(target);
+  if (target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
+  const ChannelModel cm = channel_model(channel);
+  ChannelBoundQp qp;
+  qp.model = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
+  const MpcSubsystemModel& m = qp.model;
+  const Eigen::RowVectorXd& C = cm.force ? m.perceived_force : m.perceived_rate;
+  const int n = m.states(), nu = m.inputs();
+  qp.horizon = static_cast<int>(target.size()) - 1;
+  solver::LqProblemData& d = qp.data;
+  d.A = m.Ad;
+  d.B = m.Bd;
+  d.c = Eigen::VectorXd::Zero(n);
+  // 1/2 (C x - y)^2 per tick, the constant dropped: Q = C'C, q = -y C'.
+  d.Q = C.transpose() * C + s.regularisation * Eigen::MatrixXd::Identity(n, n);
+  d.S = Eigen::MatrixXd::Zero(n, nu);
+  d.R = s.regularisation * Eigen::MatrixXd::Identity(nu, nu);
+  d.P = d.Q;
+  const MpcSubsystemBounds bounds = mpc_subsystem_bounds(m, s.platform, s.mpc);
+  d.idxbx = bounds.idxbx;
+  d.Cg = Eigen::MatrixXd::Zero(0, n);
+  d.Dg = Eigen::MatrixXd::Zero(0, nu);
+  qp.stage = solver::make_stage_data(d, qp.horizon);
+  for (int k = 0; k <= qp.horizon; ++k) {
+    const auto i = static_cast<std::size_t>(k);
+    (k < qp.horizon ? qp.stage.q[i] : qp.stage.p) = -target[i] * C.transpose();
+    qp.stage.lbx[i] = bounds.lbx;
+    qp.stage.ubx[i] = bounds.ubx;
+    if (k < qp.horizon) {
+      qp.stage.lbu[i] = bounds.lbu;
+      qp.stage.ubu[i] = bounds.ubu;
+    }
+  }
+  return qp;
+}
+
+ChannelBound channel_bound(int channel, std::span<const double> target, const BoundSettings& s) {
+  const ChannelBoundQp qp = channel_bound_qp(channel, target, s);
+  const MpcSubsystemModel& m = qp.model;
+  solver::Settings settings;
+  settings.max_iterations = s.max_iterations;
+  settings.tol_primal = settings.tol_dual = s.tolerance;
+  settings.tol_comp = 0.1 * s.tolerance;
+  settings.warm_start = false;
+  solver::RiccatiQpSolver solver(qp.data, qp.horizon, settings);
+  solver::Solution solution = solver::make_solution(qp.data, qp.horizon);
+  ChannelBound out;
+  out.status = solver.solve(Eigen::VectorXd::Zero(m.states()), qp.stage, solution);
+  out.iterations = solver.info().iterations;
+  if (out.status != solver::Status::kSolved)
+    throw std::runtime_error(std::string("bound: the whole-drive QP of channel ") +
+                             std::to_string(channel) + " was not solved (" +
+                             solver::to_string(out.status) + ")");
+  out.trajectory.assign(target.size(), PlatformCommand{});
+  for (std::size_t k = 0; k < target.size(); ++k) {
+    const Eigen::VectorXd& x = solution.x[k];
+    PlatformCommand& c = out.trajectory[k];
+    const bool has_input = k < solution.u.size();
+    if (m.position >= 0)
+      c[m.linear_axis] = {x(m.position), x(m.velocity),
+                          has_input ? solution.u[k](m.linear_input) : 0.0};
+    if (m.angle >= 0)
+      c[m.angular_axis] = {x(m.angle), x(m.rate), has_input ? solution.u[k](m.angular_input) : 0.0};
+  }
+  out.bound_rmse = linear_model_rmse(channel, out.trajectory, target, s);
+  out.nothing_rmse = rms(target);
+  return out;
+}
+
+double linear_model_rmse(int channel, std::span<const PlatformCommand> motion,
+                         std::span<const double> target, const BoundSettings& s) {
+  if (motion.size() != target.size())
+    throw std::invalid_argument("bound: the motion and the target differ in length");
+  const ChannelModel cm = channel_model(channel);
+  const MpcSubsystemModel m = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
+  const Eigen::RowVectorXd& C = cm.force ? m.perceived_force : m.perceived_rate;
+  Eigen::VectorXd x = Eigen::VectorXd::Zero(m.states());
+  double sum = 0.0;
+  for (std::size_t k = 0; k < motion.size(); ++k) {
+    set_platform_states(m, motion[k], x);
+    const double e = C.dot(x) - target[k];
+    sum += e * e;
+    x = m.Ad * x + m.Bd * inputs_of(m, motion[k]);
+  }
+  return motion.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(motion.size()));
+}
+
+double gap_closed(double nothing_rmse, double bound_rmse, double run_rmse) noexcept {
+  const double gap = nothing_rmse - bound_rmse;
+  if (!(gap > 1e-9 * nothing_rmse) || !std::isfinite(run_rmse)) return std::nan("");
+  return (nothing_rmse - run_rmse) / gap;
+}
+
+AchievableBound achievable_bound(const std::array<PerceivedSeries, kBoundTargets>& targets,
+                                 const BoundSettings& settings,
+                                 const std::optional<HexapodGeometry>& hexapod,
+                                 const BoundProgress& progress) {
+  validate(settings);
+  const std::size_t ticks = targets[0][0].size();
+  for (const PerceivedSeries& t : targets)
+    for (const std::vector<double>& series : t)
+      if (series.size() != ticks)
+        throw std::invalid_argument("bound: the target series differ in length");
+  AchievableBound out;
+  out.settings = settings;
+  const auto start = std::chrono::steady_clock::now();
+  int done = 0;
+  constexpr int total = kBoundTargets * kBoundChannels;
+  for (int t = 0; t < kBoundTargets; ++t)
+    for (int c = 0; c < kBoundChannels; ++c) {
+      out.channels[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)] = channel_bound(
+          c, targets[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)], settings);
+      if (progress) progress(++done, total);
+    }
+  out.solve_seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+
+  std::optional<HexapodKinematics> kinematics;
+  if (hexapod) kinematics.emplace(*hexapod);
+  for (int t = 0; t < kBoundTargets; ++t) {
+    const auto& ch = out.channels[static_cast<std::size_t>(t)];
+    std::vector<PlatformCommand>& joint = out.joint[static_cast<std::size_t>(t)];
+    joint.assign(ticks, PlatformCommand{});
+    for (std::size_t k = 0; k < ticks; ++k) {
+      PlatformCommand& j = joint[k];
+      j[Axis::kSurge] = ch[0].trajectory[k][Axis::kSurge];
+      j[Axis::kPitch] = ch[0].trajectory[k][Axis::kPitch];
+      j[Axis::kSway] = ch[1].trajectory[k][Axis::kSway];
+      j[Axis::kRoll] = ch[1].trajectory[k][Axis::kRoll];
+      j[Axis::kHeave] = ch[2].trajectory[k][Axis::kHeave];
+      j[Axis::kYaw] = ch[5].trajectory[k][Axis::kYaw];
+    }
+    // The joint motion through the evaluation's own chain (full kinematics, the vestibular
+    // system), as a run's platform is measured.
+    VestibularSystem perception(settings.vestibular, settings.sample_time);
+    std::array<std::vector<double>, kBoundChannels> perceived;
+    for (auto& p : perceived) p.reserve(ticks);
+    std::size_t outside = 0;
+    for (const PlatformCommand& j : joint) {
+      const HeadMotion head = platform_motion_at_head(j);
+      const PerceivedMotion p = perception.step(head.specific_force, head.angular_velocity);
+      for (int c = 0; c < 3; ++c) {
+        perceived[static_cast<std::size_t>(c)].push_back(p.specific_force[c]);
+        perceived[static_cast<std::size_t>(3 + c)].push_back(p.angular_velocity[c]);
+      }
+      if (kinematics) {
+        const LegStates legs = kinematics->legs(j);
+        for (int i = 0; i < kLegs; ++i) {
+          const ActuatorLimits& a = hexapod->actuators[static_cast<std::size_t>(i)];
+          const LegState& l = legs[static_cast<std::size_t>(i)];
+          constexpr double kTolerance = 1e-9;
+          if (!(l.length >= a.min_length - kTolerance && l.length <= a.max_length + kTolerance &&
+                std::abs(l.velocity) <= a.max_velocity + kTolerance &&
+                std::abs(l.acceleration) <= a.max_acceleration + kTolerance)) {
+            ++outside;
+            break;
+          }
+        }
+      }
+    }
+    for (int c = 0; c < kBoundChannels; ++c)
+      out.joint_rmse[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)] =
+          rmse(perceived[static_cast<std::size_t>(c)],
+               targets[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)]);
+    if (kinematics) out.joint_ticks_outside_legs[static_cast<std::size_t>(t)] = outside;
+  }
+  return out;
+}
+
+}  // namespace mpcue

@@ -1,0 +1,89 @@
+#include "mpcue/report/bound_report.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+#include "bound_json.hpp"
+#include "mpcue/report/run_report.hpp"
+
+namespace mpcue {
+namespace detail {
+namespace {
+
+nlohmann::json number(double v) {
+  return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
+}
+
+}  // namespace
+
+nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
+  const BoundSettings& s = b.bound.settings;
+  nlohmann::ordered_json j;
+  j["what"] =
+      "per channel, the least RMSE of the perceived platform signal against the target that any "
+      "algorithm could reach inside the MPC's limits knowing the whole drive (docs/bound.md)";
+  j["measured_in"] =
+      "the MPC's linear perception model (small-angle tilt, one subsystem per channel); "
+      "run_rmse is the run's platform motion measured in the same model";
+  j["limit_margin"] = s.mpc.limit_margin;
+  j["max_tilt_rate_rad_s"] = s.mpc.max_tilt_rate;
+  j["vestibular_model"] = s.vestibular.name;
+  j["regularisation"] = s.regularisation;
+  j["solve_time_s"] = b.bound.solve_seconds;
+  j["jointly_reachable"] = false;
+  j["not_jointly_reachable"] =
+      "each channel's bound is its own optimum: omega_x and omega_y need other tilts than the "
+      "f_y and f_x optima of the same subsystems, the linear model ignores that yaw turns world "
+      "x into body y (and large tilts), and all optima together may exceed a hexapod's legs; "
+      "joint_rmse is the force optima with the yaw optimum as one motion, measured through the "
+      "evaluation's full kinematics";
+  for (int t = 0; t < kBoundTargets; ++t) {
+    nlohmann::ordered_json target;
+    for (int c = 0; c < kBoundChannels; ++c) {
+      const ChannelGap& g = b.gaps[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
+      nlohmann::ordered_json ch;
+      ch["bound_rmse"] = number(g.bound_rmse);
+      ch["nothing_rmse"] = number(g.nothing_rmse);
+      if (with_run) {
+        ch["run_rmse"] = number(g.run_rmse);
+        ch["gap_closed"] = number(g.gap_closed);
+      }
+      ch["joint_rmse"] = number(g.joint_rmse);
+      target[kChannelNames[static_cast<std::size_t>(c)]] = ch;
+    }
+    j[std::string(to_string(static_cast<BoundTarget>(t)))] = target;
+  }
+  if (b.bound.joint_ticks_outside_legs[0])
+    j["joint_ticks_outside_legs"] = {{"tracking", *b.bound.joint_ticks_outside_legs[0]},
+                                     {"fidelity", *b.bound.joint_ticks_outside_legs[1]}};
+  return j;
+}
+
+}  // namespace detail
+
+std::string bound_json(const RunBound& bound) {
+  return detail::bound_object(bound, false).dump(2) + "\n";
+}
+
+void print_bound_table(std::ostream& os, const RunBound& b, bool with_run) {
+  for (int t = 0; t < kBoundTargets; ++t) {
+    os << fmt::format("  {:<9} {:>10} {:>10} {:>10}", to_string(static_cast<BoundTarget>(t)),
+                      "nothing", "bound", "joint");
+    if (with_run) os << fmt::format(" {:>10} {:>11}", "run", "gap closed");
+    os << "\n";
+    for (int c = 0; c < kBoundChannels; ++c) {
+      const ChannelGap& g = b.gaps[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
+      os << fmt::format("  {:<9} {:>10.4f} {:>10.4f} {:>10.4f}",
+                        kChannelNames[static_cast<std::size_t>(c)], g.nothing_rmse, g.bound_rmse,
+                        g.joint_rmse);
+      if (with_run)
+        os << fmt::format(
+            " {:>10.4f} {:>11}", g.run_rmse,
+            std::isfinite(g.gap_closed) ? fmt::format("{:.3f}", g.gap_closed) : std::string("-"));
+      os << "\n";
+    }
+  }
+}
+
+}  // namespace mpcue
