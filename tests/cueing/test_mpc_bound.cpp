@@ -3,7 +3,8 @@
 // the MPC's lateral/roll model and limits, washout and input weights ~0) gives the least tracking
 // error of the linear model: the bound that no causal algorithm can beat. The MPC's own model
 // error against that bound (same model, same reference) must be at least the bound, and the
-// bound tells which of issue 3's targets are reachable at all (docs/mpc.md).
+// bound tells which of issue 3's targets are reachable at all (docs/mpc.md). This QP is built
+// here on its own, as a check of the product's channel_bound() (docs/bound.md).
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -14,6 +15,7 @@
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/preprocessing.hpp"
+#include "mpcue/evaluation/achievable_bound.hpp"
 #include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/perception/vestibular.hpp"
 #include "mpcue/platform/presets.hpp"
@@ -108,6 +110,13 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
   ASSERT_EQ(qp.solve(Eigen::VectorXd::Zero(m.states()), stage, best), solver::Status::kSolved)
       << name;
   const double bound = model_rmse(m, best.u, ref.perceived_force);
+  // The product's bound (evaluation/achievable_bound.hpp) builds the same QP on its own: the
+  // same optimum.
+  BoundSettings bound_settings;
+  bound_settings.sample_time = kDt;
+  bound_settings.platform = limits;
+  const ChannelBound product = channel_bound(1, ref.perceived_force, bound_settings);
+  EXPECT_NEAR(product.bound_rmse, bound, 1e-6 * bound) << name;
 
   // Doing nothing scores the reference's own RMS; the bound must be below it.
   const double nothing = model_rmse(m, {}, ref.perceived_force);
