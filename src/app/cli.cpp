@@ -219,15 +219,12 @@ int run_command(const RunOptions& o) {
         // One bound per pre-processing mode: the tracking target depends on it, not on the
         // algorithm.
         auto known = bounds.find(mode);
-        if (known == bounds.end())
-          known =
-              bounds
-                  .emplace(mode, run_bound(runs.back(),
-                                           show_progress ? bound_progress_line(
-                                                               variant_name(algorithm, mode), start)
-                                                         : BoundProgress{})
-                                     .bound)
-                  .first;
+        if (known == bounds.end()) {
+          const BoundProgress bound_progress =
+              show_progress ? bound_progress_line(variant_name(algorithm, mode), start)
+                            : BoundProgress{};
+          known = bounds.emplace(mode, drive_bound(runs.back(), bound_progress)).first;
+        }
         metrics.back().bound = run_bound(runs.back(), known->second);
       }
       const std::filesystem::path dir = several ? out / variant_name(algorithm, mode) : out;

@@ -35,9 +35,13 @@ std::array<PerceivedSeries, kBoundTargets> bound_targets(const RunResult& run) {
   return t;
 }
 
+AchievableBound drive_bound(const RunResult& run, const BoundProgress& progress) {
+  return achievable_bound(bound_targets(run), bound_settings(run.settings), run.settings.hexapod,
+                          progress);
+}
+
 RunBound run_bound(const RunResult& run, const BoundProgress& progress) {
-  return run_bound(run, achievable_bound(bound_targets(run), bound_settings(run.settings),
-                                         run.settings.hexapod, progress));
+  return run_bound(run, drive_bound(run, progress));
 }
 
 RunBound run_bound(const RunResult& run, const AchievableBound& bound) {

@@ -82,7 +82,8 @@ TEST(MetricsJson, TheTorcsLapReportsNoSearchBoundAsADelay) {
 }
 
 // Every key metrics.json holds, as a dotted path with the per-channel, per-axis and per-leg names
-// replaced by the placeholders the table of docs/outputs.md uses (C, A, leg_i).
+// replaced by the placeholders the table of docs/outputs.md uses (C, A, leg_i; T for the bound's
+// targets).
 void flatten(const nlohmann::json& j, const std::string& path, std::set<std::string>& keys) {
   static const std::regex channel("^(f_[xyz]|omega_[xyz])$"), axis("^(x|y|z|roll|pitch|yaw)$"),
       leg("^leg_[1-6]$");
@@ -92,19 +93,20 @@ void flatten(const nlohmann::json& j, const std::string& path, std::set<std::str
   }
   for (const auto& [name, value] : j.items()) {
     std::string key = name;
-    if (path == "channels" && std::regex_match(key, channel)) key = "C";
+    if ((path == "channels" || path == "bound.T") && std::regex_match(key, channel)) key = "C";
+    if (path == "bound" && (key == "tracking" || key == "fidelity")) key = "T";
     if (std::regex_match(key, axis)) key = "A";
     if (std::regex_match(key, leg)) key = "leg_i";
     flatten(value, path.empty() ? key : path + "." + key, keys);
   }
 }
 
-// A hexapod run of the MPC writes every optional group (actuators, solver): each key it writes
-// is in the reference table of docs/outputs.md.
+// A hexapod run of the MPC writes every optional group (actuators, solver, bound): each key it
+// writes is in the reference table of docs/outputs.md.
 TEST(OutputsDoc, EveryMetricsKeyIsDocumented) {
   const fs::path out = fresh_dir("mpcue_metrics_json_", "keys");
   const auto o =
-      run("run --scenario step-steer --algorithm mpc --preprocess side-slip "
+      run("run --scenario step-steer --algorithm mpc --preprocess side-slip --bound "
           "--platform generic-hexapod --quiet --out " +
           out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;

@@ -30,7 +30,9 @@ struct RunBound {
 /// The run's targets: perceived reference (tracking) and perceived vehicle (fidelity), per tick.
 [[nodiscard]] std::array<PerceivedSeries, kBoundTargets> bound_targets(const RunResult& run);
 
-/// Computes the bound of the run's drive (with the run's hexapod, if any) and measures the run.
+/// The bound of the run's drive, platform and pre-processing (with the run's hexapod, if any).
+[[nodiscard]] AchievableBound drive_bound(const RunResult& run, const BoundProgress& progress = {});
+/// drive_bound() and the run measured against it.
 [[nodiscard]] RunBound run_bound(const RunResult& run, const BoundProgress& progress = {});
 /// Measures the run against a bound already computed for the same drive, platform and
 /// pre-processing (throws std::invalid_argument if the lengths differ).

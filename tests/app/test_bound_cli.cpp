@@ -1,0 +1,101 @@
+// `mpcue bound` and `mpcue run --bound` through the real CLI (docs/bound.md, docs/outputs.md):
+// the gap closed is printed and written to metrics.json, the bound is below doing nothing and
+// the run measured the same way is not below the bound, and bad input gets one line naming the
+// option or file.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using mpcue::cli_test::fresh_dir;
+using mpcue::cli_test::read_json;
+using mpcue::cli_test::run;
+
+constexpr const char* kChannels[] = {"f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"};
+
+int lines(const std::string& s) {
+  int n = 0;
+  for (char c : s) n += c == '\n';
+  return n;
+}
+
+TEST(BoundCli, RunWithBoundWritesAndPrintsTheGapClosedOnDoubleS) {
+  const fs::path out = fresh_dir("mpcue_bound_cli_", "run");
+  const auto o =
+      run("run --scenario double-s --algorithm mpc --preprocess side-slip --bound --out " +
+          out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("gap closed"), std::string::npos) << o.output;
+  const nlohmann::json j = read_json(out / "metrics.json");
+  ASSERT_TRUE(j.contains("bound")) << j.dump(2);
+  const nlohmann::json& b = j["bound"];
+  EXPECT_EQ(b["jointly_reachable"], false);
+  EXPECT_TRUE(b["not_jointly_reachable"].is_string());
+  for (const char* target : {"tracking", "fidelity"})
+    for (const char* c : kChannels) {
+      const nlohmann::json& ch = b[target][c];
+      for (const char* key : {"bound_rmse", "nothing_rmse", "run_rmse", "gap_closed", "joint_rmse"})
+        ASSERT_TRUE(ch.contains(key)) << target << " " << c << " " << key;
+      const double bound = ch["bound_rmse"], nothing = ch["nothing_rmse"], mpc = ch["run_rmse"];
+      EXPECT_LE(bound, nothing * (1.0 + 1e-9)) << target << " " << c;
+      EXPECT_GE(mpc, bound * (1.0 - 1e-6) - 1e-9) << target << " " << c;
+      if (!ch["gap_closed"].is_null()) {
+        const double gap = ch["gap_closed"];
+        EXPECT_NEAR(gap, (nothing - mpc) / (nothing - bound), 1e-9) << target << " " << c;
+      }
+    }
+  // Double-s turns and brakes: the MPC closes part of the tracking gap on f_x, f_y, omega_z.
+  for (const char* c : {"f_x", "f_y", "omega_z"}) {
+    const double gap = b["tracking"][c]["gap_closed"];
+    EXPECT_GT(gap, 0.0) << c;
+    EXPECT_LE(gap, 1.0 + 1e-6) << c;
+  }
+}
+
+TEST(BoundCli, BoundCommandPrintsATableAndWritesBoundJson) {
+  const fs::path out = fresh_dir("mpcue_bound_cli_", "bound");
+  const auto o = run("bound --scenario double-s --out " + out.string());
+  ASSERT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_NE(o.output.find("tracking"), std::string::npos) << o.output;
+  EXPECT_NE(o.output.find("fidelity"), std::string::npos) << o.output;
+  const nlohmann::json j = read_json(out / "bound.json");
+  for (const char* target : {"tracking", "fidelity"})
+    for (const char* c : {"f_x", "f_y", "omega_z"}) {
+      const double bound = j[target][c]["bound_rmse"], nothing = j[target][c]["nothing_rmse"];
+      EXPECT_LT(bound, nothing) << target << " " << c;
+      EXPECT_FALSE(j[target][c].contains("gap_closed"));  // no run measured
+    }
+}
+
+TEST(BoundCli, BadInputGetsOneLineNamingTheOptionOrFile) {
+  const auto missing = run("bound --input /nonexistent/drive.csv");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_EQ(lines(missing.output), 1) << missing.output;
+  EXPECT_NE(missing.output.find("--input"), std::string::npos) << missing.output;
+
+  const auto mode = run("bound --preprocess sideways");
+  EXPECT_EQ(mode.exit_code, 2) << mode.output;
+  EXPECT_EQ(lines(mode.output), 1) << mode.output;
+  EXPECT_NE(mode.output.find("--preprocess"), std::string::npos) << mode.output;
+
+  const fs::path bad = fs::path(testing::TempDir()) / "mpcue_bound_cli_not_a_log.csv";
+  std::ofstream(bad) << "this is not a vehicle log\n";
+  const auto log = run("bound --input " + bad.string());
+  EXPECT_EQ(log.exit_code, 1) << log.output;
+  EXPECT_EQ(lines(log.output), 1) << log.output;
+  EXPECT_NE(log.output.find(bad.filename().string()), std::string::npos) << log.output;
+
+  const auto both = run("bound --scenario double-s --input " + bad.string());
+  EXPECT_EQ(both.exit_code, 1) << both.output;
+  EXPECT_NE(both.output.find("--scenario or --input"), std::string::npos) << both.output;
+}
+
+}  // namespace
