@@ -7,10 +7,12 @@
 
 #include <array>
 #include <cstddef>
+#include <optional>
 #include <span>
 
-#include "mpcue/cueing/input_validation.hpp"  // InputValidationCounters
-#include "mpcue/cueing/preprocessing.hpp"     // SideSlipSignals
+#include "mpcue/cueing/input_validation.hpp"      // InputValidationCounters
+#include "mpcue/cueing/preprocessing.hpp"         // SideSlipSignals
+#include "mpcue/evaluation/achievable_bound.hpp"  // RunBound
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/evaluation/metrics.hpp"
 #include "mpcue/perception/vestibular.hpp"
@@ -66,6 +68,8 @@ struct RunMetrics {
   ActuatorHits actuator_hits;
   std::size_t actuator_violations = 0;
   std::array<double, kLegs> leg_min{}, leg_max{};
+  /// `mpcue run --bound`: the run against the achievable bound (metrics.json "bound").
+  std::optional<RunBound> bound;
 };
 
 /// A run's per-tick series, one entry per tick each.
