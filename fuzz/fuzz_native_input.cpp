@@ -1,6 +1,7 @@
 // libFuzzer target: decode_native_telemetry on arbitrary bytes (the checks:
 // telemetry_fuzz_target.hpp).
 
+#include "mpcue/telemetry/native_protocol.hpp"
 #include "telemetry_fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

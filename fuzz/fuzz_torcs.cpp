@@ -1,6 +1,7 @@
 // libFuzzer target: decode_torcs_telemetry on arbitrary bytes (the checks:
 // telemetry_fuzz_target.hpp).
 
+#include "mpcue/telemetry/torcs.hpp"
 #include "telemetry_fuzz_target.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

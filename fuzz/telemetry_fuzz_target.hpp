@@ -1,6 +1,6 @@
 #pragma once
 // The body shared by the libFuzzer targets of the telemetry decoders (fuzz_<format>.cpp, one per
-// decoder of mpcue/telemetry/telemetry_adapter.hpp; docs/protocol.md, "Bad input and fuzzing").
+// format's decoder, a TelemetryDecoder; docs/protocol.md, "Bad input and fuzzing").
 // Aborts if an accepted sample is outside the documented bounds (check_sample) or a rejection
 // touched the output; ASan/UBSan catch every out-of-bounds read.
 
@@ -11,8 +11,6 @@
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 
 namespace mpcue::fuzz {
-
-using TelemetryDecoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&) noexcept;
 
 inline int fuzz_telemetry_decoder(TelemetryDecoder decode, const std::uint8_t* data,
                                   std::size_t size) {

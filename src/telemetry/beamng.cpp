@@ -2,12 +2,13 @@
 // no scaling). 88 bytes of float32 after the 4-byte magic; docs/protocol.md explains the
 // mapping below and what is not yet confirmed against a running game.
 
+#include "mpcue/telemetry/beamng.hpp"
+
 #include <array>
 #include <cmath>
 
 #include "little_endian.hpp"
 #include "mpcue/signals/attitude.hpp"
-#include "mpcue/telemetry/telemetry_adapter.hpp"
 
 namespace mpcue {
 

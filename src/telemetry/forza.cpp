@@ -2,12 +2,13 @@
 // documentation). Only the Sled part, which every variant starts with, is read. The game's local
 // frame is X right, Y up, Z forward (left-handed); docs/protocol.md explains the mapping below.
 
+#include "mpcue/telemetry/forza.hpp"
+
 #include <array>
 #include <cmath>
 
 #include "little_endian.hpp"
 #include "mpcue/signals/attitude.hpp"
-#include "mpcue/telemetry/telemetry_adapter.hpp"
 
 namespace mpcue {
 

@@ -182,3 +182,18 @@ DecodeStatus decode_output(std::span<const std::uint8_t> bytes, OutputPacket& ou
 }
 
 }  // namespace mpcue::native
+
+namespace mpcue {
+
+DecodeStatus decode_native_telemetry(std::span<const std::uint8_t> bytes,
+                                     TelemetrySample& out) noexcept {
+  native::InputPacket packet;
+  const DecodeStatus status = native::decode_input(bytes, packet);
+  if (status != DecodeStatus::kOk) return status;
+  out.vehicle = packet.sample;
+  out.sequence = packet.sequence;
+  out.has_sequence = true;
+  return status;
+}
+
+}  // namespace mpcue

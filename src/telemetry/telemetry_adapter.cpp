@@ -4,18 +4,19 @@
 #include <stdexcept>
 #include <string>
 
+#include "mpcue/telemetry/beamng.hpp"
+#include "mpcue/telemetry/forza.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
+#include "mpcue/telemetry/torcs.hpp"
 
 namespace mpcue {
 
 namespace {
 
-using Decoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&) noexcept;
-
 // One table of the formats: a name and its decoder side by side (a new format is one row).
 struct TelemetryFormat {
   std::string_view name;
-  Decoder decoder;
+  TelemetryDecoder decoder;
 };
 constexpr std::array<TelemetryFormat, 4> kFormats{{{"mpcue", &decode_native_telemetry},
                                                    {"torcs", &decode_torcs_telemetry},
@@ -31,7 +32,8 @@ constexpr std::array<std::string_view, kFormats.size()> kNames = [] {
 // Every format is a stateless function: the adapter is its name and its decoder.
 class FunctionAdapter final : public TelemetryAdapter {
  public:
-  FunctionAdapter(std::string_view name, Decoder decoder) : name_(name), decoder_(decoder) {}
+  FunctionAdapter(std::string_view name, TelemetryDecoder decoder)
+      : name_(name), decoder_(decoder) {}
   using TelemetryAdapter::decode;
   std::string_view name() const noexcept override { return name_; }
   DecodeStatus decode(std::span<const std::uint8_t> bytes,
@@ -41,7 +43,7 @@ class FunctionAdapter final : public TelemetryAdapter {
 
  private:
   std::string_view name_;
-  Decoder decoder_;
+  TelemetryDecoder decoder_;
 };
 
 }  // namespace
@@ -56,17 +58,6 @@ std::unique_ptr<TelemetryAdapter> make_telemetry_adapter(std::string_view name) 
   for (std::string_view n : kNames) known += (known.empty() ? "" : ", ") + std::string(n);
   throw std::invalid_argument("unknown telemetry format '" + std::string(name) +
                               "' (known: " + known + ")");
-}
-
-DecodeStatus decode_native_telemetry(std::span<const std::uint8_t> bytes,
-                                     TelemetrySample& out) noexcept {
-  native::InputPacket packet;
-  const DecodeStatus status = native::decode_input(bytes, packet);
-  if (status != DecodeStatus::kOk) return status;
-  out.vehicle = packet.sample;
-  out.sequence = packet.sequence;
-  out.has_sequence = true;
-  return status;
 }
 
 }  // namespace mpcue

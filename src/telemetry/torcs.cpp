@@ -1,5 +1,8 @@
 #include "mpcue/telemetry/torcs.hpp"
 
+#include <cmath>
+
+#include "little_endian.hpp"
 #include "mpcue/signals/attitude.hpp"
 
 namespace mpcue {
@@ -41,6 +44,26 @@ VehicleSample to_vehicle_sample(const TorcsRecord& record) noexcept {
   s.has_attitude = true;
   s.paused = false;
   return s;
+}
+
+// The live datagram (TLM_UDP): the CSV columns as float32, converted as the recorded logs are.
+DecodeStatus decode_torcs_telemetry(std::span<const std::uint8_t> bytes,
+                                    TelemetrySample& out) noexcept {
+  if (bytes.size() < kTorcsPacketSize) return DecodeStatus::kTooShort;
+  if (bytes.size() > kTorcsPacketSize) return DecodeStatus::kTooLong;
+  std::array<double, kTorcsColumns.size()> columns{};
+  for (std::size_t i = 0; i < columns.size(); ++i) {
+    columns[i] = wire::read_f32(bytes.data() + 4 * i);
+    // Every column feeds the sample (position excepted), and a NaN anywhere is a broken sender.
+    if (!std::isfinite(columns[i])) return DecodeStatus::kNonFinite;
+  }
+  TelemetrySample sample;
+  sample.vehicle = to_vehicle_sample(TorcsRecord::from_columns(columns));
+  if (const DecodeStatus check = check_sample(sample.vehicle); check != DecodeStatus::kOk) {
+    return check;
+  }
+  out = sample;
+  return DecodeStatus::kOk;
 }
 
 }  // namespace mpcue

@@ -9,7 +9,6 @@
 #include <cmath>
 #include <limits>
 
-#include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "support/allocation_counter.hpp"
 #include "telemetry/packet_bytes.hpp"
 

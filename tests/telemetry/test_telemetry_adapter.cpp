@@ -15,6 +15,8 @@
 #include <string>
 #include <vector>
 
+#include "mpcue/telemetry/beamng.hpp"
+#include "mpcue/telemetry/forza.hpp"
 #include "mpcue/telemetry/torcs.hpp"
 #include "support/allocation_counter.hpp"
 #include "telemetry/packet_bytes.hpp"

@@ -12,8 +12,11 @@
 #include <random>
 #include <vector>
 
+#include "mpcue/telemetry/beamng.hpp"
+#include "mpcue/telemetry/forza.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
+#include "mpcue/telemetry/torcs.hpp"
 #include "telemetry/packet_bytes.hpp"
 
 namespace mpcue {
@@ -24,8 +27,6 @@ constexpr int kPacketsPerDecoder = 500'000;  // ASan: a few times slower
 #else
 constexpr int kPacketsPerDecoder = 1'000'000;
 #endif
-
-using Decoder = DecodeStatus (*)(std::span<const std::uint8_t>, TelemetrySample&) noexcept;
 
 DecodeStatus decode_output_as_telemetry(std::span<const std::uint8_t> bytes,
                                         TelemetrySample& out) noexcept {
@@ -41,7 +42,7 @@ DecodeStatus decode_output_as_telemetry(std::span<const std::uint8_t> bytes,
 
 struct Format {
   const char* name;
-  Decoder decode;
+  TelemetryDecoder decode;
   std::vector<std::uint8_t> valid;  // a well-formed datagram to mutate
 };
 

@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "mpcue/telemetry/telemetry_adapter.hpp"
+#include "mpcue/telemetry/telemetry_sample.hpp"
 
 namespace mpcue {
 

@@ -5,7 +5,8 @@
 //
 // Both are little-endian with fixed offsets (the kIn* / kOut* constants below are the
 // documentation's table), encoded and decoded field by field. Decoding and encoding are
-// real-time safe: no allocation, no exceptions, bounded time, any input bytes.
+// real-time safe: no allocation, no exceptions, bounded time, any input bytes. The input packet's
+// decoder as a telemetry format, the adapter "mpcue", is decode_native_telemetry() at the end.
 
 #include <array>
 #include <cstddef>
@@ -16,6 +17,7 @@
 #include "mpcue/platform/motion_supervisor.hpp"
 #include "mpcue/platform/platform.hpp"
 #include "mpcue/telemetry/decode_status.hpp"
+#include "mpcue/telemetry/telemetry_sample.hpp"
 #include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue::native {
@@ -117,3 +119,12 @@ void encode_output(const OutputPacket& packet,
                                          OutputPacket& out) noexcept;
 
 }  // namespace mpcue::native
+
+namespace mpcue {
+
+/// The adapter "mpcue": decode_input() as a telemetry decoder; sequence = the packet's sequence
+/// number.
+[[nodiscard]] DecodeStatus decode_native_telemetry(std::span<const std::uint8_t> bytes,
+                                                   TelemetrySample& out) noexcept;
+
+}  // namespace mpcue

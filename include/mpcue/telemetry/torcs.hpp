@@ -1,5 +1,7 @@
 #pragma once
-// TORCS telemetry (tools/torcs) and its conversion to a VehicleSample.
+// TORCS telemetry (tools/torcs): its record, the conversion to a VehicleSample (shared by the
+// recorded logs and the live datagram, so both cue identically) and the live datagram's decoder,
+// the adapter "torcs".
 //
 // What TORCS's simuv2 engine reports, verified on a recorded lap (tests/logs/test_torcs.cpp,
 // docs/input-format.md):
@@ -14,10 +16,15 @@
 // specific force f = a - g before the rotation.
 
 #include <array>
+#include <cstddef>
+#include <cstdint>
+#include <span>
 #include <string_view>
 
 #include <Eigen/Core>
 
+#include "mpcue/telemetry/decode_status.hpp"
+#include "mpcue/telemetry/telemetry_sample.hpp"
 #include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {
@@ -44,5 +51,12 @@ struct TorcsRecord {
 /// Converts to mpcue's sample: body-axis specific force f = R_tilt^T (a - g), body velocity,
 /// body angular velocity and acceleration from the Euler rates. No allocation; safe per tick.
 [[nodiscard]] VehicleSample to_vehicle_sample(const TorcsRecord& record) noexcept;
+
+/// The TORCS recorder's live TLM_UDP datagram: 19 little-endian float32 in kTorcsColumns order,
+/// 76 bytes, converted by to_vehicle_sample(TorcsRecord). No sequence. Real-time: no
+/// allocation, no exceptions, any bytes; kOk and `out` filled, or the reason and `out` untouched.
+inline constexpr std::size_t kTorcsPacketSize = 76;
+[[nodiscard]] DecodeStatus decode_torcs_telemetry(std::span<const std::uint8_t> bytes,
+                                                  TelemetrySample& out) noexcept;
 
 }  // namespace mpcue
