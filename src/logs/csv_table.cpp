@@ -51,7 +51,7 @@ std::string format_csv(const CsvTable& table) {
 }
 
 void write_csv(const CsvTable& table, const std::filesystem::path& path) {
-  io_detail::write_file(path, format_csv(table));
+  detail::write_file(path, format_csv(table));
 }
 
 }  // namespace mpcue

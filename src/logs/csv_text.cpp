@@ -3,7 +3,7 @@
 #include <charconv>
 #include <system_error>
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 namespace {
 
 std::string_view trim(std::string_view s) {
@@ -78,4 +78,4 @@ std::string quote_for_message(std::string_view field) {
   return out;
 }
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

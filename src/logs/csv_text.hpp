@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 
 struct CsvLine {
   std::size_t number = 0;    ///< 1-based line number in the file, for error messages
@@ -38,4 +38,4 @@ NumberStatus parse_number(std::string_view field, double& value);
 /// A field quoted for an error message: printable, at most a few dozen characters.
 std::string quote_for_message(std::string_view field);
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

@@ -10,7 +10,7 @@
 
 #include "mpcue/logs/input_error.hpp"
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 namespace {
 
 struct FileCloser {
@@ -57,4 +57,4 @@ void write_file(const std::filesystem::path& path, std::string_view bytes) {
   }
 }
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

@@ -19,9 +19,9 @@
 namespace mpcue {
 namespace {
 
-using io_detail::CsvLine;
-using io_detail::CsvLineReader;
-using io_detail::NumberStatus;
+using detail::CsvLine;
+using detail::CsvLineReader;
+using detail::NumberStatus;
 
 // The columns of mpcue's schema (docs/input-format.md), in the order the writer emits them.
 enum Column : int {
@@ -61,15 +61,15 @@ class FieldParser {
   double number(std::string_view field, std::string_view column, std::size_t& non_finite) const {
     if (field.empty()) fail(fmt::format("empty value in column {}", column));
     double value = 0.0;
-    switch (io_detail::parse_number(field, value)) {
+    switch (detail::parse_number(field, value)) {
       case NumberStatus::kOk:
         break;
       case NumberStatus::kNotANumber:
-        fail(fmt::format("{} is not a number in column {}", io_detail::quote_for_message(field),
+        fail(fmt::format("{} is not a number in column {}", detail::quote_for_message(field),
                          column));
       case NumberStatus::kOutOfRange:
         fail(fmt::format("{} is out of the range of a double in column {}",
-                         io_detail::quote_for_message(field), column));
+                         detail::quote_for_message(field), column));
     }
     if (!std::isfinite(value)) {
       ++log_.non_finite_values;
@@ -121,7 +121,7 @@ void parse_torcs_rows(std::string_view name, CsvLineReader& reader, VehicleLog& 
   std::array<double, kTorcsColumns.size()> values{};
   std::array<std::size_t, kTorcsColumns.size()> non_finite{};
   while (reader.next(line)) {
-    io_detail::split_fields(line.content, fields);
+    detail::split_fields(line.content, fields);
     check_field_count(name, line, kTorcsColumns.size(), fields.size());
     const FieldParser parser(name, line, log);
     for (std::size_t i = 0; i < values.size(); ++i) {
@@ -154,7 +154,7 @@ ColumnIndex map_mpcue_header(std::string_view name, const CsvLine& header_line,
       if (std::find(log.ignored_columns.begin(), log.ignored_columns.end(), h) !=
           log.ignored_columns.end()) {
         throw InputError(fmt::format("{}:{}: duplicate column {}", name, header_line.number,
-                                     io_detail::quote_for_message(h)));
+                                     detail::quote_for_message(h)));
       }
       log.ignored_columns.emplace_back(h);
       continue;
@@ -209,7 +209,7 @@ void parse_mpcue_rows(std::string_view name, CsvLineReader& reader, const Column
   std::vector<std::string_view> fields;
   std::array<std::size_t, kColumnCount> non_finite{};
   while (reader.next(line)) {
-    io_detail::split_fields(line.content, fields);
+    detail::split_fields(line.content, fields);
     check_field_count(name, line, field_count, fields.size());
     const FieldParser parser(name, line, log);
     const auto value = [&](Column c) {
@@ -232,7 +232,7 @@ void parse_mpcue_rows(std::string_view name, CsvLineReader& reader, const Column
       const std::string_view field = fields[*index[kPaused]];
       if (field != "0" && field != "1") {
         parser.fail(
-            fmt::format("{} is not 0 or 1 in column paused", io_detail::quote_for_message(field)));
+            fmt::format("{} is not 0 or 1 in column paused", detail::quote_for_message(field)));
       }
       s.paused = field == "1";
     }
@@ -271,7 +271,7 @@ VehicleLog parse_vehicle_log(std::string_view text, std::string_view name_for_er
     throw InputError(fmt::format("{}: empty file, expected a header row", name));
   }
   std::vector<std::string_view> header;
-  io_detail::split_fields(header_line.content, header);
+  detail::split_fields(header_line.content, header);
 
   VehicleLog log;
   if (is_torcs_header(header)) {
@@ -299,7 +299,7 @@ void check_channel_coverage(const VehicleLog& log, std::string_view name) {
 }
 
 VehicleLog read_vehicle_log(const std::filesystem::path& path) {
-  return parse_vehicle_log(io_detail::read_file(path), path.string());
+  return parse_vehicle_log(detail::read_file(path), path.string());
 }
 
 std::string format_vehicle_log(std::span<const VehicleSample> samples) {
@@ -373,7 +373,7 @@ std::string format_vehicle_log(std::span<const VehicleSample> samples) {
 }
 
 void write_vehicle_log(const std::filesystem::path& path, std::span<const VehicleSample> samples) {
-  io_detail::write_file(path, format_vehicle_log(samples));
+  detail::write_file(path, format_vehicle_log(samples));
 }
 
 }  // namespace mpcue

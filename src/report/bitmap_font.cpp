@@ -1,6 +1,6 @@
 #include "bitmap_font.hpp"
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 namespace {
 
 // ASCII 32..126; each glyph is 7 rows, top first, of 5 bits, bit 4 the leftmost column.
@@ -111,4 +111,4 @@ const std::uint8_t* glyph_rows(char c) {
   return kGlyphs[(code >= 32 && code <= 126) ? code - 32 : '?' - 32];
 }
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

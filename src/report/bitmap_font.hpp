@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 
 inline constexpr int kGlyphWidth = 5;
 inline constexpr int kGlyphHeight = 7;
@@ -14,4 +14,4 @@ inline constexpr int kCellHeight = 8;
 /// The glyph's kGlyphHeight rows, top first; bit (kGlyphWidth - 1 - column) set where inked.
 const std::uint8_t* glyph_rows(char c);
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

@@ -5,7 +5,7 @@
 
 #include "bitmap_font.hpp"
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 
 Canvas::Canvas(int width, int height, Rgb background) {
   image_.width = width;
@@ -151,4 +151,4 @@ void Stroke::composite(Canvas& canvas, Rgb colour) const {
   }
 }
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

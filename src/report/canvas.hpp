@@ -8,7 +8,7 @@
 
 #include "mpcue/report/plot.hpp"
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 
 struct PixelRect {
   int left = 0, top = 0, right = 0, bottom = 0;  ///< half-open: [left, right) x [top, bottom)
@@ -57,4 +57,4 @@ class Stroke {
   std::vector<float> coverage_;  // clip_-sized, row-major
 };
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail

@@ -12,9 +12,9 @@
 
 namespace mpcue {
 
-using io_detail::Canvas;
-using io_detail::PixelRect;
-using io_detail::Stroke;
+using detail::Canvas;
+using detail::PixelRect;
+using detail::Stroke;
 
 namespace {
 

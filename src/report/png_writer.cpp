@@ -63,7 +63,7 @@ void write_png(const RgbImage& image, const std::filesystem::path& path) {
   if (!encode(image, bytes)) {
     throw InputError(fmt::format("{}: cannot write: PNG encoding failed", path.string()));
   }
-  io_detail::write_file(path, bytes);
+  detail::write_file(path, bytes);
 }
 
 }  // namespace mpcue

@@ -32,7 +32,7 @@ DecodeStatus decode_beamng_telemetry(std::span<const std::uint8_t> bytes,
   }
   std::array<double, (kBeamngPacketSize - 4) / 4> f{};
   for (std::size_t i = 0; i < f.size(); ++i) {
-    f[i] = wire::read_f32(bytes.data() + 4 + 4 * i);
+    f[i] = detail::read_f32(bytes.data() + 4 + 4 * i);
     if (!std::isfinite(f[i])) return DecodeStatus::kNonFinite;
   }
   auto at = [&](std::size_t offset) { return f[(offset - 4) / 4]; };

@@ -40,10 +40,10 @@ DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
   const std::uint8_t* p = bytes.data();
   std::array<double, (kFloatsEnd - kAcceleration) / 4> f{};
   for (std::size_t i = 0; i < f.size(); ++i) {
-    f[i] = wire::read_f32(p + kAcceleration + 4 * i);
+    f[i] = detail::read_f32(p + kAcceleration + 4 * i);
     if (!std::isfinite(f[i])) return DecodeStatus::kNonFinite;
   }
-  const std::int32_t race_on = wire::read_i32(p + kIsRaceOn);
+  const std::int32_t race_on = detail::read_i32(p + kIsRaceOn);
   if (race_on != 0 && race_on != 1) return DecodeStatus::kAbsurd;
   auto at = [&](std::size_t offset) { return f[(offset - kAcceleration) / 4]; };
 
@@ -57,7 +57,7 @@ DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
 
   TelemetrySample sample;
   VehicleSample& s = sample.vehicle;
-  s.t = 1e-3 * static_cast<double>(wire::read_u32(p + kTimestampMs));
+  s.t = 1e-3 * static_cast<double>(detail::read_u32(p + kTimestampMs));
   const Eigen::Vector3d acceleration(at(kAcceleration + 8), -at(kAcceleration),
                                      at(kAcceleration + 4));
   // The game reports kinematic acceleration (zero at rest): add gravity's reaction.
@@ -68,7 +68,7 @@ DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
   s.has_attitude = true;
   s.has_angular_acceleration = false;
   s.paused = race_on == 0;
-  sample.sequence = wire::read_u32(p + kTimestampMs);
+  sample.sequence = detail::read_u32(p + kTimestampMs);
   sample.has_sequence = true;
   if (const DecodeStatus check = check_sample(s); check != DecodeStatus::kOk) return check;
   out = sample;

@@ -7,7 +7,7 @@
 #include <cstddef>
 #include <cstdint>
 
-namespace mpcue::wire {
+namespace mpcue::detail {
 
 inline std::uint16_t read_u16(const std::uint8_t* p) noexcept {
   return static_cast<std::uint16_t>(p[0] | (p[1] << 8));
@@ -42,4 +42,4 @@ inline void write_f64(std::uint8_t* p, double v) noexcept {
   write_u64(p, std::bit_cast<std::uint64_t>(v));
 }
 
-}  // namespace mpcue::wire
+}  // namespace mpcue::detail

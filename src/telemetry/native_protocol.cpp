@@ -10,8 +10,8 @@ namespace mpcue::native {
 
 namespace {
 
-using wire::read_f64;
-using wire::write_f64;
+using detail::read_f64;
+using detail::write_f64;
 
 Eigen::Vector3d read_vector(const std::uint8_t* p) noexcept {
   return {read_f64(p), read_f64(p + 8), read_f64(p + 16)};
@@ -31,7 +31,7 @@ DecodeStatus check_frame(std::span<const std::uint8_t> bytes, std::size_t size,
   if (bytes.size() < size) return DecodeStatus::kTooShort;
   if (bytes.size() > size) return DecodeStatus::kTooLong;
   if (!has_magic(bytes, magic)) return DecodeStatus::kBadMagic;
-  if (wire::read_u16(bytes.data() + 4) != kProtocolVersion) return DecodeStatus::kBadVersion;
+  if (detail::read_u16(bytes.data() + 4) != kProtocolVersion) return DecodeStatus::kBadVersion;
   return DecodeStatus::kOk;
 }
 
@@ -41,15 +41,15 @@ void encode_input(const InputPacket& packet,
                   std::span<std::uint8_t, kInputPacketSize> out) noexcept {
   std::uint8_t* p = out.data();
   std::copy(kInputMagic.begin(), kInputMagic.end(), p + kInMagic);
-  wire::write_u16(p + kInVersion, kProtocolVersion);
+  detail::write_u16(p + kInVersion, kProtocolVersion);
   const VehicleSample& s = packet.sample;
   std::uint16_t flags = 0;
   if (s.paused) flags |= kPaused;
   if (s.has_attitude) flags |= kHasAttitude;
   if (s.has_angular_acceleration) flags |= kHasAngularAcceleration;
-  wire::write_u16(p + kInFlags, flags);
-  wire::write_u32(p + kInSequence, packet.sequence);
-  wire::write_u32(p + kInReserved, 0);
+  detail::write_u16(p + kInFlags, flags);
+  detail::write_u32(p + kInSequence, packet.sequence);
+  detail::write_u32(p + kInReserved, 0);
   write_f64(p + kInTime, s.t);
   write_vector(p + kInSpecificForce, s.specific_force);
   write_vector(p + kInAngularVelocity, s.angular_velocity);
@@ -65,9 +65,9 @@ DecodeStatus decode_input(std::span<const std::uint8_t> bytes, InputPacket& out)
     return frame;
   }
   const std::uint8_t* p = bytes.data();
-  const std::uint16_t flags = wire::read_u16(p + kInFlags);
+  const std::uint16_t flags = detail::read_u16(p + kInFlags);
   InputPacket packet;
-  packet.sequence = wire::read_u32(p + kInSequence);
+  packet.sequence = detail::read_u32(p + kInSequence);
   VehicleSample& s = packet.sample;
   s.t = read_f64(p + kInTime);
   s.specific_force = read_vector(p + kInSpecificForce);
@@ -136,9 +136,9 @@ void encode_output(const OutputPacket& packet,
                    std::span<std::uint8_t, kOutputPacketSize> out) noexcept {
   std::uint8_t* p = out.data();
   std::copy(kOutputMagic.begin(), kOutputMagic.end(), p + kOutMagic);
-  wire::write_u16(p + kOutVersion, kProtocolVersion);
-  wire::write_u16(p + kOutStatus, packet.status);
-  wire::write_u32(p + kOutSequence, packet.sequence);
+  detail::write_u16(p + kOutVersion, kProtocolVersion);
+  detail::write_u16(p + kOutStatus, packet.status);
+  detail::write_u32(p + kOutSequence, packet.sequence);
   p[kOutMotionState] = static_cast<std::uint8_t>(to_wire(packet.state));
   p[kOutReserved] = p[kOutReserved + 1] = p[kOutReserved + 2] = 0;
   write_f64(p + kOutTime, packet.t);
@@ -158,8 +158,8 @@ DecodeStatus decode_output(std::span<const std::uint8_t> bytes, OutputPacket& ou
   }
   const std::uint8_t* p = bytes.data();
   OutputPacket packet;
-  packet.status = wire::read_u16(p + kOutStatus);
-  packet.sequence = wire::read_u32(p + kOutSequence);
+  packet.status = detail::read_u16(p + kOutStatus);
+  packet.sequence = detail::read_u32(p + kOutSequence);
   packet.t = read_f64(p + kOutTime);
   for (int a = 0; a < kAxes; ++a) {
     const std::uint8_t* axis = p + kOutAxes + kOutAxisStride * a;

@@ -53,7 +53,7 @@ DecodeStatus decode_torcs_telemetry(std::span<const std::uint8_t> bytes,
   if (bytes.size() > kTorcsPacketSize) return DecodeStatus::kTooLong;
   std::array<double, kTorcsColumns.size()> columns{};
   for (std::size_t i = 0; i < columns.size(); ++i) {
-    columns[i] = wire::read_f32(bytes.data() + 4 * i);
+    columns[i] = detail::read_f32(bytes.data() + 4 * i);
     // Every column feeds the sample (position excepted), and a NaN anywhere is a broken sender.
     if (!std::isfinite(columns[i])) return DecodeStatus::kNonFinite;
   }

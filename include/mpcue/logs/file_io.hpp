@@ -7,7 +7,7 @@
 #include <string>
 #include <string_view>
 
-namespace mpcue::io_detail {
+namespace mpcue::detail {
 
 /// The file's bytes. Throws InputError naming the path if it cannot be read.
 std::string read_file(const std::filesystem::path& path);
@@ -16,4 +16,4 @@ std::string read_file(const std::filesystem::path& path);
 /// problem, the missing directory) if it cannot be written completely.
 void write_file(const std::filesystem::path& path, std::string_view bytes);
 
-}  // namespace mpcue::io_detail
+}  // namespace mpcue::detail
