@@ -5,7 +5,7 @@
 #include <stdexcept>
 
 #include "mpcue/signals/filters.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 namespace {

@@ -3,7 +3,7 @@
 #include <stdexcept>
 
 #include "mpcue/signals/lti.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 namespace {

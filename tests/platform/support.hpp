@@ -10,7 +10,8 @@
 #include <string>
 #include <vector>
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue::test {
 

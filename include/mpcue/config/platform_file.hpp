@@ -5,7 +5,7 @@
 #include <string>
 
 #include "mpcue/platform/hexapod.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
 
 namespace mpcue {
 

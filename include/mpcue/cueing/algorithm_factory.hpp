@@ -9,7 +9,7 @@
 #include "mpcue/cueing/classical_washout.hpp"
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
 
 namespace mpcue {
 

@@ -6,7 +6,7 @@
 #include <span>
 #include <string_view>
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -15,6 +15,7 @@
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/solver_diagnostics.hpp"
+#include "mpcue/platform/limits.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 
 namespace mpcue {

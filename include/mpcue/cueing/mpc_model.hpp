@@ -16,7 +16,7 @@
 #include <string_view>
 
 #include "mpcue/perception/vestibular.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

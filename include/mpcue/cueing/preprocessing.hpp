@@ -9,7 +9,7 @@
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/signals/filters.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -8,9 +8,8 @@
 
 #include <Eigen/Core>
 
-#include "mpcue/platform/platform.hpp"
 #include "mpcue/signals/attitude.hpp"  // R = Rz Ry Rx and the Euler-rate map E
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -7,7 +7,8 @@
 #include <array>
 #include <span>
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -11,7 +11,7 @@
 #include <string_view>
 #include <vector>
 
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -25,8 +25,8 @@
 
 #include "mpcue/platform/hexapod.hpp"
 #include "mpcue/platform/intervention_counter.hpp"
-#include "mpcue/platform/platform.hpp"
 #include "mpcue/signals/units.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 
@@ -89,13 +89,6 @@ struct ActuatorHits {
   std::uint64_t braking_ticks = 0;
   /// Ticks in which the pose of the limited legs could not be found (the pose is then held).
   std::uint64_t forward_kinematics_failures = 0;
-};
-
-/// What goes to the hexapod.
-struct ActuatorCommand {
-  LegStates legs{};      ///< to the actuators: always inside their limits
-  PlatformCommand pose;  ///< the pose of those legs (the desired one, bit for bit, if unaltered)
-  bool limited = false;  ///< some leg was altered this tick
 };
 
 class ActuatorEnvelope {

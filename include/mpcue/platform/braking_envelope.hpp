@@ -19,7 +19,7 @@
 // docs/platform.md). All functions are real-time safe: closed forms, no loops beyond a bounded
 // rounding correction, no allocation, no exceptions.
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
 
 namespace mpcue {
 

@@ -13,8 +13,9 @@
 
 #include "mpcue/platform/braking_envelope.hpp"
 #include "mpcue/platform/intervention_counter.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
 #include "mpcue/signals/units.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

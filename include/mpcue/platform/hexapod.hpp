@@ -21,11 +21,9 @@
 #include <array>
 #include <string>
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
-
-inline constexpr int kLegs = 6;
 
 using PoseVector = Eigen::Matrix<double, 6, 1>;  ///< x, y, z (m), roll, pitch, yaw (rad)
 using LegVector = Eigen::Matrix<double, kLegs, 1>;
@@ -41,14 +39,6 @@ struct ActuatorLimits {
   double max_acceleration = 0.0;
   double max_jerk = 0.0;
 };
-
-/// Length, rate and acceleration of one leg.
-struct LegState {
-  double length = 0.0;
-  double velocity = 0.0;
-  double acceleration = 0.0;
-};
-using LegStates = std::array<LegState, kLegs>;
 
 struct HexapodGeometry {
   std::string name;

@@ -15,8 +15,9 @@
 #include <optional>
 
 #include "mpcue/platform/actuator_envelope.hpp"
+#include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "mpcue/platform/hexapod.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -8,7 +8,7 @@
 #include <vector>
 
 #include "mpcue/logs/vehicle_log.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

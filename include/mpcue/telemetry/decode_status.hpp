@@ -12,7 +12,7 @@
 #include <cstdint>
 #include <numbers>
 
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

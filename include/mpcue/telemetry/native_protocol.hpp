@@ -13,12 +13,10 @@
 #include <cstdint>
 #include <span>
 
-#include "mpcue/platform/hexapod.hpp"
 #include "mpcue/platform/motion_supervisor.hpp"
-#include "mpcue/platform/platform.hpp"
 #include "mpcue/telemetry/decode_status.hpp"
 #include "mpcue/telemetry/telemetry_sample.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue::native {
 

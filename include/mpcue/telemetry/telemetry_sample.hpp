@@ -4,7 +4,7 @@
 
 #include <cstdint>
 
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

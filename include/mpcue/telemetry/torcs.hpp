@@ -25,7 +25,7 @@
 
 #include "mpcue/telemetry/decode_status.hpp"
 #include "mpcue/telemetry/telemetry_sample.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

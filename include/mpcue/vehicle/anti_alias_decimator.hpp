@@ -30,7 +30,7 @@
 #include <array>
 #include <cstddef>
 
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -6,8 +6,8 @@
 #include <string_view>
 #include <vector>
 
+#include "mpcue/types.hpp"
 #include "mpcue/vehicle/simulation.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {
 

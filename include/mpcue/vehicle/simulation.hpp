@@ -3,9 +3,9 @@
 
 #include <vector>
 
+#include "mpcue/types.hpp"
 #include "mpcue/vehicle/path_following_driver.hpp"
 #include "mpcue/vehicle/single_track_model.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {
 

@@ -4,9 +4,9 @@
 // wheels (loads Fz/2 -+ dFz) so that lateral load transfer costs grip through the tyres' load
 // sensitivity. Rear-wheel drive, brakes on both axles.
 
+#include "mpcue/types.hpp"
 #include "mpcue/vehicle/gt_car_parameters.hpp"
 #include "mpcue/vehicle/magic_formula_tyre.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
 
 namespace mpcue {
 
