@@ -3,7 +3,6 @@
 
 #include <string>
 
-#include "mpcue/platform/platform.hpp"
 #include "mpcue/platform/platform_description.hpp"
 
 namespace mpcue {

@@ -21,8 +21,9 @@
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/perception/vestibular.hpp"
 #include "mpcue/platform/hexapod.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

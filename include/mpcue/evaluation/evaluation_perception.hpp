@@ -13,8 +13,8 @@
 #include "mpcue/cueing/cueing_algorithm.hpp"  // CueingReference
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/perception/vestibular.hpp"
-#include "mpcue/platform/platform.hpp"
-#include "mpcue/vehicle/vehicle_sample.hpp"
+#include "mpcue/platform/limits.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

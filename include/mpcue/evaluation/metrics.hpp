@@ -8,7 +8,8 @@
 #include <span>
 #include <vector>
 
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

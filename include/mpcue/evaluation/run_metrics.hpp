@@ -19,7 +19,8 @@
 #include "mpcue/platform/actuator_envelope.hpp"  // ActuatorHits
 #include "mpcue/platform/final_limiter.hpp"      // LimitHits
 #include "mpcue/platform/hexapod.hpp"
-#include "mpcue/platform/platform.hpp"
+#include "mpcue/platform/limits.hpp"
+#include "mpcue/types.hpp"
 
 namespace mpcue {
 

@@ -2,12 +2,13 @@
 // no scaling). 88 bytes of float32 after the 4-byte magic; docs/protocol.md explains the
 // mapping below and what is not yet confirmed against a running game.
 
+#include "mpcue/telemetry/beamng.hpp"
+
 #include <array>
 #include <cmath>
 
 #include "little_endian.hpp"
 #include "mpcue/signals/attitude.hpp"
-#include "mpcue/telemetry/telemetry_adapter.hpp"
 
 namespace mpcue {
 
@@ -31,7 +32,7 @@ DecodeStatus decode_beamng_telemetry(std::span<const std::uint8_t> bytes,
   }
   std::array<double, (kBeamngPacketSize - 4) / 4> f{};
   for (std::size_t i = 0; i < f.size(); ++i) {
-    f[i] = wire::read_f32(bytes.data() + 4 + 4 * i);
+    f[i] = detail::read_f32(bytes.data() + 4 + 4 * i);
     if (!std::isfinite(f[i])) return DecodeStatus::kNonFinite;
   }
   auto at = [&](std::size_t offset) { return f[(offset - 4) / 4]; };
