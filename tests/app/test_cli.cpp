@@ -16,6 +16,7 @@
 #include "mpcue/solver/qp_dump.hpp"
 
 #include "cli_runner.hpp"
+#include "support/octave_oracle.hpp"
 
 namespace {
 
@@ -187,12 +188,10 @@ TEST(Cli, DumpedMcaQpsAreReSolvedByAnIndependentSolver) {
   for (const auto& e : fs::directory_iterator(dir))
     if (e.path().extension() == ".qp") files.push_back(e.path());
   ASSERT_GE(files.size(), 4u * 5u);  // ticks 0, 250, 500, 750, 1000 and the slowest
-  const std::string script = std::string(MPCUE_SOURCE_DIR) + "/tests/solver/oracle_qp.py";
-  const int rc = std::system(
-      (std::string(MPCUE_PYTHON) + " " + script + " " + dir.string() + " >/dev/null 2>&1").c_str());
-  if (WIFEXITED(rc) && WEXITSTATUS(rc) == 2)
-    GTEST_SKIP() << "oracle unavailable (python3 numpy/scipy + octave)";
-  ASSERT_EQ(rc, 0);
+  const mpcue::test_support::OracleRun oracle = mpcue::test_support::run_octave_oracle(dir);
+  if (oracle.outcome == mpcue::test_support::OracleRun::Outcome::kUnavailable)
+    GTEST_SKIP() << "oracle unavailable (python3 numpy/scipy + octave): " << oracle.log;
+  ASSERT_EQ(oracle.outcome, mpcue::test_support::OracleRun::Outcome::kSolved) << oracle.log;
   int compared = 0;
   for (const fs::path& f : files) {
     const mpcue::solver::QpDump d = mpcue::solver::read_qp_dump_file(f.string());

@@ -5,21 +5,18 @@
 // accelerations through the model.
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include <cmath>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <random>
-#include <sstream>
 
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/evaluation/achievable_bound.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/solver/qp_dump.hpp"
+#include "support/octave_oracle.hpp"
 
 namespace mpcue {
 namespace {
@@ -84,39 +81,20 @@ TEST(AchievableBound, EveryChannelMatchesOctaveActiveSetOnAShortDrive) {
     dump.name = "bound channel " + std::to_string(c);
     solver::write_qp_dump_file((dir / ("c" + std::to_string(c) + ".qp")).string(), dump);
   }
-  const std::string script =
-      (fs::path(MPCUE_TEST_DATA_DIR).parent_path() / "solver" / "oracle_qp.py").string();
-  const std::string cmd = std::string(MPCUE_PYTHON) + " " + script + " " + dir.string() + " 2>" +
-                          (dir / "oracle.log").string();
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    std::ifstream log(dir / "oracle.log");
-    std::stringstream ss;
-    ss << log.rdbuf();
-    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 2)
-      GTEST_SKIP() << "oracle unavailable (python3 with numpy/scipy and octave): " << ss.str();
-    FAIL() << "oracle failed (" << rc << "): " << ss.str();
-  }
+  const test_support::OracleRun oracle = test_support::run_octave_oracle(dir);
+  if (oracle.outcome == test_support::OracleRun::Outcome::kUnavailable)
+    GTEST_SKIP() << "oracle unavailable (python3 with numpy/scipy and octave): " << oracle.log;
+  ASSERT_EQ(oracle.outcome, test_support::OracleRun::Outcome::kSolved)
+      << "oracle failed: " << oracle.log;
   for (int c = 0; c < kBoundChannels; ++c) {
     const ChannelBoundQp& qp = qps[static_cast<std::size_t>(c)];
-    const int nx = qp.data.nx(), nu = qp.data.nu(), N = qp.horizon;
-    std::ifstream is(dir / ("c" + std::to_string(c) + ".qp.oracle"));
-    std::string key;
-    int status = -1, iterations = 0;
-    double objective = 0.0;
-    is >> key >> status >> key >> iterations >> key >> objective;
-    std::vector<Eigen::VectorXd> x(static_cast<std::size_t>(N) + 1, Eigen::VectorXd(nx)),
-        u(static_cast<std::size_t>(N), Eigen::VectorXd(nu));
-    int k = 0;
-    for (auto& v : x) {
-      is >> key >> k;
-      for (int i = 0; i < nx; ++i) is >> v(i);
-    }
-    for (auto& v : u) {
-      is >> key >> k;
-      for (int i = 0; i < nu; ++i) is >> v(i);
-    }
-    ASSERT_TRUE(is) << "channel " << c << ": unreadable oracle output";
+    const int N = qp.horizon;
+    const test_support::OracleResult o = test_support::read_oracle(
+        dir / ("c" + std::to_string(c) + ".qp.oracle"), qp.data.nx(), qp.data.nu(), N);
+    const int status = o.status;
+    const std::vector<Eigen::VectorXd>& x = o.x;
+    const std::vector<Eigen::VectorXd>& u = o.u;
+    ASSERT_NE(status, -2) << "channel " << c << ": unreadable oracle output";
     ASSERT_EQ(status, 0) << "channel " << c << ": Octave qp status " << status;
     const std::vector<double> y = target(c, N + 1);
     const double oracle_rmse = linear_model_rmse(c, motion(qp.model, x, u), y, settings());

@@ -4,19 +4,16 @@
 
 #include <gtest/gtest.h>
 
-#include <sys/wait.h>
 #include <unistd.h>
 
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 
 #include "kkt_check.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 #include "random_qp.hpp"
+#include "support/octave_oracle.hpp"
 
 namespace mpcue::solver {
 namespace {
@@ -24,32 +21,9 @@ namespace {
 namespace fs = std::filesystem;
 using testing::BoundMix;
 
-struct OracleResult {
-  int status = -1;
-  double objective = 0.0;
-  std::vector<Eigen::VectorXd> x, u;
-};
-
-OracleResult read_oracle(const std::string& path, int nx, int nu, int N) {
-  std::ifstream is(path);
-  OracleResult r;
-  std::string key;
-  int iterations = 0;
-  is >> key >> r.status >> key >> iterations >> key >> r.objective;
-  r.x.assign(N + 1, Eigen::VectorXd(nx));
-  r.u.assign(N, Eigen::VectorXd(nu));
-  int k = 0;
-  for (int j = 0; j <= N; ++j) {
-    is >> key >> k;
-    for (int i = 0; i < nx; ++i) is >> r.x[j](i);
-  }
-  for (int j = 0; j < N; ++j) {
-    is >> key >> k;
-    for (int i = 0; i < nu; ++i) is >> r.u[j](i);
-  }
-  if (!is) r.status = -2;
-  return r;
-}
+using test_support::OracleRun;
+using test_support::OracleResult;
+using test_support::read_oracle;
 
 double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
   double diff = 0.0, scale = 1.0;
@@ -99,31 +73,20 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
     write_qp_dump_file((dir / name).string(), qp);
     qps.push_back(std::move(qp));
   }
-  const std::string script =
-      (fs::path(MPCUE_TEST_DATA_DIR).parent_path() / "solver" / "oracle_qp.py").string();
-  ASSERT_TRUE(fs::exists(script)) << script;
-  const std::string cmd = std::string(MPCUE_PYTHON) + " " + script + " " + dir.string() + " 2>" +
-                          (dir / "oracle.log").string();
-  const int rc = std::system(cmd.c_str());
-  if (rc != 0) {
-    std::ifstream log(dir / "oracle.log");
-    std::stringstream ss;
-    ss << log.rdbuf();
-    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 2) {
-      fs::remove_all(dir);
-      GTEST_SKIP() << "oracle unavailable (python3 with numpy/scipy and octave needed): "
-                   << ss.str();
-    }
-    FAIL() << "oracle failed (" << rc << "): " << ss.str();
+  const OracleRun oracle = test_support::run_octave_oracle(dir);
+  if (oracle.outcome == OracleRun::Outcome::kUnavailable) {
+    fs::remove_all(dir);
+    GTEST_SKIP() << "oracle unavailable (python3 with numpy/scipy and octave needed): "
+                 << oracle.log;
   }
+  ASSERT_EQ(oracle.outcome, OracleRun::Outcome::kSolved) << "oracle failed: " << oracle.log;
   double max_obj = 0.0, max_u = 0.0, max_x = 0.0;
   int compared = 0;
   for (int i = 0; i < kCount; ++i) {
     const QpDump& qp = qps[i];
     char name[32];
     std::snprintf(name, sizeof name, "qp%03d.qp.oracle", i);
-    const OracleResult o =
-        read_oracle((dir / name).string(), qp.data.nx(), qp.data.nu(), qp.horizon);
+    const OracleResult o = read_oracle(dir / name, qp.data.nx(), qp.data.nu(), qp.horizon);
     ASSERT_EQ(o.status, 0) << qp.name << ": Octave qp status " << o.status;
     const Solution& sol = *qp.solution;
     const double dobj =
