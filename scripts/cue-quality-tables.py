@@ -1,0 +1,255 @@
+#!/usr/bin/python3
+"""Tables of docs/cue-quality.md from the runs of scripts/cue-quality-report.sh.
+
+Reads OUT/DRIVE/base/{washout,mpc}-{side-slip,vehicle}/metrics.json and
+OUT/DRIVE/{hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
+split; writes the report. Standard library only.
+"""
+import argparse
+import csv
+import json
+import math
+import os
+import statistics
+
+# (key, label, pre-processing, run folder relative to OUT/DRIVE)
+RUNS = [
+    ("washout", "washout", "side-slip", "base/washout-side-slip"),
+    ("decay", "MPC decay", "side-slip", "base/mpc-side-slip"),
+    ("hold", "MPC hold", "side-slip", "hold"),
+    ("vehicle", "MPC vehicle", "side-slip", "vehicle"),
+    ("oracle", "MPC oracle", "side-slip", "oracle"),
+    ("washout_veh", "washout", "vehicle", "base/washout-vehicle"),
+    ("decay_veh", "MPC decay", "vehicle", "base/mpc-vehicle"),
+]
+SIDE_SLIP = [r for r in RUNS if r[2] == "side-slip"]
+VEHICLE = [r for r in RUNS if r[2] == "vehicle"]
+CHANNELS = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"]
+SYMBOL = {"f_x": "f_x", "f_y": "f_y", "f_z": "f_z",
+          "omega_x": "ω_x", "omega_y": "ω_y", "omega_z": "ω_z"}
+MAIN = ["f_x", "f_y", "omega_z"]  # the channels issue 11's targets name
+TARGETS = ["tracking", "fidelity"]
+
+
+def label(run):
+    return f"{run[1]} ({run[2]})"
+
+
+def load(out, drive):
+    """{run key: metrics dict or None (run missing or failed)}."""
+    result = {}
+    for key, _, _, folder in RUNS:
+        path = os.path.join(out, drive, folder, "metrics.json")
+        ok = os.path.join(out, drive, folder.split("/")[0], "ok")
+        result[key] = None
+        if os.path.exists(path) and os.path.exists(ok):
+            with open(path) as f:
+                result[key] = json.load(f)
+    return result
+
+
+def num(v, digits=4):
+    if v is None or (isinstance(v, float) and not math.isfinite(v)):
+        return "–"
+    return f"{v:.{digits}g}" if abs(v) >= 1e-3 or v == 0 else f"{v:.2e}"
+
+
+def gap_text(v):
+    return "–" if v is None else f"{v:.2f}".replace("-", "−")
+
+
+def bound_of(m, target, ch):
+    return m["bound"][target][ch] if m is not None and "bound" in m else None
+
+
+def gap(m, target, ch):
+    b = bound_of(m, target, ch)
+    return None if b is None else b["gap_closed"]
+
+
+def cell(m, target, ch):
+    b = bound_of(m, target, ch)
+    if b is None:
+        return "failed"
+    return f"{num(b['run_rmse'])} ({gap_text(b['gap_closed'])})"
+
+
+def drive_tables(drive, split, runs):
+    ref = runs["decay"] or runs["washout"]
+    ref_veh = runs["decay_veh"] or runs["washout_veh"]
+    lines = []
+    samples = ref["samples"] if ref else None
+    lines.append(f"### {drive} ({split}{f', {samples} samples' if samples else ''})")
+    lines.append("")
+    head = ["target", "channel", "nothing", "bound"] + [r[1] for r in SIDE_SLIP] + \
+           ["nothing (veh)", "bound (veh)"] + [f"{r[1]} (veh)" for r in VEHICLE]
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "---|" * len(head))
+    for target in TARGETS:
+        for ch in CHANNELS:
+            b = bound_of(ref, target, ch)
+            bv = bound_of(ref_veh, target, ch)
+            row = [target, SYMBOL[ch],
+                   num(b["nothing_rmse"]) if b else "–", num(b["bound_rmse"]) if b else "–"]
+            row += [cell(runs[r[0]], target, ch) for r in SIDE_SLIP]
+            row += [num(bv["nothing_rmse"]) if bv else "–", num(bv["bound_rmse"]) if bv else "–"]
+            row += [cell(runs[r[0]], target, ch) for r in VEHICLE]
+            lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    head = ["run"] + [f"false {SYMBOL[c]}" for c in CHANNELS] + \
+           ["limit hits", "violations", "fallbacks", "iteration caps"]
+    lines.append("| " + " | ".join(head) + " |")
+    lines.append("|" + "---|" * len(head))
+    for r in RUNS:
+        m = runs[r[0]]
+        if m is None:
+            lines.append(f"| {label(r)} | failed |" + " |" * (len(head) - 2))
+            continue
+        solver = m.get("solver") or {}
+        row = [label(r)] + [f"{100 * m['channels'][c]['false_cue_share']:.1f} %" for c in CHANNELS]
+        row += [str(m["limit_hits"]), str(m["limit_violations"]),
+                str(solver.get("fallbacks", "–")), str(solver.get("iteration_limit_hits", "–"))]
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    return lines
+
+
+def summary(drives, all_runs):
+    """Median and worst (least) gap closed per run over DRIVES, f_x, f_y, ω_z, both targets."""
+    head = ["run"] + [f"{t} {SYMBOL[c]}" for t in TARGETS for c in MAIN]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in RUNS:
+        row = [label(r)]
+        for t in TARGETS:
+            for c in MAIN:
+                values = [gap(all_runs[d][r[0]], t, c) for d in drives]
+                values = [v for v in values if v is not None]
+                row.append(f"{gap_text(statistics.median(values))} / {gap_text(min(values))}"
+                           if values else "–")
+        lines.append("| " + " | ".join(row) + " |")
+    return lines
+
+
+def rmse(m, target, ch):
+    b = bound_of(m, target, ch)
+    return None if b is None else b["run_rmse"]
+
+
+def verdicts(drives, all_runs):
+    """Issue 11's targets on DRIVES for today's default (MPC, decay, side-slip)."""
+    n = len(drives)
+    out = []
+
+    def tally(name, checks):
+        passed = [d for d, ok in checks if ok]
+        failed = [d for d, ok in checks if not ok]
+        state = "**met**" if not failed else "**not met**"
+        out.append(f"- {name}: {state} ({len(passed)} of {len(checks)}"
+                   + (f"; not on {', '.join(sorted(set(failed)))}" if failed else "") + ")")
+
+    for c in MAIN:
+        tally(f"default MPC closes ≥ 0.5 of the tracking gap on {SYMBOL[c]}",
+              [(d, (gap(all_runs[d]["decay"], "tracking", c) or -math.inf) >= 0.5) for d in drives])
+    for c in MAIN:
+        checks = []
+        for d in drives:
+            a, w = rmse(all_runs[d]["decay"], "tracking", c), rmse(all_runs[d]["washout"], "tracking", c)
+            checks.append((d, a is not None and w is not None and a < w))
+        tally(f"default MPC tracks {SYMBOL[c]} better than the washout (linear-model RMSE)", checks)
+    checks = []
+    for d in drives:
+        for c in CHANNELS:
+            b = bound_of(all_runs[d]["decay"], "fidelity", c)
+            if b is None or b["gap_closed"] is not None:
+                checks.append((f"{d} {SYMBOL[c]}", b is not None and b["gap_closed"] > 0))
+    tally("default MPC's fidelity gap closed > 0 (drive-channels with a gap)", checks)
+    for c in ["f_x", "f_y"]:
+        tally(f"MPC in vehicle pre-processing closes ≥ 0.3 of the fidelity gap on {SYMBOL[c]}",
+              [(d, (gap(all_runs[d]["decay_veh"], "fidelity", c) or -math.inf) >= 0.3)
+               for d in drives])
+    checks = []
+    for d in drives:
+        m = all_runs[d]["decay"]
+        checks.append((d, m is not None and m["limit_violations"] == 0 and m["limit_hits"] == 0
+                       and m["solver"]["fallbacks"] == 0))
+    tally("default MPC: 0 limit violations, 0 final-limiter hits, 0 solver fallbacks", checks)
+    checks = []
+    for d in drives:
+        m, w = all_runs[d]["decay"], all_runs[d]["washout"]
+        for c in CHANNELS:
+            if m is None or w is None:
+                checks.append((f"{d} {SYMBOL[c]}", False))
+                continue
+            checks.append((f"{d} {SYMBOL[c]}", m["channels"][c]["false_cue_share"]
+                           <= w["channels"][c]["false_cue_share"]))
+    tally("default MPC's false-cue share ≤ the washout's (drive-channels)", checks)
+    return out
+
+
+def main():
+    p = argparse.ArgumentParser()
+    p.add_argument("--out", required=True)
+    p.add_argument("--manifest", required=True)
+    p.add_argument("--doc", required=True)
+    p.add_argument("--drives", default="")
+    p.add_argument("--skipped", default="")
+    p.add_argument("--command", default="scripts/cue-quality-report.sh")
+    p.add_argument("--seconds", type=float, default=float("nan"))
+    p.add_argument("--cpu", default="unknown")
+    p.add_argument("--commit", default="unknown")
+    p.add_argument("--jobs", default="?")
+    a = p.parse_args()
+    drives = a.drives.split()
+    skipped = a.skipped.split()
+    with open(a.manifest) as f:
+        split = {row["name"]: row["split"] for row in csv.DictReader(f)}
+    split["double-s"] = "built-in"
+    all_runs = {d: load(a.out, d) for d in drives}
+    validation = [d for d in drives if split.get(d) == "validation"]
+    train = [d for d in drives if split.get(d) == "train"]
+
+    doc = ["# Cue quality against the achievable bound, on the corpus", "",
+           "Generated by `scripts/cue-quality-report.sh` (do not edit by hand: rerun it). Every "
+           "drive on `generic-mid` at 10 ms with **today's default configuration**, each run "
+           "`mpcue run --bound` (the bound and `gap_closed`: docs/bound.md; the drives and their "
+           "split: docs/corpus.md).", "",
+           f"- command: `{a.command.strip()}` (under `nice -n 19`, {a.jobs} runs at a time)",
+           f"- took {a.seconds:.0f} s wall time on {a.cpu} (`lscpu`; 2 cores shared with other work)",
+           f"- mpcue at commit {a.commit}",
+           f"- validation drives (defaults not chosen on them): {', '.join(validation) or 'none'}",
+           f"- training drives: {', '.join(train) or 'none'}; double-s (built-in) counts as "
+           "training material (the defaults were tuned on it) and is in neither summary",
+           ]
+    if skipped:
+        doc.append(f"- **skipped, no log** (scripts/record-corpus.sh records them): {', '.join(skipped)}")
+    doc += ["",
+            "Runs: the washout and the MPC with each prediction (`[mpc] prediction`: `decay` is "
+            "the default, `hold`, `vehicle`, and `oracle`, the true future, an offline upper "
+            "bound) in the paper's `side-slip` pre-processing (the default), and the washout and "
+            "the default MPC in the `vehicle` pre-processing (docs/preprocessing.md), marked (veh). "
+            "Cells are `run_rmse (gap_closed)`: the run's RMSE against the target measured in the "
+            "bound's linear model, and (nothing − run)/(nothing − bound): 0 is doing nothing, 1 the "
+            "bound, < 0 worse than doing nothing, – where there is no gap. **tracking** is against "
+            "the perceived pre-processed reference (so its nothing and bound differ between the two "
+            "pre-processings), **fidelity** against the perceived unscaled vehicle (the same target "
+            "for every run). RMSE in m/s² (f) and rad/s (ω). False cues: share of samples where the "
+            "perceived platform and the perceived reference are both above threshold with opposite "
+            "signs; limit hits: ticks the final limiter altered; violations: output samples outside "
+            "the limits; fallbacks and iteration caps: the MPC's solver (docs/outputs.md).", ""]
+
+    doc += ["## Against issue 11's targets (validation drives, default MPC: decay, side-slip)", ""]
+    doc += verdicts(validation, all_runs) if validation else ["- no validation drive was run"]
+    doc += ["", "## Summary: gap closed, median / worst", ""]
+    for name, group in [("validation", validation), ("training", train)]:
+        doc += [f"Over the {len(group)} {name} drives:", ""]
+        doc += summary(group, all_runs) if group else ["none run"]
+        doc.append("")
+    doc += ["## Per drive", ""]
+    for d in drives:
+        doc += drive_tables(d, split.get(d, "?"), all_runs[d])
+    with open(a.doc, "w") as f:
+        f.write("\n".join(doc).rstrip("\n") + "\n")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,142 @@
+// The cue-quality report (scripts/cue-quality-report.sh, docs/cue-quality.md): its table
+// builder's summary and verdicts on made-up runs whose medians are known, and the whole script
+// end to end on double-s, with a missing corpus log skipped and said so.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "app/cli_runner.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using mpcue::cli_test::fresh_dir;
+using mpcue::cli_test::read_json;
+using mpcue::cli_test::run_shell;
+
+const fs::path kRoot = MPCUE_SOURCE_DIR;
+const char* const kChannels[] = {"f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"};
+
+std::string read_text(const fs::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+// A metrics.json with the keys the builder reads: every channel and target closes `gap` of a
+// gap from nothing 1 to bound 0 (run_rmse = 1 - gap), with `false_cue` false cues.
+nlohmann::json fake_metrics(double gap, double false_cue, int limit_hits) {
+  nlohmann::json m;
+  m["samples"] = 100;
+  m["limit_hits"] = limit_hits;
+  m["limit_violations"] = 0;
+  m["solver"] = {{"fallbacks", 0}, {"iteration_limit_hits", 0}};
+  for (const char* c : kChannels) {
+    m["channels"][c]["false_cue_share"] = false_cue;
+    for (const char* t : {"tracking", "fidelity"})
+      m["bound"][t][c] = {
+          {"nothing_rmse", 1.0}, {"bound_rmse", 0.0}, {"run_rmse", 1.0 - gap}, {"gap_closed", gap}};
+  }
+  return m;
+}
+
+void write_run(const fs::path& out, const std::string& drive, const std::string& folder,
+               const nlohmann::json& m) {
+  const fs::path dir = out / drive / folder;
+  fs::create_directories(dir);
+  std::ofstream(dir / "metrics.json") << m.dump();
+  std::ofstream(out / drive / fs::path(folder).begin()->string() / "ok");
+}
+
+TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
+  const fs::path dir = fresh_dir("cue_quality_", "tables");
+  const fs::path out = dir / "runs";
+  fs::create_directories(dir);
+  // Three validation drives and one training drive; the default MPC closes 0.2, 0.6 and 0.9
+  // of every gap on the validation drives (median 0.6, worst 0.2), the washout 0.1 each.
+  std::ofstream(dir / "manifest.csv")
+      << "name,track,robot,index,car,laps,decimation,split\n"
+         "a,road/a,bt,1,car1-trb1,2,5,validation\nb,road/b,bt,1,car1-trb1,2,5,validation\n"
+         "c,dirt/c,bt,1,car1-trb1,2,5,validation\nt,road/t,bt,1,car1-trb1,2,5,train\n";
+  const std::vector<std::pair<std::string, double>> decay = {
+      {"a", 0.2}, {"b", 0.6}, {"c", 0.9}, {"t", 0.4}};
+  for (const auto& [drive, gap] : decay) {
+    write_run(out, drive, "base/mpc-side-slip", fake_metrics(gap, 0.05, 0));
+    write_run(out, drive, "base/washout-side-slip", fake_metrics(0.1, 0.10, 0));
+    write_run(out, drive, "base/mpc-vehicle", fake_metrics(0.35, 0.05, 0));
+    write_run(out, drive, "base/washout-vehicle", fake_metrics(0.05, 0.10, 0));
+    for (const char* k : {"hold", "vehicle", "oracle"})
+      write_run(out, drive, k, fake_metrics(0.5, 0.05, 0));
+  }
+  const fs::path doc = dir / "report.md";
+  const auto r = run_shell(std::string(MPCUE_PYTHON) + " '" +
+                           (kRoot / "scripts/cue-quality-tables.py").string() + "' --out '" +
+                           out.string() + "' --manifest '" + (dir / "manifest.csv").string() +
+                           "' --doc '" + doc.string() + "' --drives 'a b c t'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  const std::string text = read_text(doc);
+  // Validation: median / worst of {0.2, 0.6, 0.9}; training: the one drive's 0.4.
+  EXPECT_NE(text.find("| MPC decay (side-slip) | 0.60 / 0.20 | 0.60 / 0.20 | 0.60 / 0.20 |"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| MPC decay (side-slip) | 0.40 / 0.40 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("≥ 0.5 of the tracking gap on f_x: **not met** (2 of 3; not on a)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("better than the washout (linear-model RMSE): **met** (3 of 3)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("fidelity gap on f_y: **met** (3 of 3)"), std::string::npos) << text;
+  EXPECT_NE(text.find("false-cue share ≤ the washout's (drive-channels): **met** (18 of 18)"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("### a (validation, 100 samples)"), std::string::npos) << text;
+}
+
+TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
+  const fs::path dir = fresh_dir("cue_quality_", "double_s");
+  fs::create_directories(dir / "no-logs");
+  const fs::path doc = dir / "report.md";
+  const auto r = run_shell("bash '" + (kRoot / "scripts/cue-quality-report.sh").string() +
+                           "' --only double-s,dirt-1_berniw_5 --jobs 2 --corpus '" +
+                           (dir / "no-logs").string() + "' --out '" + (dir / "runs").string() +
+                           "' --doc '" + doc.string() + "' --mpcue '" MPCUE_CLI_PATH "'");
+  ASSERT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("skipping dirt-1_berniw_5: no log"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[4/4] double-s"), std::string::npos) << r.output;
+  const std::string text = read_text(doc);
+  EXPECT_NE(text.find("**skipped, no log**"), std::string::npos);
+  EXPECT_NE(text.find("### double-s (built-in, 1001 samples)"), std::string::npos);
+  // The table's tracking f_y row holds each run's own metrics.json figures: gap closed with two
+  // decimals, and nothing and bound of the bound.
+  const auto ms = read_json(dir / "runs/double-s/base/mpc-side-slip/metrics.json");
+  const auto oracle = read_json(dir / "runs/double-s/oracle/metrics.json");
+  ASSERT_EQ(oracle["solver"]["prediction"], "oracle");
+  const auto& b = ms["bound"]["tracking"]["f_y"];
+  const auto& bo = oracle["bound"]["tracking"]["f_y"];
+  // Independent of the builder: gap_closed is (nothing - run) / (nothing - bound).
+  const double gap = (b["nothing_rmse"].get<double>() - b["run_rmse"].get<double>()) /
+                     (b["nothing_rmse"].get<double>() - b["bound_rmse"].get<double>());
+  EXPECT_NEAR(gap, b["gap_closed"].get<double>(), 1e-12);
+  const std::string row_start = "| tracking | f_y | ";
+  const auto row = text.find(row_start);
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = text.substr(row, text.find('\n', row) - row);
+  char expected[64];
+  std::snprintf(expected, sizeof expected, "(%.2f)", gap);
+  EXPECT_NE(line.find(expected), std::string::npos) << line;
+  std::snprintf(expected, sizeof expected, "(%.2f)", bo["gap_closed"].get<double>());
+  EXPECT_NE(line.find(expected), std::string::npos) << line;
+  std::snprintf(expected, sizeof expected, "| %.4g | %.4g |", b["nothing_rmse"].get<double>(),
+                b["bound_rmse"].get<double>());
+  EXPECT_NE(line.find(expected), std::string::npos) << line;
+  EXPECT_EQ(ms["limit_violations"], 0);
+}
+
+}  // namespace
