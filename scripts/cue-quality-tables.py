@@ -17,7 +17,7 @@ RUNS = [
     ("washout", "washout", "side-slip", "base/washout-side-slip"),
     ("decay", "MPC decay", "side-slip", "base/mpc-side-slip"),
     ("hold", "MPC hold", "side-slip", "hold"),
-    ("vehicle", "MPC vehicle", "side-slip", "vehicle"),
+    ("vehicle", "MPC vehicle-pred.", "side-slip", "vehicle"),
     ("oracle", "MPC oracle", "side-slip", "oracle"),
     ("washout_veh", "washout", "vehicle", "base/washout-vehicle"),
     ("decay_veh", "MPC decay", "vehicle", "base/mpc-vehicle"),
@@ -167,12 +167,14 @@ def verdicts(drives, all_runs):
         tally(f"MPC in vehicle pre-processing closes ≥ 0.3 of the fidelity gap on {SYMBOL[c]}",
               [(d, (gap(all_runs[d]["decay_veh"], "fidelity", c) or -math.inf) >= 0.3)
                for d in drives])
-    checks = []
-    for d in drives:
-        m = all_runs[d]["decay"]
-        checks.append((d, m is not None and m["limit_violations"] == 0 and m["limit_hits"] == 0
-                       and m["solver"]["fallbacks"] == 0))
-    tally("default MPC: 0 limit violations, 0 final-limiter hits, 0 solver fallbacks", checks)
+    for name, key in [("limit violations", "limit_violations"),
+                      ("final-limiter hits (no target, but none expected)", "limit_hits")]:
+        tally(f"default MPC: 0 {name}",
+              [(d, all_runs[d]["decay"] is not None and all_runs[d]["decay"][key] == 0)
+               for d in drives])
+    tally("default MPC: 0 solver fallbacks",
+          [(d, all_runs[d]["decay"] is not None and all_runs[d]["decay"]["solver"]["fallbacks"] == 0)
+           for d in drives])
     checks = []
     for d in drives:
         m, w = all_runs[d]["decay"], all_runs[d]["washout"]
@@ -224,7 +226,7 @@ def main():
         doc.append(f"- **skipped, no log** (scripts/record-corpus.sh records them): {', '.join(skipped)}")
     doc += ["",
             "Runs: the washout and the MPC with each prediction (`[mpc] prediction`: `decay` is "
-            "the default, `hold`, `vehicle`, and `oracle`, the true future, an offline upper "
+            "the default, `hold`, `vehicle` (vehicle-pred.), and `oracle`, the true future, an offline upper "
             "bound) in the paper's `side-slip` pre-processing (the default), and the washout and "
             "the default MPC in the `vehicle` pre-processing (docs/preprocessing.md), marked (veh). "
             "Cells are `run_rmse (gap_closed)`: the run's RMSE against the target measured in the "
@@ -238,7 +240,23 @@ def main():
             "the limits; fallbacks and iteration caps: the MPC's solver (docs/outputs.md).", ""]
 
     doc += ["## Against issue 11's targets (validation drives, default MPC: decay, side-slip)", ""]
+    doc += ["The washout is today's default one, whose tilt rate is not limited to the MPC's "
+            "3 deg/s (issue 11 asks for a tilt-rate-limited, tuned washout: item 4); "
+            "\"better\" compares the two runs' tracking RMSE in the bound's linear model.", ""]
     doc += verdicts(validation, all_runs) if validation else ["- no validation drive was run"]
+    if validation:
+        def medians(key, target):
+            parts = []
+            for c in MAIN:
+                v = [gap(all_runs[d][key], target, c) for d in validation]
+                v = [x for x in v if x is not None]
+                parts.append(f"{SYMBOL[c]} {gap_text(statistics.median(v)) if v else '–'}")
+            return ", ".join(parts)
+        doc += ["", "In short, median tracking gap closed on the validation drives: default MPC "
+                f"{medians('decay', 'tracking')} (target ≥ 0.5 on each), washout "
+                f"{medians('washout', 'tracking')}, MPC with the true future (oracle) "
+                f"{medians('oracle', 'tracking')}; fidelity, MPC in vehicle pre-processing "
+                f"{medians('decay_veh', 'fidelity')} (target ≥ 0.3 on f_x and f_y)."]
     doc += ["", "## Summary: gap closed, median / worst", ""]
     for name, group in [("validation", validation), ("training", train)]:
         doc += [f"Over the {len(group)} {name} drives:", ""]

@@ -67,7 +67,9 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   const std::vector<std::pair<std::string, double>> decay = {
       {"a", 0.2}, {"b", 0.6}, {"c", 0.9}, {"t", 0.4}};
   for (const auto& [drive, gap] : decay) {
-    write_run(out, drive, "base/mpc-side-slip", fake_metrics(gap, 0.05, 0));
+    nlohmann::json mpc = fake_metrics(gap, 0.05, 0);
+    if (drive == "b") mpc["solver"]["fallbacks"] = 1;
+    write_run(out, drive, "base/mpc-side-slip", mpc);
     write_run(out, drive, "base/washout-side-slip", fake_metrics(0.1, 0.10, 0));
     write_run(out, drive, "base/mpc-vehicle", fake_metrics(0.35, 0.05, 0));
     write_run(out, drive, "base/washout-vehicle", fake_metrics(0.05, 0.10, 0));
@@ -96,6 +98,9 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   EXPECT_NE(text.find("false-cue share ≤ the washout's (drive-channels): **met** (18 of 18)"),
             std::string::npos)
       << text;
+  EXPECT_NE(text.find("0 solver fallbacks: **not met** (2 of 3; not on b)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("0 limit violations: **met** (3 of 3)"), std::string::npos) << text;
   EXPECT_NE(text.find("### a (validation, 100 samples)"), std::string::npos) << text;
 }
 
