@@ -93,6 +93,7 @@ run_job() {
   local drive=$1 kind=$2 dir=$out/$1/$2 source t0 status=0
   if [ "$drive" = double-s ]; then source=(--scenario double-s); else source=(--input "$corpus/$drive.csv"); fi
   local what=(--algorithm mpc --preprocess side-slip --config "$out/config/$kind.toml")
+  # shellcheck disable=SC2054 # the commas are mpcue's list syntax
   [ "$kind" != base ] || what=(--algorithm washout,mpc --preprocess side-slip,vehicle)
   rm -rf "$dir"
   mkdir -p "$dir"
@@ -112,6 +113,7 @@ run_job() {
 export -f run_job
 export out corpus mpcue total
 echo "cue-quality report: ${#present[@]} drives, $total mpcue runs, $jobs at a time, outputs in $out"
+# shellcheck disable=SC2016 # expanded by the job's own bash
 xargs -P "$jobs" -L 1 bash -c 'run_job "$0" "$1"' <"$job_list" || true
 
 seconds=$(awk -v a="$start" -v b="$(date +%s.%N)" 'BEGIN { printf "%.1f", b - a }')
