@@ -29,7 +29,7 @@ import argparse, concurrent.futures as cf, csv, json, math, os, random, subproce
 
 REPO = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 CHANNELS = ("f_x", "f_y", "omega_z")
-COMMON = ["--algorithm", "mpc", "--preprocess", "side-slip", "--platform", "generic-mid"]
+COMMON = ["--preprocess", "side-slip", "--platform", "generic-mid"]
 
 # Search space: key -> (default, low, high), all log-uniform. One weight per subsystem is the
 # fixed scale (a QP's solution does not change when every weight is scaled): perceived_force of
@@ -53,6 +53,13 @@ SPACE.update({
     "mpc.decay_time": (0.5, 0.1, 3.0),
     "mpc.terminal_scale": (1.0, 0.01, 10.0),
 })
+# Integer choices: Gondzio correctors per interior-point iteration. With 0 (plain Mehrotra) a
+# few QPs per drive hit the iteration cap (30, and still 100) on the corpus; 2 solved them.
+CHOICES = {"mpc.correctors": (0, (0, 1, 2))}
+
+
+def defaults():
+    return {**{k: v[0] for k, v in SPACE.items()}, **{k: v[0] for k, v in CHOICES.items()}}
 
 
 def drives(split):
@@ -121,8 +128,8 @@ def cached_bound(mpcue, log, work):
     return json.load(open(path))
 
 
-def run_one(mpcue, log, config, out, exact):
-    cmd = [mpcue, "run", "--input", log, *COMMON, "--quiet", "--out", out]
+def run_one(mpcue, log, config, out, exact, algorithm="mpc"):
+    cmd = [mpcue, "run", "--input", log, "--algorithm", algorithm, *COMMON, "--quiet", "--out", out]
     if config:
         cmd += ["--config", config]
     if exact:
@@ -132,7 +139,7 @@ def run_one(mpcue, log, config, out, exact):
 
 
 def events(m):
-    s = m["solver"]
+    s = m.get("solver", {"fallbacks": 0, "braking_fallbacks": 0, "iteration_limit_hits": 0})
     return {"fallbacks": s["fallbacks"], "braking_fallbacks": s["braking_fallbacks"],
             "iteration_limit_hits": s["iteration_limit_hits"],
             "limit_violations": m["limit_violations"],
@@ -205,7 +212,7 @@ def tune(args):
               f"omega_z {pc['omega_z']:.3f}) events {r['events']}  best {best[0]['score']:+.4f}",
               flush=True)
 
-    defaults = {k: v[0] for k, v in SPACE.items()}
+    start = defaults()
     try:
         import optuna
     except ImportError:
@@ -214,18 +221,28 @@ def tune(args):
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         study = optuna.create_study(direction="maximize",
                                     sampler=optuna.samplers.TPESampler(seed=args.seed, multivariate=True))
-        study.enqueue_trial(defaults)
-        for line in open(args.results) if args.resume and os.path.exists(args.results) else []:
-            r = json.loads(line)
-            if all(k in r["params"] for k in SPACE):
-                dist = {k: optuna.distributions.FloatDistribution(lo, hi, log=True)
-                        for k, (_, lo, hi) in SPACE.items()}
-                study.add_trial(optuna.trial.create_trial(
-                    params={k: min(max(r["params"][k], SPACE[k][1]), SPACE[k][2]) for k in SPACE},
-                    distributions=dist, value=r["score"]))
+        dist = {k: optuna.distributions.FloatDistribution(lo, hi, log=True)
+                for k, (_, lo, hi) in SPACE.items()}
+        dist.update({k: optuna.distributions.CategoricalDistribution(c)
+                     for k, (_, c) in CHOICES.items()})
+        resumed = 0
+        for path in args.resume:
+            # Earlier trials (a key they lack had its default then) seed the sampler.
+            for line in open(path):
+                r = json.loads(line)
+                p = {**start, **r["params"]}
+                p = {k: min(max(p[k], SPACE[k][1]), SPACE[k][2]) if k in SPACE else p[k]
+                     for k in dist}
+                study.add_trial(optuna.trial.create_trial(params=p, distributions=dist,
+                                                          value=r["score"]))
+                resumed += 1
+        if not resumed:
+            study.enqueue_trial(start)
+        study.enqueue_trial({**start, "mpc.correctors": 2})
 
         def objective(trial):
             params = {k: trial.suggest_float(k, lo, hi, log=True) for k, (_, lo, hi) in SPACE.items()}
+            params.update({k: trial.suggest_categorical(k, c) for k, (_, c) in CHOICES.items()})
             r = ev(params)
             report(r)
             return r["score"]
@@ -236,7 +253,7 @@ def tune(args):
             pass
     else:
         rng = random.Random(args.seed)
-        params, step = dict(defaults), 0.5
+        params, step = dict(start), 0.5
         try:
             while time.time() < deadline and ev.trial < args.trials:
                 r = ev(params)
@@ -244,6 +261,8 @@ def tune(args):
                 base = best[0]["params"]
                 params = {k: min(max(base[k] * math.exp(rng.gauss(0, step)), lo), hi)
                           for k, (_, lo, hi) in SPACE.items()}
+                params.update({k: rng.choice(c) if rng.random() < 0.2 else base[k]
+                               for k, (_, c) in CHOICES.items()})
         except KeyboardInterrupt:
             pass
     print("best:", json.dumps(best[0]["params"]), flush=True)
@@ -263,14 +282,16 @@ def best(args):
 
 def validate(args):
     mpcue = os.path.abspath(args.mpcue)
-    configs = [("defaults", None)] + [(os.path.basename(c), os.path.abspath(c)) for c in args.config]
+    configs = [] if args.skip_defaults else [(args.algorithm + " defaults", None)]
+    configs += [(os.path.basename(c)[:-5], os.path.abspath(c)) for c in args.config]
     names = drives(args.split)
     jobs = [(label, cfg, n) for label, cfg in configs for n in names]
 
     def one(job):
         label, cfg, n = job
-        out = os.path.join(os.path.abspath(args.work), "validate", label, n)
-        m = run_one(mpcue, os.path.join(REPO, "data/corpus", f"{n}.csv"), cfg, out, exact=True)
+        out = os.path.join(os.path.abspath(args.work), "validate", label.replace(" ", "_"), n)
+        m = run_one(mpcue, os.path.join(REPO, "data/corpus", f"{n}.csv"), cfg, out, exact=True,
+                    algorithm=args.algorithm)
         return job, m
 
     with cf.ThreadPoolExecutor(args.jobs) as pool:
@@ -292,7 +313,8 @@ def validate(args):
               + " | ".join(fmt(row["fidelity"][c]) for c in CHANNELS)
               + f" | {row['f_y_false_cue_share']:.3f} | {e['fallbacks']} | "
               f"{e['iteration_limit_hits']} | {e['limit_violations']} |", flush=True)
-    out = os.path.join(os.path.abspath(args.work), f"validate-{args.split}.json")
+    out = os.path.join(os.path.abspath(args.work),
+                       f"validate-{args.split}-{'-'.join(label for label, _ in configs)}.json".replace(" ", "_"))
     with open(out, "w") as f:
         json.dump(summary, f, indent=1)
     print("written", out)
@@ -310,7 +332,8 @@ def main():
     t.add_argument("--window-start", type=float, default=30.0)
     t.add_argument("--window-length", type=float, default=45.0)
     t.add_argument("--seed", type=int, default=1)
-    t.add_argument("--resume", action="store_true", help="Optuna: seed the study with the results file")
+    t.add_argument("--resume", nargs="*", default=[],
+                   help="Optuna: seed the study with these earlier results files")
     t.add_argument("--results", default=None)
     b = sub.add_parser("best")
     b.add_argument("--results", default=None)
@@ -318,6 +341,8 @@ def main():
     v = sub.add_parser("validate")
     v.add_argument("--config", nargs="*", default=[], help="settings to compare with the defaults")
     v.add_argument("--split", default="validation", choices=("train", "validation"))
+    v.add_argument("--algorithm", default="mpc", choices=("mpc", "washout"))
+    v.add_argument("--skip-defaults", action="store_true", help="only the --config settings")
     args = p.parse_args()
     os.makedirs(args.work, exist_ok=True)
     if getattr(args, "results", None) is None:
