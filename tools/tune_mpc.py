@@ -56,6 +56,10 @@ SPACE.update({
 # Integer choices: Gondzio correctors per interior-point iteration. With 0 (plain Mehrotra) a
 # few QPs per drive hit the iteration cap (30, and still 100) on the corpus; 2 solved them.
 CHOICES = {"mpc.correctors": (0, (0, 1, 2))}
+# --solver-fixed: the solver settings the search found to remove every fallback (with the
+# default weights: no fallback and no iteration-cap hit on any training window), kept fixed
+# while the weights are searched.
+SOLVER_FIXED = {"mpc.correctors": 2, "mpc.max_iterations": 50}
 
 
 def defaults():
@@ -213,9 +217,12 @@ def tune(args):
               flush=True)
 
     start = defaults()
+    fixed = SOLVER_FIXED if args.solver_fixed else {}
     try:
         import optuna
     except ImportError:
+        optuna = None
+    if args.sampler == "local" or fixed:
         optuna = None
     if optuna is not None:
         optuna.logging.set_verbosity(optuna.logging.WARNING)
@@ -253,7 +260,8 @@ def tune(args):
             pass
     else:
         rng = random.Random(args.seed)
-        params, step = dict(start), 0.5
+        # (1+1) search: perturb the best so far by a log-normal factor per key (sigma --step).
+        params, step = {**start, **fixed}, args.step
         try:
             while time.time() < deadline and ev.trial < args.trials:
                 r = ev(params)
@@ -263,6 +271,7 @@ def tune(args):
                           for k, (_, lo, hi) in SPACE.items()}
                 params.update({k: rng.choice(c) if rng.random() < 0.2 else base[k]
                                for k, (_, c) in CHOICES.items()})
+                params.update(fixed)
         except KeyboardInterrupt:
             pass
     print("best:", json.dumps(best[0]["params"]), flush=True)
@@ -332,6 +341,11 @@ def main():
     t.add_argument("--window-start", type=float, default=30.0)
     t.add_argument("--window-length", type=float, default=45.0)
     t.add_argument("--seed", type=int, default=1)
+    t.add_argument("--sampler", default="tpe", choices=("tpe", "local"),
+                   help="Optuna TPE, or a (1+1) search around the best so far")
+    t.add_argument("--step", type=float, default=0.3, help="local: sigma of the log factor")
+    t.add_argument("--solver-fixed", action="store_true",
+                   help="fix correctors = 2, max_iterations = 50 (implies --sampler local)")
     t.add_argument("--resume", nargs="*", default=[],
                    help="Optuna: seed the study with these earlier results files")
     t.add_argument("--results", default=None)
