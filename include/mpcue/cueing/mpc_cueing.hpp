@@ -99,12 +99,15 @@ struct MpcParameters {
   /// The constraints use the platform limits shrunk by this share (room for rounding, so the
   /// final limiter never has to act on a solved plan).
   double limit_margin = 0.02;
-  int max_iterations = 30;
+  /// 50, not 30: with 2 correctors a QP of a corpus training drive still needed 32 (docs/mpc.md,
+  /// "Tuned on the corpus"); the worst tick stays ~50 x 4 QPs x 10 us, far inside 10 ms.
+  int max_iterations = 50;
   double tolerance = 1e-6;     ///< primal and dual residual tolerance of the QPs
   double time_budget_s = 0.0;  ///< per QP, 0 = none
-  /// Gondzio correctors per interior-point iteration. 0 (plain Mehrotra) measured cheapest on
-  /// the MCA's QPs: 11 % fewer instructions per tick than 2, for 4 % more iterations.
-  int correctors = 0;
+  /// Gondzio correctors per interior-point iteration. 2: with 0 (plain Mehrotra, 11 % fewer
+  /// instructions per tick) a few QPs per corpus drive jammed at the iteration cap (still at
+  /// 100) and fell back to the shifted plan; with 2 none did (docs/mpc.md, "Tuned on the corpus").
+  int correctors = 2;
   /// A warm-started QP not solved after this many iterations restarts cold (0: never).
   int warm_restart_iterations = solver::Settings{}.warm_restart_iterations;
 };
