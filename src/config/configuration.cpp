@@ -249,8 +249,11 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                  .warn_why = "beyond 20 deg the tilt no longer passes for acceleration",
                  .unit = "rad"}});
   b.push_back({"washout.tilt", "max_rate", &w.tilt.max_rate,
-               "rad/s (3 deg/s: below the tilt-rate threshold)", kTiltRate});
-  b.push_back({"washout.tilt", "max_acceleration", &w.tilt.max_acceleration, "rad/s^2",
+               "roll and pitch rate limit, tilt plus rotational channel, rad/s (3 deg/s, as "
+               "mpc.max_tilt_rate)",
+               kTiltRate});
+  b.push_back({"washout.tilt", "max_acceleration", &w.tilt.max_acceleration,
+               "roll and pitch angular acceleration limit, rad/s^2",
                R{.min = 0.0, .max = 100.0, .min_open = true, .unit = "rad/s^2"}});
 
   MpcParameters& m = c.mpc;

@@ -92,17 +92,28 @@ void ClassicalWashout::reset() noexcept {
   for (auto& t : translation_) t.reset();
   for (auto& r : rotation_) r.reset();
   for (auto& lp : tilt_low_pass_) lp.reset();
-  for (auto& t : tilt_) t = TiltTracker{};
+  for (auto& t : tilt_) t = LimitedTracker{};
+  for (auto& t : rate_limited_) t = LimitedTracker{};
 }
 
-void ClassicalWashout::TiltTracker::step(double target, const WashoutParameters::Tilt& limits,
-                                         double dt) noexcept {
-  // Rate demand that reaches the target without overshoot under the acceleration limit:
-  // v = sign(e) * min(max_rate, sqrt(2 a_max |e|)), approached with |a| <= a_max.
-  const double error = std::clamp(target, -limits.max_angle, limits.max_angle) - angle;
-  const double braking = std::sqrt(2.0 * limits.max_acceleration * std::abs(error));
+void ClassicalWashout::LimitedTracker::step(double target, double target_rate, double max_angle,
+                                            const WashoutParameters::Tilt& limits,
+                                            double dt) noexcept {
+  // Rate demand: the smaller (towards the target) of the rate that lands on the target within
+  // this step (trapezoidal: angle + (rate + new_rate) dt / 2 = target) and the target's own rate
+  // plus the braking rate sqrt(2 a_max |e|) that closes the error without overshoot; clamped to
+  // max_rate. The rate then moves towards it by at most a_max dt, so it never jumps, and a rate
+  // starting within max_rate stays within it (it moves between two values that are).
+  if (!std::isfinite(target)) target = angle;
+  if (!std::isfinite(target_rate)) target_rate = 0.0;
+  const double error = std::clamp(target, -max_angle, max_angle) - angle;
+  const double landing = 2.0 * error / dt - rate;
+  const double braking =
+      target_rate +
+      std::copysign(std::sqrt(2.0 * limits.max_acceleration * std::abs(error)), error);
   const double wanted_rate =
-      std::copysign(std::min({limits.max_rate, braking, std::abs(error) / dt}), error);
+      std::clamp(error >= 0.0 ? std::min(landing, braking) : std::max(landing, braking),
+                 -limits.max_rate, limits.max_rate);
   const double new_rate = rate + std::clamp(wanted_rate - rate, -limits.max_acceleration * dt,
                                             limits.max_acceleration * dt);
   acceleration = (new_rate - rate) / dt;
@@ -123,27 +134,34 @@ PlatformCommand ClassicalWashout::step(const CueingReference& reference) noexcep
   }
 
   // Tilt coordination: the low-passed specific force, reproduced by the gravity component.
-  const double fx_low = tilt_low_pass_[0].step(p.tilt.longitudinal_gain * ref.specific_force.x());
-  const double fy_low = tilt_low_pass_[1].step(p.tilt.lateral_gain * ref.specific_force.y());
+  const auto finite_or_zero = [](double v) { return std::isfinite(v) ? v : 0.0; };
+  const double fx_low =
+      tilt_low_pass_[0].step(p.tilt.longitudinal_gain * finite_or_zero(ref.specific_force.x()));
+  const double fy_low =
+      tilt_low_pass_[1].step(p.tilt.lateral_gain * finite_or_zero(ref.specific_force.y()));
   const double pitch_target = -std::asin(std::clamp(fx_low / kGravity, -0.99, 0.99));
-  tilt_[0].step(pitch_target, p.tilt, sample_time_);
+  tilt_[0].step(pitch_target, 0.0, p.tilt.max_angle, p.tilt, sample_time_);
   const double roll_target =
       std::asin(std::clamp(fy_low / (kGravity * std::cos(tilt_[0].angle)), -0.99, 0.99));
-  tilt_[1].step(roll_target, p.tilt, sample_time_);
+  tilt_[1].step(roll_target, 0.0, p.tilt.max_angle, p.tilt, sample_time_);
 
   for (int i = 0; i < 3; ++i) {
     const double omega = std::isfinite(ref.angular_velocity[i]) ? ref.angular_velocity[i] : 0.0;
     const auto& y = rotation_[i].step_outputs(omega);
     cmd.axes[static_cast<std::size_t>(3 + i)] = AxisState{y(0), y(1), y(2)};
   }
-  AxisState& roll = cmd[Axis::kRoll];
-  AxisState& pitch = cmd[Axis::kPitch];
-  roll.position += tilt_[1].angle;
-  roll.velocity += tilt_[1].rate;
-  roll.acceleration += tilt_[1].acceleration;
-  pitch.position += tilt_[0].angle;
-  pitch.velocity += tilt_[0].rate;
-  pitch.acceleration += tilt_[0].acceleration;
+  // Roll and pitch: the tilt plus the rotational channel, held as a whole to the tilt-rate limit
+  // (the rotational channel alone would add rate on top of a rate-limited tilt).
+  constexpr double kNoAngleLimit = 1.5;  // rad; the platform limits are the final limiter's job
+  const Axis axes[2] = {Axis::kRoll, Axis::kPitch};
+  const LimitedTracker* tilts[2] = {&tilt_[1], &tilt_[0]};
+  for (int i = 0; i < 2; ++i) {
+    AxisState& a = cmd[axes[i]];
+    LimitedTracker& out = rate_limited_[i];
+    out.step(a.position + tilts[i]->angle, a.velocity + tilts[i]->rate, kNoAngleLimit, p.tilt,
+             sample_time_);
+    a = AxisState{out.angle, out.rate, out.acceleration};
+  }
   return cmd;
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 
 #include "mpcue/types.hpp"
 
@@ -101,6 +102,75 @@ TEST(ClassicalWashout, TiltRateAndAccelerationStayWithinLimits) {
   EXPECT_LE(max_rate, p.tilt.max_rate * (1.0 + 1e-9));
   EXPECT_GT(max_rate, 0.9 * p.tilt.max_rate);  // the limit was reached, so the test means something
   EXPECT_LE(max_acc, p.tilt.max_acceleration * (1.0 + 1e-9));
+}
+
+TEST(ClassicalWashout, RollAndPitchRatesStayWithinTheTiltRateLimitForAnyReference) {
+  // The whole roll and pitch motion (tilt plus rotational channel) keeps the tilt-rate limit the
+  // MPC keeps (mpc.max_tilt_rate), with bounded angular acceleration and finite values, for
+  // random, extreme and non-finite references and for aggressive gains.
+  WashoutParameters aggressive;
+  aggressive.tilt.lateral_gain = 1.0;
+  aggressive.roll.gain = aggressive.pitch.gain = 5.0;
+  aggressive.roll.omega_n = aggressive.pitch.omega_n = 0.2;
+  WashoutParameters slow;
+  slow.tilt.max_rate = 0.01;
+  slow.tilt.max_acceleration = 0.05;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  for (const WashoutParameters& p : {WashoutParameters{}, aggressive, slow}) {
+    ClassicalWashout washout(p, kDt);
+    double max_rate = 0.0;
+    double prev_rate[2] = {0.0, 0.0};
+    for (int k = 0; k < 20000; ++k) {
+      CueingReference r;
+      const int phase = (k / 2000) % 5;
+      const double scale = phase == 0 ? 3.0 : phase == 1 ? 1e3 : phase == 2 ? 30.0 : 1.0;
+      if (phase == 3) {  // hard square waves, alternating every 0.7 s
+        const double s = ((k / 70) % 2 == 0) ? 1.0 : -1.0;
+        r.specific_force = {8.0 * s, -8.0 * s, 0.0};
+        r.angular_velocity = {2.0 * s, -2.0 * s, s};
+      } else {
+        r.specific_force = {scale * unit(rng), scale * unit(rng), scale * unit(rng)};
+        r.angular_velocity = {scale * unit(rng), scale * unit(rng), scale * unit(rng)};
+      }
+      if (phase == 4 && k % 97 == 0) r.specific_force.x() = NAN;
+      if (phase == 4 && k % 89 == 0) r.angular_velocity.x() = INFINITY;
+      const PlatformCommand cmd = washout.step(r);
+      int i = 0;
+      for (Axis a : {Axis::kRoll, Axis::kPitch}) {
+        const AxisState& s = cmd[a];
+        ASSERT_TRUE(std::isfinite(s.position) && std::isfinite(s.velocity) &&
+                    std::isfinite(s.acceleration));
+        ASSERT_LE(std::abs(s.velocity), p.tilt.max_rate * (1.0 + 1e-9)) << "step " << k;
+        ASSERT_LE(std::abs(s.acceleration), p.tilt.max_acceleration * (1.0 + 1e-9));
+        ASSERT_LE(std::abs(s.velocity - prev_rate[i]),
+                  p.tilt.max_acceleration * kDt * (1.0 + 1e-9));
+        prev_rate[i++] = s.velocity;
+        max_rate = std::max(max_rate, std::abs(s.velocity));
+      }
+    }
+    EXPECT_GT(max_rate, 0.99 * p.tilt.max_rate);  // the limit was reached: the test means something
+  }
+}
+
+TEST(ClassicalWashout, SustainedForwardAccelerationIsCuedNoseUpDespitePitchRateNoise) {
+  // With the rotational channel active (a zero-mean pitch and roll rate on top) the rate-limited
+  // sum still tilts nose up for a sustained f_x > 0, and the gravity component settles at f_x.
+  WashoutParameters p;
+  p.pitch.gain = p.roll.gain = 1.0;
+  ClassicalWashout washout(p, kDt);
+  PlatformCommand cmd;
+  for (int k = 0; k < 4000; ++k) {
+    CueingReference r = force(1.0, 0.0);
+    if (k < 2000)
+      r.angular_velocity = {0.05 * std::sin(3.0 * k * kDt), 0.1 * std::sin(2.0 * k * kDt), 0.0};
+    cmd = washout.step(r);
+    if (k > 600) {
+      EXPECT_LT(cmd[Axis::kPitch].position, 0.0) << "step " << k;
+    }
+  }
+  EXPECT_NEAR(-kGravity * std::sin(cmd[Axis::kPitch].position) + cmd[Axis::kSurge].acceleration,
+              1.0, 1e-3);
 }
 
 TEST(ClassicalWashout, YawRateOnsetIsReproducedAndWashedOut) {

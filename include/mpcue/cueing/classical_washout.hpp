@@ -9,7 +9,10 @@
 //    angle (f_x = -g sin(theta), f_y = g sin(phi) cos(theta)), with tilt-rate (~3 deg/s, below the
 //    perception threshold) and tilt-acceleration limits;
 //  - rotation: high-pass of the angular rate integrated to an angle, again as one transfer function
-//    A/Omega = HP(s)/s / (tau s + 1) with no pole at the origin.
+//    A/Omega = HP(s)/s / (tau s + 1) with no pole at the origin;
+//  - roll and pitch (tilt plus rotational channel) then follow their sum through a rate- and
+//    acceleration-limited tracker, so the whole roll and pitch rate stays below the tilt-rate
+//    threshold, the same bound the MPC keeps (mpc.max_tilt_rate).
 // Signs (docs/design.md §2): a sustained f_x > 0 is cued nose up (theta < 0); f_y > 0 by phi > 0.
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
@@ -34,7 +37,9 @@ struct WashoutParameters {
     double zeta = 1.0;
     double smoothing_time = 0.02;  ///< tau, s
   };
-  /// Tilt coordination: gain, low-pass w^2/(s^2 + 2 zeta w s + w^2), limits.
+  /// Tilt coordination: gain, low-pass w^2/(s^2 + 2 zeta w s + w^2), limits. max_rate and
+  /// max_acceleration bound the tilt and also the whole roll and pitch motion (tilt plus
+  /// rotational channel), as mpc.max_tilt_rate bounds the MPC's.
   struct Tilt {
     double longitudinal_gain = 1.0;  ///< on f_x -> pitch
     /// On f_y -> roll. Off by default: Table 1's lateral reference is already high-passed at
@@ -44,7 +49,7 @@ struct WashoutParameters {
     double omega_n = 3.0;
     double zeta = 1.0;
     double max_angle = 0.2;          ///< rad
-    double max_rate = 0.0523598776;  ///< rad/s (3 deg/s)
+    double max_rate = 0.0523598776;  ///< rad/s (3 deg/s, = MpcParameters::max_tilt_rate)
     double max_acceleration = 0.5;   ///< rad/s^2
   };
   // Shipped tuning: tools/tune_washout.py (docs/washout.md), a fair baseline that stays inside
@@ -72,18 +77,21 @@ class ClassicalWashout final : public CueingAlgorithm {
   [[nodiscard]] static TransferFunction rotation_to_angle(const WashoutParameters::Rotation& r);
 
  private:
-  /// Second-order limited tracker: follows a target angle with bounded rate and acceleration.
-  struct TiltTracker {
+  /// Second-order limited tracker: follows a target angle (moving at target_rate) with
+  /// |angle| <= max_angle, |rate| <= max_rate, |acceleration| <= max_acceleration.
+  struct LimitedTracker {
     double angle = 0.0, rate = 0.0, acceleration = 0.0;
-    void step(double target, const WashoutParameters::Tilt& limits, double dt) noexcept;
+    void step(double target, double target_rate, double max_angle,
+              const WashoutParameters::Tilt& limits, double dt) noexcept;
   };
 
   WashoutParameters parameters_;
   double sample_time_;
-  DiscreteLti translation_[3];    // outputs: position, velocity, acceleration
-  DiscreteLti rotation_[3];       // outputs: angle, rate, acceleration
-  DiscreteLti tilt_low_pass_[2];  // x, y sustained specific force
-  TiltTracker tilt_[2];           // pitch (from f_x), roll (from f_y)
+  DiscreteLti translation_[3];      // outputs: position, velocity, acceleration
+  DiscreteLti rotation_[3];         // outputs: angle, rate, acceleration
+  DiscreteLti tilt_low_pass_[2];    // x, y sustained specific force
+  LimitedTracker tilt_[2];          // pitch (from f_x), roll (from f_y)
+  LimitedTracker rate_limited_[2];  // roll, pitch: tilt plus rotational channel
 };
 
 }  // namespace mpcue
