@@ -63,19 +63,21 @@ TEST(ClassicalWashout, SustainedStepLeavesNoResidualOffset) {
 
 TEST(ClassicalWashout, SustainedForwardAccelerationIsCuedNoseUp) {
   // docs/design.md §2: f_x > 0 is cued by theta < 0 so gravity presses the driver into the seat
-  // back; in steady state the gravity component -g sin(theta) equals the sustained specific force.
-  ClassicalWashout washout(WashoutParameters{}, kDt);
+  // back; in steady state the gravity component -g sin(theta) equals the sustained specific force
+  // times the tilt gain.
+  const WashoutParameters p;
+  ClassicalWashout washout(p, kDt);
   PlatformCommand cmd;
   for (int k = 0; k < 3000; ++k) cmd = washout.step(force(1.0, 0.0));
   EXPECT_LT(cmd[Axis::kPitch].position, 0.0);
   EXPECT_NEAR(-kGravity * std::sin(cmd[Axis::kPitch].position) + cmd[Axis::kSurge].acceleration,
-              1.0, 1e-3);
+              p.tilt.longitudinal_gain, 1e-3);
   EXPECT_NEAR(cmd[Axis::kRoll].position, 0.0, 1e-12);
 }
 
 TEST(ClassicalWashout, SustainedLeftTurnIsCuedRightSideDown) {
   // f_y > 0 (left turn, the driver pressed to the right) is cued by phi > 0: f_y = g sin(phi).
-  // Lateral tilt is off in the shipped tuning; switch it on to test its sign.
+  // Full lateral tilt (the shipped tuning has half) to test its sign and size.
   WashoutParameters p;
   p.tilt.lateral_gain = 1.0;
   ClassicalWashout washout(p, kDt);
@@ -170,7 +172,7 @@ TEST(ClassicalWashout, SustainedForwardAccelerationIsCuedNoseUpDespitePitchRateN
     }
   }
   EXPECT_NEAR(-kGravity * std::sin(cmd[Axis::kPitch].position) + cmd[Axis::kSurge].acceleration,
-              1.0, 1e-3);
+              p.tilt.longitudinal_gain, 1e-3);
 }
 
 TEST(ClassicalWashout, YawRateOnsetIsReproducedAndWashedOut) {

@@ -41,24 +41,24 @@ struct WashoutParameters {
   /// max_acceleration bound the tilt and also the whole roll and pitch motion (tilt plus
   /// rotational channel), as mpc.max_tilt_rate bounds the MPC's.
   struct Tilt {
-    double longitudinal_gain = 1.0;  ///< on f_x -> pitch
-    /// On f_y -> roll. Off by default: Table 1's lateral reference is already high-passed at
-    /// 0.5 Hz, so nothing sustained is left to tilt for, and a tilt held to 3 deg/s only lags
-    /// the transients and cues them with the wrong sign (measured: docs/washout.md).
-    double lateral_gain = 0.0;
+    double longitudinal_gain = 0.6;  ///< on f_x -> pitch
+    /// On f_y -> roll. Half: with the side-slip reference and the whole roll rate held to
+    /// 3 deg/s it improves f_y tracking on the corpus training drives (docs/washout.md).
+    double lateral_gain = 0.5;
     double omega_n = 3.0;
     double zeta = 1.0;
     double max_angle = 0.2;          ///< rad
     double max_rate = 0.0523598776;  ///< rad/s (3 deg/s, = MpcParameters::max_tilt_rate)
     double max_acceleration = 0.5;   ///< rad/s^2
   };
-  // Shipped tuning: tools/tune_washout.py (docs/washout.md), a fair baseline that stays inside
-  // the generic-mid limits on every shipped drive without the final limiter.
-  Translation surge{.gain = 0.2, .omega_n = 3.0, .zeta = 1.0, .omega_b = 0.5};
-  Translation sway{.gain = 0.3, .omega_n = 1.5, .zeta = 1.0, .omega_b = 0.5};
+  // Shipped tuning, a fair baseline: the best tracking on the corpus TRAINING drives that stays
+  // inside the generic-mid limits without the final limiter there and on the scenarios and the
+  // forza lap; `nice -n 19 /usr/bin/python3 tools/tune_washout.py build/mpcue` (docs/washout.md).
+  Translation surge{.gain = 0.1, .omega_n = 2.0, .zeta = 1.0, .omega_b = 0.5};
+  Translation sway{.gain = 0.3, .omega_n = 2.5, .zeta = 1.0, .omega_b = 0.5};
   Translation heave{.gain = 1.0, .omega_n = 4.0, .zeta = 1.0, .omega_b = 1.0};
   Rotation roll, pitch;
-  Rotation yaw{.gain = 0.5, .omega_n = 0.6, .zeta = 1.0, .smoothing_time = 0.02};
+  Rotation yaw{.gain = 0.1, .omega_n = 0.6, .zeta = 1.0, .smoothing_time = 0.02};
   Tilt tilt;
 };
 
