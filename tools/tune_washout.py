@@ -123,6 +123,7 @@ def evaluate(params):
 params = json.loads(os.environ["TUNE_START"]) if "TUNE_START" in os.environ else {
     "washout.surge": {"gain": 0.2, "omega_n": 3.0, "omega_b": 0.5},
     "washout.sway": {"gain": 0.3, "omega_n": 1.5, "omega_b": 0.5},
+    "washout.heave": {"gain": 1.0},
     "washout.yaw": {"gain": 0.5, "omega_n": 0.6},
     "washout.tilt": {"longitudinal_gain": 1.0, "lateral_gain": 0.0, "omega_n": 3.0},
 }
@@ -133,6 +134,7 @@ grids = [
     ("washout.tilt", {"lateral_gain": [0.0, 0.5]}, ["y", "roll"], "f_y"),
     ("washout.surge", {"gain": [0.1, 0.2, 0.35], "omega_n": [2.0, 3.0]}, ["x", "pitch"], "f_x"),
     ("washout.tilt", {"longitudinal_gain": [0.6, 1.0], "omega_n": [1.5, 3.0]}, ["x", "pitch"], "f_x"),
+    ("washout.heave", {"gain": [0.5, 0.7, 1.0]}, ["z"], "f_z"),
 ]
 ap_skip = os.environ.get("TUNE_SKIP", "")  # sections already chosen, e.g. "washout.yaw" (resume)
 cache = {}

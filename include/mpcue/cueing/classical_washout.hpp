@@ -56,7 +56,7 @@ struct WashoutParameters {
   // forza lap; `nice -n 19 /usr/bin/python3 tools/tune_washout.py build/mpcue` (docs/washout.md).
   Translation surge{.gain = 0.1, .omega_n = 2.0, .zeta = 1.0, .omega_b = 0.5};
   Translation sway{.gain = 0.3, .omega_n = 2.5, .zeta = 1.0, .omega_b = 0.5};
-  Translation heave{.gain = 1.0, .omega_n = 4.0, .zeta = 1.0, .omega_b = 1.0};
+  Translation heave{.gain = 0.5, .omega_n = 4.0, .zeta = 1.0, .omega_b = 1.0};
   Rotation roll, pitch;
   Rotation yaw{.gain = 0.1, .omega_n = 0.6, .zeta = 1.0, .smoothing_time = 0.02};
   Tilt tilt;
