@@ -21,8 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 using testing::BoundMix;
 
-using test_support::OracleRun;
 using test_support::OracleResult;
+using test_support::OracleRun;
 using test_support::read_oracle;
 
 double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {

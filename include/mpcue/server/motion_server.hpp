@@ -25,8 +25,8 @@
 #include <string>
 
 #include "mpcue/config/configuration.hpp"
-#include "mpcue/platform/platform_description.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
+#include "mpcue/platform/platform_description.hpp"
 #include "mpcue/platform/platform_output.hpp"
 #include "mpcue/server/input_guards.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
