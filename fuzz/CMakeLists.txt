@@ -8,9 +8,8 @@ add_library(mpcue_fuzz_parsers STATIC
   ${PROJECT_SOURCE_DIR}/src/telemetry/native_protocol.cpp
   ${PROJECT_SOURCE_DIR}/src/telemetry/telemetry_adapter.cpp
   ${PROJECT_SOURCE_DIR}/src/telemetry/torcs.cpp
-  ${PROJECT_SOURCE_DIR}/src/telemetry/torcs_telemetry.cpp
-  ${PROJECT_SOURCE_DIR}/src/telemetry/forza_telemetry.cpp
-  ${PROJECT_SOURCE_DIR}/src/telemetry/beamng_telemetry.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/forza.cpp
+  ${PROJECT_SOURCE_DIR}/src/telemetry/beamng.cpp
   ${PROJECT_SOURCE_DIR}/src/platform/limits.cpp)
 target_include_directories(mpcue_fuzz_parsers PUBLIC ${PROJECT_SOURCE_DIR}/include)
 target_link_libraries(mpcue_fuzz_parsers PUBLIC Eigen3::Eigen PRIVATE mpcue_warnings)
