@@ -62,6 +62,18 @@ void drain(const UdpSocket& receiver, std::vector<native::OutputPacket>& outputs
   }
 }
 
+// The server streams from its first tick, so its first output packet says it has bound its
+// sockets: the MPC's set-up takes seconds under the sanitizers on a loaded machine, and
+// telemetry sent before that would be lost.
+bool wait_for_first_output(const UdpSocket& receiver, std::vector<native::OutputPacket>& outputs) {
+  const auto ready_by = std::chrono::steady_clock::now() + std::chrono::seconds(30);
+  while (outputs.empty() && std::chrono::steady_clock::now() < ready_by) {
+    drain(receiver, outputs);
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return !outputs.empty();
+}
+
 // Keeps receiving until the server has exited (the socket buffer holds only a few hundred
 // packets), then checks that it exited cleanly.
 void receive_until_exit(const cli_test::BackgroundCommand& server, const UdpSocket& receiver,
@@ -88,7 +100,7 @@ TEST(Serve, StreamsInsideTheLimitsAtTheRateAndParksCleanly) {
         fmt::format("{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform "
                     "generic-mid --duration 4 --quiet --status-json {}",
                     MPCUE_CLI_PATH, telemetry_port, output_port, status.string()));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the server binds
+    ASSERT_TRUE(wait_for_first_output(receiver, outputs)) << "no output from the server in 30 s";
     std::mt19937 rng(9);
     std::uniform_real_distribution<double> u(0.0, 1.0);
     const auto t0 = std::chrono::steady_clock::now();
@@ -158,7 +170,7 @@ TEST(Serve, OutputRateAboveTheControlRateFillsThePeriodsInsideTheLimits) {
         fmt::format("{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --algorithm mpc --platform "
                     "generic-mid --output-rate 500 --duration 2 --quiet",
                     MPCUE_CLI_PATH, telemetry_port, output_port));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));  // the server binds
+    ASSERT_TRUE(wait_for_first_output(receiver, outputs)) << "no output from the server in 30 s";
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < 200; ++k) {  // 2 s of a left turn at 100 Hz
       send_to(sender, telemetry_port, left_turn_packet(k));
