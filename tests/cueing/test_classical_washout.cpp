@@ -5,8 +5,10 @@
 
 #include <cmath>
 #include <random>
+#include <vector>
 
 #include "mpcue/types.hpp"
+#include "support/allocation_counter.hpp"
 
 namespace mpcue {
 namespace {
@@ -236,6 +238,23 @@ TEST(ClassicalWashout, RejectsInvalidParameters) {
   p.sway.omega_n = 0.0;
   EXPECT_THROW(ClassicalWashout(p, kDt), std::invalid_argument);
   EXPECT_THROW(ClassicalWashout(WashoutParameters{}, 0.0), std::invalid_argument);
+}
+
+TEST(ClassicalWashout, StepDoesNotAllocate) {
+  // The tick is real-time code: the rate-limited roll and pitch trackers included, through the
+  // limits (a large, fast-changing reference) and a pause.
+  ClassicalWashout washout(WashoutParameters{}, kDt);
+  (void)washout.step(force(1.0, 2.0));
+  const long before = test_support::allocations();
+  for (int k = 0; k < 500; ++k) {
+    CueingReference r = force(20.0 * std::sin(0.3 * k), 20.0 * std::cos(0.2 * k));
+    r.angular_velocity = {std::sin(0.5 * k), std::cos(0.4 * k), 0.5};
+    r.paused = k > 400;
+    (void)washout.step(r);
+  }
+  EXPECT_EQ(test_support::allocations(), before);
+  std::vector<int> v(3);  // the counter counts
+  EXPECT_GT(test_support::allocations(), before);
 }
 
 }  // namespace
