@@ -215,7 +215,7 @@ def main():
            "drive on `generic-mid` at 10 ms with **today's default configuration**, each run "
            "`mpcue run --bound` (the bound and `gap_closed`: docs/bound.md; the drives and their "
            "split: docs/corpus.md).", "",
-           f"- command: `{a.command.strip()}` (under `nice -n 19`, {a.jobs} runs at a time)",
+           f"- command: `{a.command.strip()}` (under `nice -n 19`, {a.jobs} run{'s' if int(a.jobs) != 1 else ''} at a time)",
            f"- took {a.seconds:.0f} s wall time on {a.cpu} (`lscpu`; 2 cores shared with other work)",
            f"- mpcue at commit {a.commit}",
            f"- validation drives (defaults not chosen on them): {', '.join(validation) or 'none'}",
@@ -240,8 +240,8 @@ def main():
             "the limits; fallbacks and iteration caps: the MPC's solver (docs/outputs.md).", ""]
 
     doc += ["## Against issue 11's targets (validation drives, default MPC: decay, side-slip)", ""]
-    doc += ["The washout is today's default one, whose tilt rate is not limited to the MPC's "
-            "3 deg/s (issue 11 asks for a tilt-rate-limited, tuned washout: item 4); "
+    doc += ["The washout is today's default one: tuned on the training drives, its whole roll and "
+            "pitch rate held to the MPC's 3 deg/s tilt-rate limit (docs/washout.md); "
             "\"better\" compares the two runs' tracking RMSE in the bound's linear model.", ""]
     doc += verdicts(validation, all_runs) if validation else ["- no validation drive was run"]
     if validation:
