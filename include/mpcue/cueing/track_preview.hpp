@@ -1,0 +1,122 @@
+#pragma once
+// Track preview (lap memory, issue 12): racing drives repeat a circuit, so from the second lap on
+// most of the reference's future is known. The memory is the line the vehicle drove on its first
+// lap, a point every `spacing` metres, each with the vehicle's speed and the pre-processed
+// reference there; later laps overwrite each point as they pass it, so the memory is the latest
+// lap. Each tick the vehicle is located on that line (nearest point, projected on the segment),
+// and the reference over the horizon is read ahead along it, time-warped to the current speed
+// (a segment of length ds remembered at speed v takes ds / (v rho), rho = current over remembered
+// speed). The current reference's offset from the memory fades within `settle_time`, so the
+// prediction starts where the reference is. Where the drive departs from the memory (another
+// line, a spin, the pits, reverse driving, a different car's speed, the first lap) the prediction
+// blends, within `blend_time`, back to the live guess (the reference decaying with
+// `fallback_decay_time`, the MPC's default `decay`). Driven `drop_after` metres off the memory
+// (a new track, or reverse laps), it is dropped and a new lap recorded: never misapplied.
+//
+// Memory: `max_lap_length / spacing` points of 80 bytes, allocated at set-up (80 kB per km of lap
+// at the default 1 m; 2 MB for the default 25 km). observe() and predict() allocate nothing,
+// throw nothing; their cost is bounded by the memory size (a whole-memory search only when the
+// vehicle is lost).
+
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "mpcue/cueing/cueing_algorithm.hpp"
+
+namespace mpcue {
+
+struct TrackPreviewSettings {
+  double spacing = 1.0;              ///< m between remembered points
+  double max_lap_length = 25000.0;   ///< m: the longest lap remembered (sets the memory size)
+  double match_radius = 6.0;         ///< m off the remembered line: farther, the drive departed
+  double max_heading_error = 0.6;    ///< rad between the course and the line: more, departed
+  double close_radius = 25.0;        ///< m from the lap's first point: the first lap closes
+  double min_lap_length = 400.0;     ///< m driven before a lap can close
+  double min_speed = 5.0;            ///< m/s: slower (pits, a spin, standing), nothing matches
+  double drop_after = 1000.0;        ///< m driven off the memory: dropped, a new lap recorded
+  double max_speed_ratio = 1.5;      ///< the time warp rho is kept in [1/this, this]
+  double blend_time = 0.5;           ///< s to blend between memory and live guess
+  double settle_time = 0.3;          ///< s: the current reference's offset from the memory fades
+  double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
+};
+/// Throws std::invalid_argument naming the [track_preview] key of an invalid setting.
+void validate(const TrackPreviewSettings& settings);
+
+enum class TrackPreviewState : std::uint8_t {
+  kRecording,   ///< the first lap (or a new track): nothing to preview yet
+  kPreviewing,  ///< on the remembered line
+  kDeparted,    ///< off it (or too slow): the live guess
+};
+
+class TrackPreview {
+ public:
+  /// Set-up: allocates the memory; throws std::invalid_argument on invalid settings.
+  TrackPreview(const TrackPreviewSettings& settings, double sample_time);
+
+  /// One control period: the vehicle's world position (x, y, m) and the reference now.
+  /// Real-time: no allocation, no exceptions.
+  void observe(const Eigen::Vector2d& position, const CueingReference& reference) noexcept;
+  /// The reference of the ticks after the last observed one: future[k] at t + (k + 1) T.
+  void predict(std::span<CueingReference> future) const noexcept;
+  /// Drops the memory (a new drive).
+  void reset() noexcept;
+
+  [[nodiscard]] TrackPreviewState state() const noexcept { return state_; }
+  /// 0 (the live guess only) .. 1 (the memory only), blended over blend_time.
+  [[nodiscard]] double confidence() const noexcept { return confidence_; }
+  [[nodiscard]] bool has_lap() const noexcept { return closed_; }
+  [[nodiscard]] std::size_t memory_points() const noexcept { return count_; }
+  [[nodiscard]] double lap_length() const noexcept { return closed_ ? lap_length_ : 0.0; }
+  [[nodiscard]] std::uint64_t laps_closed() const noexcept { return laps_closed_; }
+  [[nodiscard]] std::uint64_t memories_dropped() const noexcept { return dropped_; }
+  /// Bytes the memory takes per km of lap (set-up reserves max_lap_length of it).
+  [[nodiscard]] static double memory_bytes_per_km(const TrackPreviewSettings& settings) noexcept;
+
+ private:
+  using Vector6 = Eigen::Matrix<double, 6, 1>;
+  struct Point {
+    Eigen::Vector2d position;
+    double length = 0.0;  ///< m to the next point (the last: to the first once the lap closed)
+    double speed = 0.0;   ///< m/s when last passed
+    Vector6 reference = Vector6::Zero();
+  };
+  static_assert(sizeof(Point) == 80, "the documented memory size");
+
+  void record(const Eigen::Vector2d& position, double speed, const Vector6& reference) noexcept;
+  bool locate(const Eigen::Vector2d& position, const Eigen::Vector2d& course, bool global) noexcept;
+  void start_recording(const Eigen::Vector2d& position) noexcept;
+  [[nodiscard]] Vector6 memory_at(std::size_t index, double fraction) const noexcept;
+  [[nodiscard]] std::size_t next(std::size_t i) const noexcept {
+    return i + 1 < count_ ? i + 1 : 0;
+  }
+
+  TrackPreviewSettings settings_;
+  double sample_time_;
+  std::vector<Point> memory_;  // capacity fixed at set-up
+  std::size_t count_ = 0;
+  bool closed_ = false;
+  double recorded_length_ = 0.0;  // m from the first point to the last, while recording
+  double lap_length_ = 0.0;
+  // Where the vehicle is on the memory: segment index_ -> next, fraction_ along it.
+  std::size_t index_ = 0;
+  double fraction_ = 0.0;
+  double offline_distance_ = 0.0;  // m driven off the memory since it last matched
+  TrackPreviewState state_ = TrackPreviewState::kRecording;
+  double confidence_ = 0.0;
+  Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
+  bool has_position_ = false;
+  double speed_ = 0.0;  // m/s from successive positions, smoothed
+  double rho_ = 1.0;    // time warp: current speed / remembered speed here
+  Vector6 now_ = Vector6::Zero();
+  bool paused_ = false;
+  double t_ = 0.0;
+  std::uint64_t search_ticks_ = 0;  // ticks lost, for the whole-memory search's period
+  std::uint64_t laps_closed_ = 0;
+  std::uint64_t dropped_ = 0;
+};
+
+}  // namespace mpcue

@@ -1,0 +1,279 @@
+#include "mpcue/cueing/track_preview.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+namespace mpcue {
+namespace {
+
+// Faster than this between two ticks is not driving but a jump (a reset to the grid, a teleport):
+// the vehicle is located on the whole memory again.
+constexpr double kMaxPlausibleSpeed = 150.0;  // m/s
+constexpr double kJumpSlack = 10.0;           // m
+constexpr double kSpeedSmoothing = 0.1;       // s, first-order filter of the position-derived speed
+constexpr double kGlobalSearchPeriod = 0.1;   // s between whole-memory searches while lost
+
+double finite_or_zero(double v) noexcept { return std::isfinite(v) ? v : 0.0; }
+
+}  // namespace
+
+void validate(const TrackPreviewSettings& s) {
+  const auto positive = [](double v, const char* key) {
+    if (!(std::isfinite(v) && v > 0.0))
+      throw std::invalid_argument(std::string("[track_preview] ") + key +
+                                  " must be a positive number");
+  };
+  positive(s.spacing, "spacing");
+  positive(s.max_lap_length, "max_lap_length");
+  positive(s.match_radius, "match_radius");
+  positive(s.max_heading_error, "max_heading_error");
+  positive(s.close_radius, "close_radius");
+  positive(s.min_lap_length, "min_lap_length");
+  positive(s.min_speed, "min_speed");
+  positive(s.drop_after, "drop_after");
+  positive(s.blend_time, "blend_time");
+  positive(s.settle_time, "settle_time");
+  positive(s.fallback_decay_time, "fallback_decay_time");
+  if (!(std::isfinite(s.max_speed_ratio) && s.max_speed_ratio >= 1.0))
+    throw std::invalid_argument("[track_preview] max_speed_ratio must be at least 1");
+  if (s.max_heading_error >= 3.14159)
+    throw std::invalid_argument("[track_preview] max_heading_error must be below pi");
+  if (s.max_lap_length / s.spacing > 1e7)
+    throw std::invalid_argument(
+        "[track_preview] max_lap_length / spacing must be at most 1e7 points");
+  if (s.min_lap_length <= 2.0 * s.close_radius || s.min_lap_length > s.max_lap_length)
+    throw std::invalid_argument(
+        "[track_preview] min_lap_length must exceed 2 close_radius and not max_lap_length");
+}
+
+TrackPreview::TrackPreview(const TrackPreviewSettings& settings, double sample_time)
+    : settings_(settings), sample_time_(sample_time) {
+  validate(settings);
+  if (!(std::isfinite(sample_time) && sample_time > 0.0))
+    throw std::invalid_argument("track preview: the sample time must be positive");
+  memory_.resize(static_cast<std::size_t>(std::ceil(settings.max_lap_length / settings.spacing)) +
+                 2);
+}
+
+double TrackPreview::memory_bytes_per_km(const TrackPreviewSettings& settings) noexcept {
+  return 1000.0 / settings.spacing * static_cast<double>(sizeof(Point));
+}
+
+void TrackPreview::reset() noexcept {
+  count_ = 0;
+  closed_ = false;
+  recorded_length_ = lap_length_ = 0.0;
+  index_ = 0;
+  fraction_ = 0.0;
+  offline_distance_ = 0.0;
+  state_ = TrackPreviewState::kRecording;
+  confidence_ = 0.0;
+  has_position_ = false;
+  speed_ = 0.0;
+  rho_ = 1.0;
+  now_.setZero();
+  paused_ = false;
+  t_ = 0.0;
+}
+
+void TrackPreview::start_recording(const Eigen::Vector2d& position) noexcept {
+  if (count_ > 0) ++dropped_;
+  count_ = 0;
+  closed_ = false;
+  recorded_length_ = lap_length_ = 0.0;
+  index_ = 0;
+  fraction_ = 0.0;
+  offline_distance_ = 0.0;
+  state_ = TrackPreviewState::kRecording;
+  memory_[0] = Point{.position = position, .length = 0.0, .speed = speed_, .reference = now_};
+  count_ = 1;
+}
+
+void TrackPreview::record(const Eigen::Vector2d& position, double speed,
+                          const Vector6& reference) noexcept {
+  if (count_ == 0) {
+    start_recording(position);
+    return;
+  }
+  Point& last = memory_[count_ - 1];
+  // The lap closes when the vehicle crosses the first point's normal near it, heading the way the
+  // lap started (not when it first comes near: the closing segment stays one spacing long).
+  if (count_ >= 3 && recorded_length_ >= settings_.min_lap_length) {
+    const Eigen::Vector2d start = memory_[0].position;
+    const Eigen::Vector2d along = (memory_[1].position - start).normalized();
+    const Eigen::Vector2d moved = position - last.position;
+    if ((position - start).norm() <= settings_.close_radius && along.dot(position - start) >= 0.0 &&
+        along.dot(moved) > 0.0) {
+      last.length = (start - last.position).norm();
+      lap_length_ = recorded_length_ + last.length;
+      closed_ = true;
+      ++laps_closed_;
+      index_ = 0;
+      fraction_ = 0.0;
+      const Eigen::Vector2d ab = memory_[1].position - start;
+      fraction_ = std::clamp(ab.dot(position - start) / ab.squaredNorm(), 0.0, 1.0);
+      return;
+    }
+  }
+  const double step = (position - last.position).norm();
+  if (step < settings_.spacing) return;
+  if (count_ == memory_.size()) {  // longer than max_lap_length: not a lap, start again
+    start_recording(position);
+    return;
+  }
+  last.length = step;
+  recorded_length_ += step;
+  memory_[count_++] =
+      Point{.position = position, .length = 0.0, .speed = speed, .reference = reference};
+}
+
+bool TrackPreview::locate(const Eigen::Vector2d& position, const Eigen::Vector2d& course,
+                          bool global) noexcept {
+  const double cos_max = std::cos(settings_.max_heading_error);
+  std::size_t first = 0, span = count_;
+  if (!global) {
+    // From two points behind to as far as this tick can have gone, plus slack.
+    const double reach = speed_ * sample_time_ + 2.0 * settings_.spacing;
+    span = std::min(count_, static_cast<std::size_t>(std::ceil(reach / settings_.spacing)) + 5);
+    first = (index_ + count_ - std::min<std::size_t>(2, count_ - 1)) % count_;
+  }
+  double best = std::numeric_limits<double>::infinity(), best_fraction = 0.0;
+  std::size_t best_index = index_;
+  std::size_t j = first;
+  for (std::size_t n = 0; n < span; ++n, j = next(j)) {
+    const Eigen::Vector2d a = memory_[j].position;
+    const Eigen::Vector2d ab = memory_[next(j)].position - a;
+    const double length2 = ab.squaredNorm();
+    if (length2 < 1e-12) continue;
+    if (course.dot(ab) < cos_max * std::sqrt(length2)) continue;  // heading off (or reversed)
+    const double f = std::clamp(ab.dot(position - a) / length2, 0.0, 1.0);
+    const double d = (position - (a + f * ab)).norm();
+    if (d < best) {
+      best = d;
+      best_index = j;
+      best_fraction = f;
+    }
+  }
+  if (!(best <= settings_.match_radius)) return false;
+  index_ = best_index;
+  fraction_ = best_fraction;
+  return true;
+}
+
+void TrackPreview::observe(const Eigen::Vector2d& position,
+                           const CueingReference& reference) noexcept {
+  t_ = reference.t;
+  paused_ = reference.paused;
+  for (int i = 0; i < 3; ++i) {
+    now_(i) = finite_or_zero(reference.specific_force[i]);
+    now_(3 + i) = finite_or_zero(reference.angular_velocity[i]);
+  }
+  double target = 0.0;
+  if (position.allFinite()) {
+    double step = 0.0;
+    Eigen::Vector2d course = Eigen::Vector2d::Zero();
+    if (has_position_) {
+      step = (position - last_position_).norm();
+      if (step > 1e-9) course = (position - last_position_) / step;
+    }
+    const bool jump = has_position_ && step > kMaxPlausibleSpeed * sample_time_ + kJumpSlack;
+    if (has_position_ && !jump) {
+      const double a = std::min(1.0, sample_time_ / kSpeedSmoothing);
+      speed_ += a * (step / sample_time_ - speed_);
+    }
+    last_position_ = position;
+    has_position_ = true;
+
+    if (!closed_) {
+      if (jump || paused_)
+        start_recording(position);  // a lap is one continuous drive
+      else
+        record(position, speed_, now_);
+      state_ = TrackPreviewState::kRecording;
+    } else {
+      const std::size_t before = index_;
+      const bool was_on = state_ == TrackPreviewState::kPreviewing;
+      bool on = false;
+      if (speed_ >= settings_.min_speed && course.squaredNorm() > 0.0 && !paused_) {
+        on = !jump && was_on && locate(position, course, false);
+        // Lost (or jumped): the whole memory, at most every kGlobalSearchPeriod.
+        const auto period = static_cast<std::uint64_t>(
+            std::max(1.0, std::round(kGlobalSearchPeriod / sample_time_)));
+        if (!on && (jump || was_on || ++search_ticks_ % period == 0))
+          on = locate(position, course, true);
+      }
+      if (on) {
+        target = 1.0;
+        offline_distance_ = 0.0;
+        // The time warp from the speed remembered at the next point, which this lap has not
+        // overwritten yet (the one behind it has).
+        const double remembered = memory_[next(index_)].speed;
+        rho_ = std::clamp(speed_ / std::max(remembered, settings_.min_speed),
+                          1.0 / settings_.max_speed_ratio, settings_.max_speed_ratio);
+        // The latest lap overwrites the points it passed (continuously on the line only).
+        if (was_on && !jump) {
+          for (std::size_t j = next(before), n = 0; j != next(index_) && n < count_;
+               j = next(j), ++n) {
+            memory_[j].speed = speed_;
+            memory_[j].reference = now_;
+          }
+        }
+        state_ = TrackPreviewState::kPreviewing;
+      } else {
+        state_ = TrackPreviewState::kDeparted;
+        if (!jump) offline_distance_ += step;
+        if (offline_distance_ > settings_.drop_after) start_recording(position);
+      }
+    }
+  } else if (closed_) {
+    state_ = TrackPreviewState::kDeparted;  // no position: the live guess
+  }
+  const double rate = sample_time_ / settings_.blend_time;
+  confidence_ = std::clamp(confidence_ + std::clamp(target - confidence_, -rate, rate), 0.0, 1.0);
+}
+
+TrackPreview::Vector6 TrackPreview::memory_at(std::size_t index, double fraction) const noexcept {
+  return (1.0 - fraction) * memory_[index].reference + fraction * memory_[next(index)].reference;
+}
+
+void TrackPreview::predict(std::span<CueingReference> future) const noexcept {
+  const double T = sample_time_;
+  const bool use_memory = closed_ && confidence_ > 0.0 && count_ >= 2;
+  std::size_t i = index_;
+  double f = fraction_;
+  Vector6 offset = Vector6::Zero();
+  if (use_memory) offset = now_ - memory_at(i, f);
+  for (std::size_t k = 0; k < future.size(); ++k) {
+    const double tau = static_cast<double>(k + 1) * T;
+    Vector6 r = now_ * std::exp(-tau / settings_.fallback_decay_time);
+    if (use_memory) {
+      // Along the memory for T more seconds, each segment at its remembered speed times rho.
+      double remaining = T;
+      for (std::size_t n = 0; remaining > 0.0 && n < count_; ++n) {
+        const Point& a = memory_[i];
+        const double v = std::max(a.speed, settings_.min_speed) * rho_;
+        const double left = (1.0 - f) * a.length / v;
+        if (a.length > 1e-9 && left > remaining) {
+          f += remaining * v / a.length;
+          remaining = 0.0;
+        } else {
+          remaining -= a.length > 1e-9 ? left : 0.0;
+          i = next(i);
+          f = 0.0;
+        }
+      }
+      const Vector6 remembered = memory_at(i, f) + offset * std::exp(-tau / settings_.settle_time);
+      r = confidence_ * remembered + (1.0 - confidence_) * r;
+    }
+    CueingReference& out = future[k];
+    out.t = t_ + tau;
+    out.paused = paused_;
+    out.specific_force = r.head<3>();
+    out.angular_velocity = r.tail<3>();
+  }
+}
+
+}  // namespace mpcue

@@ -1,0 +1,291 @@
+// Track preview (lap memory): from the second lap on, the predicted reference is the true future
+// of a drive that repeats its circuit. The truth is analytic: an oval driven at a known speed whose
+// reference is a known smooth function of the distance along the lap, so the reference at any
+// future time follows from where the vehicle will be then.
+#include "mpcue/cueing/track_preview.hpp"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <numbers>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "support/allocation_counter.hpp"
+
+namespace mpcue {
+namespace {
+
+constexpr double kDt = 0.01;
+constexpr double kPi = std::numbers::pi;
+
+// An oval: two 200 m straights joined by half circles of 60 m, driven anticlockwise.
+struct Oval {
+  double straight = 200.0, radius = 60.0;
+  double length() const { return 2.0 * straight + 2.0 * kPi * radius; }
+  Eigen::Vector2d at(double s) const {
+    s = std::fmod(s, length());
+    if (s < 0.0) s += length();
+    const double arc = kPi * radius;
+    if (s < straight) return {s, 0.0};
+    if (s < straight + arc) {
+      const double a = (s - straight) / radius;
+      return {straight + radius * std::sin(a), radius - radius * std::cos(a)};
+    }
+    if (s < 2.0 * straight + arc) return {straight - (s - straight - arc), 2.0 * radius};
+    const double a = (s - 2.0 * straight - arc) / radius;
+    return {-radius * std::sin(a), radius + radius * std::cos(a)};
+  }
+  // The reference at distance s along the lap: smooth, periodic, every channel different.
+  CueingReference reference(double s, double t) const {
+    const double w = 2.0 * kPi * s / length();
+    CueingReference r;
+    r.t = t;
+    r.specific_force = {std::sin(w), 2.0 * std::cos(2.0 * w), 0.5 * std::sin(3.0 * w)};
+    r.angular_velocity = {0.1 * std::cos(w), 0.1 * std::sin(2.0 * w), 0.3 * std::cos(w)};
+    return r;
+  }
+};
+
+double max_error(const std::vector<CueingReference>& predicted, const Oval& oval, double s_now,
+                 double speed) {
+  double worst = 0.0;
+  for (std::size_t k = 0; k < predicted.size(); ++k) {
+    const double tau = static_cast<double>(k + 1) * kDt;
+    const CueingReference truth = oval.reference(s_now + speed * tau, 0.0);
+    worst =
+        std::max(worst, (predicted[k].specific_force - truth.specific_force).cwiseAbs().maxCoeff());
+    worst = std::max(
+        worst, (predicted[k].angular_velocity - truth.angular_velocity).cwiseAbs().maxCoeff());
+  }
+  return worst;
+}
+
+TEST(TrackPreview, FirstLapIsTheLiveGuessThenTheTrueFuture) {
+  const Oval oval;
+  const TrackPreviewSettings settings;
+  TrackPreview preview(settings, kDt);
+  std::vector<CueingReference> future(100);  // 1 s
+  const double speed = 30.0;
+  const double lap_time = oval.length() / speed;
+  double worst_lap1_memory_share = 0.0, worst_lap3 = 0.0;
+  int lap3_checks = 0;
+  for (int n = 0; n * kDt < 3.0 * lap_time; ++n) {
+    const double t = n * kDt, s = speed * t;
+    const CueingReference now = oval.reference(s, t);
+    preview.observe(oval.at(s), now);
+    preview.predict(future);
+    if (t < lap_time - 1.0) {
+      // The first lap: nothing remembered, the reference decays (the MPC's `decay`).
+      EXPECT_EQ(preview.state(), TrackPreviewState::kRecording);
+      worst_lap1_memory_share = std::max(worst_lap1_memory_share, preview.confidence());
+      const double tau = 0.5;
+      const Eigen::Vector3d decayed =
+          now.specific_force * std::exp(-tau / settings.fallback_decay_time);
+      ASSERT_LT((future[49].specific_force - decayed).norm(), 1e-12) << t;
+    }
+    if (t > 2.0 * lap_time + 1.0 && n % 25 == 0) {
+      EXPECT_EQ(preview.state(), TrackPreviewState::kPreviewing) << t;
+      worst_lap3 = std::max(worst_lap3, max_error(future, oval, s, speed));
+      ++lap3_checks;
+    }
+  }
+  EXPECT_EQ(worst_lap1_memory_share, 0.0);
+  EXPECT_TRUE(preview.has_lap());
+  EXPECT_NEAR(preview.lap_length(), oval.length(), 1.0);
+  EXPECT_GT(lap3_checks, 50);
+  // Unit-amplitude channels: the decay guess is wrong by ~1 over the second; the memory by
+  // its interpolation between points 1 m apart.
+  EXPECT_LT(worst_lap3, 0.02);
+}
+
+TEST(TrackPreview, TimeWarpsToTheCurrentSpeed) {
+  // Lap 1 and 2 at 30 m/s, then 24 m/s: the reference ahead arrives later, at s + 24 tau.
+  const Oval oval;
+  TrackPreview preview(TrackPreviewSettings{}, kDt);
+  std::vector<CueingReference> future(150);
+  double s = 0.0, t = 0.0, worst = 0.0;
+  const double lap = oval.length();
+  while (s < 2.0 * lap) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  int checks = 0;
+  while (s < 2.8 * lap) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    preview.predict(future);
+    if (s > 2.0 * lap + 100.0) {
+      worst = std::max(worst, max_error(future, oval, s, 24.0));
+      ++checks;
+    }
+    s += 24.0 * kDt;
+    t += kDt;
+  }
+  EXPECT_GT(checks, 100);
+  EXPECT_LT(worst, 0.03);
+}
+
+TEST(TrackPreview, ReverseDrivingIsNeverPreviewedAndDropsTheMemory) {
+  const Oval oval;
+  const TrackPreviewSettings settings;
+  TrackPreview preview(settings, kDt);
+  double s = 0.0, t = 0.0;
+  while (s < 1.3 * oval.length()) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  ASSERT_TRUE(preview.has_lap());
+  ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
+  // Turn round: the same line the other way. The position matches, the heading does not.
+  double driven = 0.0, max_confidence_late = 0.0;
+  bool dropped = false;
+  while (driven < settings.drop_after + 50.0) {
+    s -= 30.0 * kDt;
+    driven += 30.0 * kDt;
+    t += kDt;
+    preview.observe(oval.at(s), oval.reference(s, t));
+    if (driven > 30.0 * settings.blend_time + 1.0)
+      max_confidence_late = std::max(max_confidence_late, preview.confidence());
+    if (driven < settings.drop_after) {
+      EXPECT_NE(preview.state(), TrackPreviewState::kPreviewing);
+    }
+    dropped = dropped || preview.memories_dropped() > 0;
+  }
+  EXPECT_EQ(max_confidence_late, 0.0);
+  EXPECT_TRUE(dropped);
+  EXPECT_FALSE(preview.has_lap());  // a new memory is being recorded
+}
+
+TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
+  const Oval oval;
+  const TrackPreviewSettings settings;
+  TrackPreview preview(settings, kDt);
+  std::vector<CueingReference> future(100);
+  double s = 0.0, t = 0.0;
+  while (s < 1.5 * oval.length()) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
+  // A restart from the grid: the vehicle jumps back to the start and drives on.
+  s = 0.0;
+  for (int n = 0; n < 300; ++n) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  EXPECT_EQ(preview.state(), TrackPreviewState::kPreviewing);
+  preview.predict(future);
+  EXPECT_LT(max_error(future, oval, s - 30.0 * kDt, 30.0), 0.02);
+  EXPECT_EQ(preview.memories_dropped(), 0u);
+  // A different track: the same oval 5 km away. Nothing is matched there, so the memory is
+  // never applied, and it is dropped after drop_after.
+  const Eigen::Vector2d away{5000.0, 0.0};
+  double driven = 0.0;
+  while (driven < settings.drop_after + 30.0) {
+    preview.observe(oval.at(s) + away, oval.reference(s, t));
+    EXPECT_NE(preview.state(), TrackPreviewState::kPreviewing);
+    s += 30.0 * kDt;
+    driven += 30.0 * kDt;
+    t += kDt;
+  }
+  EXPECT_EQ(preview.memories_dropped(), 1u);
+  EXPECT_FALSE(preview.has_lap());
+}
+
+TEST(TrackPreview, AnotherLineBlendsBackToTheLiveGuess) {
+  // 20 m off the remembered line (beyond match_radius): departed, the confidence falls to 0
+  // within blend_time, and the prediction is the decay guess again.
+  const Oval oval;
+  const TrackPreviewSettings settings;
+  TrackPreview preview(settings, kDt);
+  std::vector<CueingReference> future(100);
+  double s = 0.0, t = 0.0;
+  while (s < 1.5 * oval.length()) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  ASSERT_DOUBLE_EQ(preview.confidence(), 1.0);
+  for (int n = 0; n * kDt < settings.blend_time + 0.05; ++n) {
+    preview.observe(oval.at(s) + Eigen::Vector2d{0.0, 20.0}, oval.reference(s, t));
+    s += 30.0 * kDt;
+    t += kDt;
+  }
+  EXPECT_EQ(preview.state(), TrackPreviewState::kDeparted);
+  EXPECT_EQ(preview.confidence(), 0.0);
+  const CueingReference now = oval.reference(s - 30.0 * kDt, t - kDt);
+  preview.predict(future);
+  EXPECT_LT((future[0].specific_force -
+             now.specific_force * std::exp(-kDt / settings.fallback_decay_time))
+                .norm(),
+            1e-12);
+}
+
+TEST(TrackPreview, HostilePositionsAndReferencesGiveFinitePredictions) {
+  TrackPreview preview(TrackPreviewSettings{}, kDt);
+  std::vector<CueingReference> future(300);
+  const Oval oval;
+  const double nan = std::nan("");
+  for (int n = 0; n < 20000; ++n) {
+    const double s = 30.0 * kDt * n;
+    Eigen::Vector2d p = oval.at(s);
+    if (n % 97 == 0) p = {nan, 0.0};
+    if (n % 331 == 0) p = {1e300, -1e300};
+    CueingReference r = oval.reference(s, n * kDt);
+    if (n % 53 == 0) r.specific_force.x() = nan;
+    r.paused = n % 1000 < 5;
+    preview.observe(p, r);
+    preview.predict(future);
+    for (const CueingReference& f : future) {
+      ASSERT_TRUE(f.specific_force.allFinite() && f.angular_velocity.allFinite()) << n;
+    }
+  }
+}
+
+TEST(TrackPreview, ObserveAndPredictAllocateNothing) {
+  const Oval oval;
+  TrackPreview preview(TrackPreviewSettings{}, kDt);
+  std::vector<CueingReference> future(100);
+  const long before = test_support::allocations();
+  for (int n = 0; n < 10000; ++n) {  // over a lap closing, previewing and departing
+    const double s = 30.0 * kDt * n;
+    preview.observe(oval.at(s) + Eigen::Vector2d{0.0, n > 8000 ? 30.0 : 0.0},
+                    oval.reference(s, n * kDt));
+    preview.predict(future);
+  }
+  EXPECT_EQ(test_support::allocations(), before);
+  EXPECT_TRUE(preview.has_lap());
+}
+
+TEST(TrackPreview, InvalidSettingsNameTheirKey) {
+  const auto message = [](TrackPreviewSettings s) {
+    try {
+      validate(s);
+    } catch (const std::invalid_argument& e) {
+      return std::string(e.what());
+    }
+    return std::string();
+  };
+  TrackPreviewSettings s;
+  s.spacing = 0.0;
+  EXPECT_NE(message(s).find("[track_preview] spacing"), std::string::npos);
+  s = {};
+  s.match_radius = std::nan("");
+  EXPECT_NE(message(s).find("match_radius"), std::string::npos);
+  s = {};
+  s.max_speed_ratio = 0.5;
+  EXPECT_NE(message(s).find("max_speed_ratio"), std::string::npos);
+  s = {};
+  s.min_lap_length = 10.0;
+  EXPECT_NE(message(s).find("min_lap_length"), std::string::npos);
+  EXPECT_EQ(message(TrackPreviewSettings{}), "");
+  EXPECT_DOUBLE_EQ(TrackPreview::memory_bytes_per_km(TrackPreviewSettings{}), 80000.0);
+}
+
+}  // namespace
+}  // namespace mpcue
