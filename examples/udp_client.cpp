@@ -4,6 +4,7 @@
 // mpcue_telemetry.
 //
 //   udp_client [--send 127.0.0.1:5601] [--listen 127.0.0.1:5602] [--rate 100] [--seconds 5]
+//              [--version 2]
 //
 // The defaults are `mpcue serve`'s own (it listens on 5601 and sends to 5602), so that
 // `build/mpcue serve` and `build/examples/udp_client` talk to each other with no option.
@@ -25,6 +26,7 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: udp_client [--send HOST:PORT] [--listen HOST:PORT] [--rate HZ] [--seconds S]\n"
+    "                  [--version 1|2]\n"
     "Sends mpcue native input packets (a synthesised 20 m/s slalom) and prints every 50th\n"
     "output packet the server sends back, then the counts by status (docs/protocol.md).\n"
     "  --send HOST:PORT    where the server listens for input (default 127.0.0.1:5601,\n"
@@ -33,6 +35,8 @@ constexpr const char* kUsage =
     "                      `mpcue serve --send`'s default)\n"
     "  --rate HZ           input packets per second, 1 to 10000 (default 100)\n"
     "  --seconds S         how long to send, 0 to 86400 (default 5)\n"
+    "  --version 1|2       input packet version: 2 (default) adds the car's position and\n"
+    "                      distance travelled, 1 is the 144-byte packet without them\n"
     "  --help              this text\n";
 
 // A number in [lo, hi] or a one-line error naming the option (exit 2).
@@ -62,6 +66,7 @@ mpcue::UdpEndpoint parse_address(const char* key, const std::string& text) {
 int main(int argc, char** argv) {
   std::string send_to = "127.0.0.1:5601", listen_on = "127.0.0.1:5602";
   double rate = 100.0, seconds = 5.0;
+  int version = 2;
   for (int i = 1; i < argc; i += 2) {
     const std::string key = argv[i];
     if (key == "--help" || key == "-h") {
@@ -81,6 +86,12 @@ int main(int argc, char** argv) {
       rate = parse_number(key, value, 1.0, 10000.0);
     } else if (key == "--seconds") {
       seconds = parse_number(key, value, 0.0, 86400.0);
+    } else if (key == "--version") {
+      if (value != "1" && value != "2") {
+        std::fprintf(stderr, "udp_client: --version must be 1 or 2, got '%s'\n", value.c_str());
+        return 2;
+      }
+      version = value == "1" ? 1 : 2;
     } else {
       std::fprintf(stderr, "udp_client: unknown option %s (--help for the options)\n", key.c_str());
       return 2;
@@ -105,6 +116,8 @@ int main(int argc, char** argv) {
   const auto start = Clock::now();
   mpcue::DecodeCounters received;
   const int ticks = static_cast<int>(seconds * rate);
+  // The car's place in the world (version 2), integrated from its heading: yaw' = r.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
   for (int k = 0; k < ticks; ++k) {
     // Slalom at 20 m/s: yaw rate r = 0.3 sin(w t), lateral specific force v_x r (steady turn).
     const double t = k / rate, r = 0.3 * std::sin(std::numbers::pi * t);
@@ -114,9 +127,22 @@ int main(int argc, char** argv) {
     in.sample.velocity = {20.0, 0.0, 0.0};
     in.sample.angular_velocity = {0.0, 0.0, r};
     in.sample.specific_force = {0.0, 20.0 * r, mpcue::kGravity};
-    std::array<std::uint8_t, mpcue::native::kInputPacketSize> bytes{};
-    mpcue::native::encode_input(in, bytes);
-    (void)sock.send(bytes, server);
+    // yaw = integral of r: 0.3 / w (1 - cos w t), w = pi.
+    const double yaw = 0.3 / std::numbers::pi * (1.0 - std::cos(std::numbers::pi * t));
+    in.sample.position = position;
+    in.sample.has_position = true;
+    in.sample.distance_travelled = 20.0 * t;
+    in.sample.has_distance_travelled = true;
+    position += 20.0 / rate * Eigen::Vector3d(std::cos(yaw), std::sin(yaw), 0.0);
+    if (version == 2) {
+      std::array<std::uint8_t, mpcue::native::kInputPacketSizeV2> bytes{};
+      mpcue::native::encode_input(in, bytes);
+      (void)sock.send(bytes, server);
+    } else {
+      std::array<std::uint8_t, mpcue::native::kInputPacketSize> bytes{};
+      mpcue::native::encode_input(in, bytes);
+      (void)sock.send(bytes, server);
+    }
 
     // Read what has come back until the next send time.
     const auto next = start + std::chrono::duration_cast<Clock::duration>(period * (k + 1));

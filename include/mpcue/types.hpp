@@ -29,8 +29,23 @@ struct VehicleSample {
   Eigen::Vector3d angular_acceleration = Eigen::Vector3d::Zero();
   /// World attitude (roll, pitch, yaw), rad; valid if has_attitude.
   Eigen::Vector3d attitude = Eigen::Vector3d::Zero();
+  /// Where the vehicle is, for matching a place along the track (lap memory), not for cueing.
+  /// World position of the reference point, m, in the simulator's world frame turned to ISO 8855
+  /// axes (x, y horizontal, z up, right-handed); origin and heading of x are the simulator's, so
+  /// positions compare within one track only. Valid if has_position.
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();
+  /// Distance along the track from the start/finish line in the current lap, m (back to 0 at the
+  /// line); valid if has_lap_distance.
+  double lap_distance = 0.0;
+  /// Distance the vehicle has driven since the simulator's start of the race, m (an odometer: it
+  /// counts on across laps, along the car's own path; Forza's DistanceTraveled); valid if
+  /// has_distance_travelled.
+  double distance_travelled = 0.0;
   bool has_angular_acceleration = false;
   bool has_attitude = false;
+  bool has_position = false;
+  bool has_lap_distance = false;
+  bool has_distance_travelled = false;
   /// The simulator is paused: the chain washes the platform back to neutral.
   bool paused = false;
 };

@@ -42,15 +42,39 @@ enum Column : int {
   kPitch,
   kYaw,
   kPaused,
+  kPosX,
+  kPosY,
+  kPosZ,
+  kLapDistance,
+  kDistanceTravelled,
   kColumnCount
 };
-constexpr std::array<std::string_view, kColumnCount> kColumnNames{
-    "t",   "f_x",     "f_y",     "f_z",     "omega_x", "omega_y", "omega_z", "v_x",   "v_y",
-    "v_z", "alpha_x", "alpha_y", "alpha_z", "roll",    "pitch",   "yaw",     "paused"};
+constexpr std::array<std::string_view, kColumnCount> kColumnNames{"t",
+                                                                  "f_x",
+                                                                  "f_y",
+                                                                  "f_z",
+                                                                  "omega_x",
+                                                                  "omega_y",
+                                                                  "omega_z",
+                                                                  "v_x",
+                                                                  "v_y",
+                                                                  "v_z",
+                                                                  "alpha_x",
+                                                                  "alpha_y",
+                                                                  "alpha_z",
+                                                                  "roll",
+                                                                  "pitch",
+                                                                  "yaw",
+                                                                  "paused",
+                                                                  "pos_x",
+                                                                  "pos_y",
+                                                                  "pos_z",
+                                                                  "lap_distance",
+                                                                  "distance_travelled"};
 constexpr std::array<Column, 9> kRequired{kT, kFx, kFy, kFz, kOmegaX, kOmegaY, kOmegaZ, kVx, kVy};
 // Columns that only mean something together.
-constexpr std::array<std::array<Column, 3>, 2> kGroups{
-    {{kAlphaX, kAlphaY, kAlphaZ}, {kRoll, kPitch, kYaw}}};
+constexpr std::array<std::array<Column, 3>, 3> kGroups{
+    {{kAlphaX, kAlphaY, kAlphaZ}, {kRoll, kPitch, kYaw}, {kPosX, kPosY, kPosZ}}};
 
 // Reads the numbers of one data line, with errors that name file, line and column.
 class FieldParser {
@@ -228,6 +252,22 @@ void parse_mpcue_rows(std::string_view name, CsvLineReader& reader, const Column
     if (s.has_angular_acceleration) s.angular_acceleration = vector(kAlphaX);
     s.has_attitude = index[kRoll].has_value();
     if (s.has_attitude) s.attitude = vector(kRoll);
+    // Not cueing channels: a row with a NaN there has no position (the NaN is still counted).
+    if (index[kPosX]) {
+      s.position = vector(kPosX);
+      s.has_position = s.position.allFinite();
+      if (!s.has_position) s.position.setZero();
+    }
+    if (index[kLapDistance]) {
+      s.lap_distance = value(kLapDistance);
+      s.has_lap_distance = std::isfinite(s.lap_distance);
+      if (!s.has_lap_distance) s.lap_distance = 0.0;
+    }
+    if (index[kDistanceTravelled]) {
+      s.distance_travelled = value(kDistanceTravelled);
+      s.has_distance_travelled = std::isfinite(s.distance_travelled);
+      if (!s.has_distance_travelled) s.distance_travelled = 0.0;
+    }
     if (index[kPaused]) {
       const std::string_view field = fields[*index[kPaused]];
       if (field != "0" && field != "1") {
@@ -316,11 +356,18 @@ std::string format_vehicle_log(std::span<const VehicleSample> samples) {
   const bool with_alpha =
       all_or_none(&VehicleSample::has_angular_acceleration, "an angular acceleration");
   const bool with_attitude = all_or_none(&VehicleSample::has_attitude, "an attitude");
+  const bool with_position = all_or_none(&VehicleSample::has_position, "a position");
+  const bool with_lap_distance = all_or_none(&VehicleSample::has_lap_distance, "a lap distance");
+  const bool with_distance_travelled =
+      all_or_none(&VehicleSample::has_distance_travelled, "a distance travelled");
 
   std::vector<Column> columns{kT, kFx, kFy, kFz, kOmegaX, kOmegaY, kOmegaZ, kVx, kVy, kVz};
   if (with_alpha) columns.insert(columns.end(), {kAlphaX, kAlphaY, kAlphaZ});
   if (with_attitude) columns.insert(columns.end(), {kRoll, kPitch, kYaw});
   columns.push_back(kPaused);
+  if (with_position) columns.insert(columns.end(), {kPosX, kPosY, kPosZ});
+  if (with_lap_distance) columns.push_back(kLapDistance);
+  if (with_distance_travelled) columns.push_back(kDistanceTravelled);
 
   std::string out = "# mpcue vehicle log: SI units, ISO 8855 body axes (docs/input-format.md)\n";
   for (std::size_t i = 0; i < columns.size(); ++i) {
@@ -362,6 +409,17 @@ std::string format_vehicle_log(std::span<const VehicleSample> samples) {
           break;
         case kPaused:
           out += s.paused ? '1' : '0';
+          break;
+        case kPosX:
+        case kPosY:
+        case kPosZ:
+          append_number(out, s.position[c - kPosX]);
+          break;
+        case kLapDistance:
+          append_number(out, s.lap_distance);
+          break;
+        case kDistanceTravelled:
+          append_number(out, s.distance_travelled);
           break;
         case kColumnCount:
           break;

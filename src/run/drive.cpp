@@ -23,6 +23,15 @@ VehicleSample interpolate(const VehicleSample& a, const VehicleSample& b, double
   s.velocity = (1.0 - w) * a.velocity + w * b.velocity;
   s.angular_acceleration = (1.0 - w) * a.angular_acceleration + w * b.angular_acceleration;
   s.attitude = (1.0 - w) * a.attitude + w * b.attitude;  // angles close together between samples
+  // Position and distances where both samples have them; a lap distance that goes back between
+  // the two (the start/finish line) keeps the earlier sample's rather than run backwards.
+  if (a.has_position && b.has_position) s.position = (1.0 - w) * a.position + w * b.position;
+  if (a.has_lap_distance && b.has_lap_distance && b.lap_distance >= a.lap_distance) {
+    s.lap_distance = (1.0 - w) * a.lap_distance + w * b.lap_distance;
+  }
+  if (a.has_distance_travelled && b.has_distance_travelled) {
+    s.distance_travelled = (1.0 - w) * a.distance_travelled + w * b.distance_travelled;
+  }
   return s;
 }
 

@@ -15,6 +15,7 @@ namespace mpcue {
 namespace {
 
 constexpr std::array<std::uint8_t, 4> kMagic{'B', 'N', 'G', '1'};
+constexpr std::size_t kPosition = 4;               // f32 x3, m, world frame
 constexpr std::size_t kVelocity = 16;              // f32 x3, m/s, world frame
 constexpr std::size_t kAcceleration = 28;          // f32 x3, m/s^2, vehicle X right, Y fwd, Z up
 constexpr std::size_t kAngles = 52;                // roll, pitch, yaw, rad
@@ -63,6 +64,11 @@ DecodeStatus decode_beamng_telemetry(std::span<const std::uint8_t> bytes,
   s.attitude = angles;
   s.has_attitude = true;
   s.has_angular_acceleration = true;
+  // BeamNG's world frame is z up and right-handed, as ISO's: taken as it is (every float is
+  // already finite here; an absurd position is dropped, the sample kept).
+  s.position = {at(kPosition), at(kPosition + 4), at(kPosition + 8)};
+  s.has_position = is_plausible_position(s.position);
+  if (!s.has_position) s.position.setZero();
   s.paused = false;
   if (const DecodeStatus check = check_sample(s); check != DecodeStatus::kOk) return check;
   out = sample;

@@ -42,8 +42,17 @@ DecodeStatus check_vector(const Eigen::Vector3d& v, double bound) noexcept {
 
 }  // namespace
 
+bool is_plausible_position(const Eigen::Vector3d& position) noexcept {
+  return check_vector(position, kSampleBounds.max_position) == DecodeStatus::kOk;
+}
+
 DecodeStatus check_sample(const VehicleSample& s, const SampleBounds& b) noexcept {
-  std::array<DecodeStatus, 6> checks{
+  const auto check_distance = [&](bool present, double d) {
+    if (!present) return DecodeStatus::kOk;
+    if (!std::isfinite(d)) return DecodeStatus::kNonFinite;
+    return std::abs(d) > b.max_distance ? DecodeStatus::kAbsurd : DecodeStatus::kOk;
+  };
+  std::array<DecodeStatus, 9> checks{
       std::isfinite(s.t) ? (std::abs(s.t) > b.max_time ? DecodeStatus::kAbsurd : DecodeStatus::kOk)
                          : DecodeStatus::kNonFinite,
       check_vector(s.specific_force, b.max_specific_force),
@@ -51,7 +60,10 @@ DecodeStatus check_sample(const VehicleSample& s, const SampleBounds& b) noexcep
       check_vector(s.velocity, b.max_velocity),
       s.has_angular_acceleration ? check_vector(s.angular_acceleration, b.max_angular_acceleration)
                                  : DecodeStatus::kOk,
-      DecodeStatus::kOk};
+      DecodeStatus::kOk,
+      s.has_position ? check_vector(s.position, b.max_position) : DecodeStatus::kOk,
+      check_distance(s.has_lap_distance, s.lap_distance),
+      check_distance(s.has_distance_travelled, s.distance_travelled)};
   if (s.has_attitude) {
     const Eigen::Vector3d& a = s.attitude;
     if (!a.allFinite()) {

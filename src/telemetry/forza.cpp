@@ -26,6 +26,19 @@ constexpr std::size_t kFloatsEnd = 68;
 // Sled, FM7 Dash, FH4/FH5/FH6, FM2023 Dash.
 constexpr std::array<std::size_t, 4> kKnownSizes{kForzaSledSize, 311, 324, 331};
 
+// The Dash tail follows the Sled part directly (FM7, FM2023) or after 12 undocumented bytes
+// (Forza Horizon's 324-byte packet). Offsets within the tail:
+constexpr std::size_t kHorizonSize = 324;
+constexpr std::size_t kHorizonGap = 12;
+constexpr std::size_t kDashPosition = 0;            // f32 x3 PositionX, Y, Z, m, world
+constexpr std::size_t kDashDistanceTravelled = 48;  // f32 DistanceTraveled, m
+
+// Where the Dash tail starts, or 0 for the Sled packet (which has none).
+std::size_t dash_offset(std::size_t size) noexcept {
+  if (size == kForzaSledSize) return 0;
+  return size == kHorizonSize ? kForzaSledSize + kHorizonGap : kForzaSledSize;
+}
+
 }  // namespace
 
 DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
@@ -68,6 +81,21 @@ DecodeStatus decode_forza_telemetry(std::span<const std::uint8_t> bytes,
   s.has_attitude = true;
   s.has_angular_acceleration = false;
   s.paused = race_on == 0;
+  // The Dash tail's position and distance: not cueing channels, so a bad value drops the field
+  // and keeps the sample (it was accepted before they were read).
+  if (const std::size_t dash = dash_offset(bytes.size()); dash != 0) {
+    const Eigen::Vector3d position(detail::read_f32(p + dash + kDashPosition),
+                                   detail::read_f32(p + dash + kDashPosition + 4),
+                                   detail::read_f32(p + dash + kDashPosition + 8));
+    // The world frame is the game's left-handed one (Y up): to ISO as the local axes are.
+    s.position = {position.z(), -position.x(), position.y()};
+    s.has_position = is_plausible_position(s.position);
+    if (!s.has_position) s.position.setZero();
+    s.distance_travelled = detail::read_f32(p + dash + kDashDistanceTravelled);
+    s.has_distance_travelled = std::isfinite(s.distance_travelled) &&
+                               std::abs(s.distance_travelled) <= kSampleBounds.max_distance;
+    if (!s.has_distance_travelled) s.distance_travelled = 0.0;
+  }
   sample.sequence = detail::read_u32(p + kTimestampMs);
   sample.has_sequence = true;
   if (const DecodeStatus check = check_sample(s); check != DecodeStatus::kOk) return check;

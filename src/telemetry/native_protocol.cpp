@@ -24,7 +24,7 @@ bool has_magic(std::span<const std::uint8_t> bytes, const std::array<std::uint8_
   return std::equal(magic.begin(), magic.end(), bytes.begin());
 }
 
-// Size, magic, version: the checks every native packet shares.
+// Size, magic, version: the output packet's frame (the input's has two versions).
 DecodeStatus check_frame(std::span<const std::uint8_t> bytes, std::size_t size,
                          const std::array<std::uint8_t, 4>& magic) noexcept {
   // A packet too short to hold a magic is "too short", not "bad magic".
@@ -35,15 +35,12 @@ DecodeStatus check_frame(std::span<const std::uint8_t> bytes, std::size_t size,
   return DecodeStatus::kOk;
 }
 
-}  // namespace
-
-void encode_input(const InputPacket& packet,
-                  std::span<std::uint8_t, kInputPacketSize> out) noexcept {
-  std::uint8_t* p = out.data();
+// The version 1 part, which version 2 starts with; `flags` are the version's own.
+void encode_input_common(const InputPacket& packet, std::uint16_t version, std::uint16_t flags,
+                         std::uint8_t* p) noexcept {
   std::copy(kInputMagic.begin(), kInputMagic.end(), p + kInMagic);
-  detail::write_u16(p + kInVersion, kProtocolVersion);
+  detail::write_u16(p + kInVersion, version);
   const VehicleSample& s = packet.sample;
-  std::uint16_t flags = 0;
   if (s.paused) flags |= kPaused;
   if (s.has_attitude) flags |= kHasAttitude;
   if (s.has_angular_acceleration) flags |= kHasAngularAcceleration;
@@ -59,11 +56,37 @@ void encode_input(const InputPacket& packet,
   write_vector(p + kInAttitude, s.has_attitude ? s.attitude : Eigen::Vector3d::Zero());
 }
 
+}  // namespace
+
+void encode_input(const InputPacket& packet,
+                  std::span<std::uint8_t, kInputPacketSize> out) noexcept {
+  encode_input_common(packet, kProtocolVersion, 0, out.data());
+}
+
+void encode_input(const InputPacket& packet,
+                  std::span<std::uint8_t, kInputPacketSizeV2> out) noexcept {
+  const VehicleSample& s = packet.sample;
+  std::uint16_t flags = 0;
+  if (s.has_position) flags |= kHasPosition;
+  if (s.has_lap_distance) flags |= kHasLapDistance;
+  if (s.has_distance_travelled) flags |= kHasDistanceTravelled;
+  std::uint8_t* p = out.data();
+  encode_input_common(packet, kInputVersion2, flags, p);
+  write_vector(p + kInPosition, s.has_position ? s.position : Eigen::Vector3d::Zero());
+  write_f64(p + kInLapDistance, s.has_lap_distance ? s.lap_distance : 0.0);
+  write_f64(p + kInDistanceTravelled, s.has_distance_travelled ? s.distance_travelled : 0.0);
+}
+
 DecodeStatus decode_input(std::span<const std::uint8_t> bytes, InputPacket& out) noexcept {
-  if (const DecodeStatus frame = check_frame(bytes, kInputPacketSize, kInputMagic);
-      frame != DecodeStatus::kOk) {
-    return frame;
-  }
+  // The size bounds of both versions first (a 2-byte datagram is too short, not a bad magic).
+  if (bytes.size() < kInputPacketSize) return DecodeStatus::kTooShort;
+  if (bytes.size() > kInputPacketSizeV2) return DecodeStatus::kTooLong;
+  if (!has_magic(bytes, kInputMagic)) return DecodeStatus::kBadMagic;
+  const std::uint16_t version = detail::read_u16(bytes.data() + kInVersion);
+  if (version != kProtocolVersion && version != kInputVersion2) return DecodeStatus::kBadVersion;
+  const std::size_t size = version == kInputVersion2 ? kInputPacketSizeV2 : kInputPacketSize;
+  if (bytes.size() < size) return DecodeStatus::kTooShort;
+  if (bytes.size() > size) return DecodeStatus::kTooLong;
   const std::uint8_t* p = bytes.data();
   const std::uint16_t flags = detail::read_u16(p + kInFlags);
   InputPacket packet;
@@ -79,6 +102,14 @@ DecodeStatus decode_input(std::span<const std::uint8_t> bytes, InputPacket& out)
   // Fields the flags do not declare valid are zero, whatever the sender put there.
   if (s.has_angular_acceleration) s.angular_acceleration = read_vector(p + kInAngularAcceleration);
   if (s.has_attitude) s.attitude = read_vector(p + kInAttitude);
+  if (version == kInputVersion2) {
+    s.has_position = (flags & kHasPosition) != 0;
+    s.has_lap_distance = (flags & kHasLapDistance) != 0;
+    s.has_distance_travelled = (flags & kHasDistanceTravelled) != 0;
+    if (s.has_position) s.position = read_vector(p + kInPosition);
+    if (s.has_lap_distance) s.lap_distance = read_f64(p + kInLapDistance);
+    if (s.has_distance_travelled) s.distance_travelled = read_f64(p + kInDistanceTravelled);
+  }
   if (const DecodeStatus check = check_sample(s); check != DecodeStatus::kOk) return check;
   out = packet;
   return DecodeStatus::kOk;

@@ -42,6 +42,12 @@ VehicleSample to_vehicle_sample(const TorcsRecord& record) noexcept {
   s.attitude = record.attitude;
   s.has_angular_acceleration = true;
   s.has_attitude = true;
+  // TORCS's world frame is already ISO (x, y horizontal, z up, right-handed). A NaN or absurd
+  // position (a log's, a corrupt packet's) makes it absent; the cueing channels are unaffected.
+  s.position = record.position;
+  s.has_position = is_plausible_position(record.position);
+  if (!s.has_position) s.position.setZero();
+  // The recorder writes no distance from the start line (docs/input-format.md).
   s.paused = false;
   return s;
 }
@@ -54,7 +60,7 @@ DecodeStatus decode_torcs_telemetry(std::span<const std::uint8_t> bytes,
   std::array<double, kTorcsColumns.size()> columns{};
   for (std::size_t i = 0; i < columns.size(); ++i) {
     columns[i] = detail::read_f32(bytes.data() + 4 * i);
-    // Every column feeds the sample (position excepted), and a NaN anywhere is a broken sender.
+    // Every column feeds the sample, and a NaN anywhere is a broken sender.
     if (!std::isfinite(columns[i])) return DecodeStatus::kNonFinite;
   }
   TelemetrySample sample;

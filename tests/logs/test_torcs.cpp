@@ -4,6 +4,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <numbers>
@@ -113,6 +114,75 @@ TEST(TorcsLap, IsRecognisedAndParsesCompletely) {
   EXPECT_EQ(raw_lap().size(), 10107u);
   EXPECT_EQ(log.non_finite_values, 0u);
   EXPECT_TRUE(log.ignored_columns.empty());
+}
+
+// The reader's positions are the x, y, z columns (the raw file, read independently).
+TEST(TorcsLap, PositionIsTheWorldXyzColumns) {
+  const VehicleLog log = read_vehicle_log(kLapPath);
+  const RawLap& raw = raw_lap();
+  ASSERT_EQ(log.samples.size(), raw.size());
+  for (std::size_t i = 0; i < raw.size(); i += 97) {
+    const VehicleSample& s = log.samples[i];
+    ASSERT_TRUE(s.has_position) << i;
+    EXPECT_EQ(s.position, Eigen::Vector3d(raw["x"][i], raw["y"][i], raw["z"][i])) << i;
+    EXPECT_FALSE(s.has_lap_distance);  // the recorder writes no distance from the start line
+  }
+}
+
+// The positions are physically those of the car: over every half second the straight distance
+// between the positions matches the speed integrated over the time stamps (the chord of a
+// 40 m arc in the tightest corner is 0.7 % shorter; the file keeps 5 significant digits, 0.1 m),
+// and the lap closes: after one lap the car passes within a few metres of its grid slot.
+TEST(TorcsLap, PositionsMatchSpeedTimesTimeAndTheLapCloses) {
+  const VehicleLog log = read_vehicle_log(kLapPath);
+  const std::vector<VehicleSample>& s = log.samples;
+  std::size_t first = 0;  // the rows stamped t = 0 while the car settles on the grid
+  while (first < s.size() && s[first].t == 0.0) ++first;
+  ASSERT_GT(first, 0u);
+  ASSERT_LT(first + 1000, s.size());
+  constexpr std::size_t kWindow = 50;  // 0.5 s at 100 Hz
+  double worst = 0.0;
+  std::size_t windows = 0;
+  for (std::size_t i = first; i + kWindow < s.size(); i += 10) {
+    double travelled = 0.0;  // trapezoid of |v| dt; the body velocity's norm is the speed
+    for (std::size_t k = i; k < i + kWindow; ++k) {
+      travelled += 0.5 * (s[k].velocity.norm() + s[k + 1].velocity.norm()) * (s[k + 1].t - s[k].t);
+    }
+    const double chord = (s[i + kWindow].position - s[i].position).norm();
+    const double error = std::abs(chord - travelled) - (0.01 * travelled + 0.1);
+    worst = std::max(worst, error);
+    ++windows;
+  }
+  EXPECT_GT(windows, 900u);
+  EXPECT_LE(worst, 0.0) << "a half second whose displacement misses speed x time by more than "
+                           "1 % + 0.1 m";
+
+  // The whole drive: the path length is the integral of the speed (to 0.5 %).
+  double path = 0.0, integral = 0.0;
+  for (std::size_t k = first; k + 1 < s.size(); ++k) {
+    path += (s[k + 1].position - s[k].position).norm();
+    integral += 0.5 * (s[k].velocity.norm() + s[k + 1].velocity.norm()) * (s[k + 1].t - s[k].t);
+  }
+  EXPECT_NEAR(path, integral, 0.005 * integral);
+
+  // The lap closes: once more than 1 km away, the car comes back to within 5 m of where it
+  // started, having driven a lap in between: TORCS's road/forza.xml gives 5.85 km of centre line
+  // (its segments' lengths and arcs summed), which the robot's racing line cuts by a few %.
+  const Eigen::Vector3d start = s.front().position;
+  bool away = false;
+  double closest = 1e9, driven = 0.0, driven_at_closest = 0.0;
+  for (std::size_t k = 1; k < s.size(); ++k) {
+    driven += (s[k].position - s[k - 1].position).norm();
+    const double d = (s[k].position - start).norm();
+    away = away || d > 1000.0;
+    if (away && d < closest) {
+      closest = d;
+      driven_at_closest = driven;
+    }
+  }
+  EXPECT_LT(closest, 5.0);
+  EXPECT_GT(driven_at_closest, 5500.0);
+  EXPECT_LT(driven_at_closest, 6000.0);
 }
 
 // vz is the world vertical velocity: dz/dt = vz. If (vx, vy, vz) were body axes, dz/dt would be

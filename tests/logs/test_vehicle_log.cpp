@@ -62,6 +62,37 @@ TEST(VehicleLogRead, OptionalColumns) {
   EXPECT_TRUE(s.paused);
 }
 
+TEST(VehicleLogRead, PositionAndDistanceColumns) {
+  const auto log = parse_vehicle_log(
+      "t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,lap_distance,pos_z,pos_y,pos_x,"
+      "distance_travelled\n"
+      "1,0,0,9.81,0,0,0,10,0,125.5,3.5,-20.25,612,5000\n"
+      "2,0,0,9.81,0,0,0,10,0,nan,nan,-20.25,612,nan\n",
+      "log.csv");
+  ASSERT_EQ(log.samples.size(), 2u);
+  const VehicleSample& s = log.samples[0];
+  EXPECT_TRUE(s.has_position);
+  EXPECT_EQ(s.position, Eigen::Vector3d(612, -20.25, 3.5));
+  EXPECT_TRUE(s.has_lap_distance);
+  EXPECT_EQ(s.lap_distance, 125.5);
+  EXPECT_TRUE(s.has_distance_travelled);
+  EXPECT_EQ(s.distance_travelled, 5000);
+  EXPECT_TRUE(log.ignored_columns.empty());
+  // A row with a NaN there has none (a present field is always finite); the NaNs are counted,
+  // and these columns are not required.
+  const VehicleSample& n = log.samples[1];
+  EXPECT_FALSE(n.has_position);
+  EXPECT_FALSE(n.has_lap_distance);
+  EXPECT_FALSE(n.has_distance_travelled);
+  EXPECT_EQ(log.non_finite_values, 3u);
+  for (const NonFiniteColumn& c : log.non_finite_columns) EXPECT_FALSE(c.required) << c.name;
+  EXPECT_NO_THROW(check_channel_coverage(log, "log.csv"));
+  // Without the columns: no position.
+  EXPECT_FALSE(parse_vehicle_log(std::string(kHeader) + "0,0,0,9.81,0,0,0,1,0\n", "log.csv")
+                   .samples[0]
+                   .has_position);
+}
+
 TEST(VehicleLogRead, CrlfCommentsBlankLinesAndSpaces) {
   const auto log = parse_vehicle_log(
       "\r\n# leading comment\r\n t , f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y \r\n"
@@ -188,6 +219,16 @@ TEST(VehicleLogErrors, EveryMessageNamesFileLineAndProblem) {
                "log.csv:1: empty column name (column 3)");
   expect_error("t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,roll,pitch\n",
                "log.csv: column 'roll' given without 'yaw'");
+  expect_error("t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,pos_x,pos_y\n",
+               "log.csv: column 'pos_x' given without 'pos_z'");
+  expect_error(
+      "t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,pos_x,pos_y,pos_z\n"
+      "0,0,0,9.81,0,0,0,1,0,1,2,3\n0,0,0,9.81,0,0,0,1,0,1,2..5,3\n",
+      "log.csv:3: '2..5' is not a number in column pos_y");
+  expect_error(
+      "t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,lap_distance\n"
+      "0,0,0,9.81,0,0,0,1,0,12m\n",
+      "log.csv:2: '12m' is not a number in column lap_distance");
   expect_error("t,f_x,f_y,f_z,omega_x,omega_y,omega_z,v_x,v_y,alpha_z\n",
                "log.csv: column 'alpha_z' given without 'alpha_x'");
   expect_error("\n# c\nt,x,y,z,roll,pitch,yaw,vx,vy,vz,p,q,r,ax,ay,az,pdot,qdot\n",
@@ -236,9 +277,17 @@ std::vector<VehicleSample> awkward_samples(bool with_optional) {
     s.velocity = {v(6), v(7), v(8)};
     s.has_angular_acceleration = with_optional;
     s.has_attitude = with_optional;
+    s.has_position = with_optional;
+    s.has_lap_distance = with_optional;
+    s.has_distance_travelled = with_optional;
     if (with_optional) {
       s.angular_acceleration = {v(9), v(10), v(11)};
       s.attitude = {v(12), v(13), v(14)};
+      // Finite (a present position is; v() overflows to inf for some i), still awkward.
+      const auto w = [&](int k) { return awkward[(i * 7 + k * 3) % 8] * (i % 2 ? -1 : 1); };
+      s.position = {w(15), w(16), w(17)};
+      s.lap_distance = w(18);
+      s.distance_travelled = w(19);
     }
     s.paused = i % 3 == 0;
     samples.push_back(s);
@@ -255,7 +304,13 @@ void expect_same_bits(const VehicleSample& a, const VehicleSample& b) {
     EXPECT_TRUE(same(a.velocity[k], b.velocity[k]));
     EXPECT_TRUE(same(a.angular_acceleration[k], b.angular_acceleration[k]));
     EXPECT_TRUE(same(a.attitude[k], b.attitude[k]));
+    EXPECT_TRUE(same(a.position[k], b.position[k]));
   }
+  EXPECT_TRUE(same(a.lap_distance, b.lap_distance));
+  EXPECT_TRUE(same(a.distance_travelled, b.distance_travelled));
+  EXPECT_EQ(a.has_position, b.has_position);
+  EXPECT_EQ(a.has_lap_distance, b.has_lap_distance);
+  EXPECT_EQ(a.has_distance_travelled, b.has_distance_travelled);
   EXPECT_EQ(a.has_angular_acceleration, b.has_angular_acceleration);
   EXPECT_EQ(a.has_attitude, b.has_attitude);
   EXPECT_EQ(a.paused, b.paused);

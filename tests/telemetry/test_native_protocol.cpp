@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <array>
 #include <cmath>
 #include <limits>
@@ -89,6 +90,120 @@ TEST(NativeProtocol, EncodesInputAtTheDocumentedOffsets) {
   EXPECT_TRUE(back.sample.paused);
 }
 
+// Version 2 as the documentation's table lays it out: version 1's 144 bytes with version 2 in
+// the version field, then the world position, the lap distance and the distance travelled.
+Bytes documented_input_v2(std::uint16_t flags) {
+  Bytes v1 = documented_input();
+  Bytes b(184);
+  std::copy(v1.data.begin(), v1.data.end(), b.data.begin());
+  b.put<std::uint16_t>(4, 2).put<std::uint16_t>(6, flags);
+  b.put(144, 612.5).put(152, -1203.25).put(160, 4.75);  // x y z, m
+  b.put(168, 1534.0);                                   // lap distance, m
+  b.put(176, 9876.5);                                   // distance travelled, m
+  return b;
+}
+
+TEST(NativeProtocol, Version1StillDecodesWithoutAPosition) {
+  native::InputPacket p;
+  ASSERT_EQ(native::decode_input(documented_input().data, p), DecodeStatus::kOk);
+  EXPECT_FALSE(p.sample.has_position);
+  EXPECT_FALSE(p.sample.has_lap_distance);
+  EXPECT_FALSE(p.sample.has_distance_travelled);
+  // Bits 3-5 are reserved in version 1: set, they declare nothing.
+  Bytes b = documented_input();
+  b.put<std::uint16_t>(6, 0b111110);
+  ASSERT_EQ(native::decode_input(b.data, p), DecodeStatus::kOk);
+  EXPECT_FALSE(p.sample.has_position);
+  EXPECT_FALSE(p.sample.has_lap_distance);
+  EXPECT_FALSE(p.sample.has_distance_travelled);
+  EXPECT_EQ(p.sample.position, Eigen::Vector3d::Zero());
+}
+
+TEST(NativeProtocol, Version2DecodesThePositionAndDistances) {
+  native::InputPacket p;
+  ASSERT_EQ(native::decode_input(documented_input_v2(0b111110).data, p), DecodeStatus::kOk);
+  const VehicleSample& s = p.sample;
+  EXPECT_EQ(p.sequence, 42u);
+  EXPECT_EQ(s.specific_force, Eigen::Vector3d(-4.0, 6.0, 9.9));  // the version 1 part as before
+  EXPECT_EQ(s.attitude, Eigen::Vector3d(0.02, -0.01, 1.5));
+  EXPECT_TRUE(s.has_position);
+  EXPECT_EQ(s.position, Eigen::Vector3d(612.5, -1203.25, 4.75));
+  EXPECT_TRUE(s.has_lap_distance);
+  EXPECT_EQ(s.lap_distance, 1534.0);
+  EXPECT_TRUE(s.has_distance_travelled);
+  EXPECT_EQ(s.distance_travelled, 9876.5);
+
+  // Each flag alone: undeclared fields are zero whatever the bytes say.
+  ASSERT_EQ(native::decode_input(documented_input_v2(0b001110).data, p), DecodeStatus::kOk);
+  EXPECT_TRUE(p.sample.has_position);
+  EXPECT_FALSE(p.sample.has_lap_distance);
+  EXPECT_EQ(p.sample.lap_distance, 0.0);
+  EXPECT_FALSE(p.sample.has_distance_travelled);
+  ASSERT_EQ(native::decode_input(documented_input_v2(0b010110).data, p), DecodeStatus::kOk);
+  EXPECT_FALSE(p.sample.has_position);
+  EXPECT_EQ(p.sample.position, Eigen::Vector3d::Zero());
+  EXPECT_TRUE(p.sample.has_lap_distance);
+  EXPECT_EQ(p.sample.lap_distance, 1534.0);
+}
+
+TEST(NativeProtocol, Version2RejectsBadPositionsOnlyWhereDeclared) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const auto status_of = [](const Bytes& b) {
+    native::InputPacket p;
+    p.sequence = 999;
+    const DecodeStatus s = native::decode_input(b.data, p);
+    if (s != DecodeStatus::kOk) {
+      EXPECT_EQ(p.sequence, 999u);
+    }
+    return s;
+  };
+  EXPECT_EQ(status_of(documented_input_v2(0b111110).put(152, nan)), DecodeStatus::kNonFinite);
+  EXPECT_EQ(status_of(documented_input_v2(0b111110).put(144, 2e7)), DecodeStatus::kAbsurd);
+  EXPECT_EQ(status_of(documented_input_v2(0b111110).put(168, nan)), DecodeStatus::kNonFinite);
+  EXPECT_EQ(status_of(documented_input_v2(0b111110).put(176, -1e9)), DecodeStatus::kAbsurd);
+  // Not declared: garbage there is not read.
+  EXPECT_EQ(status_of(documented_input_v2(0b000110).put(152, nan).put(168, nan)),
+            DecodeStatus::kOk);
+  Bytes longer = documented_input_v2(0);
+  longer.data.push_back(0);
+  EXPECT_EQ(status_of(longer), DecodeStatus::kTooLong);
+  Bytes shorter = documented_input_v2(0);
+  shorter.data.pop_back();
+  EXPECT_EQ(status_of(shorter), DecodeStatus::kTooShort);
+  // 184 bytes saying version 1: a version 1 packet with 40 bytes too many.
+  EXPECT_EQ(status_of(documented_input_v2(0).put<std::uint16_t>(4, 1)), DecodeStatus::kTooLong);
+}
+
+TEST(NativeProtocol, EncodesVersion2AtTheDocumentedOffsets) {
+  native::InputPacket p;
+  p.sequence = 9;
+  p.sample.t = 1.5;
+  p.sample.velocity = {30.0, 1.0, 0.0};
+  p.sample.has_position = true;
+  p.sample.position = {-5.5, 7.25, 0.125};
+  p.sample.has_distance_travelled = true;
+  p.sample.distance_travelled = 42.5;
+  p.sample.lap_distance = 99.0;  // not declared: not sent
+  Bytes b(184);
+  native::encode_input(p, std::span<std::uint8_t, 184>(b.data.data(), 184));
+  EXPECT_EQ(std::string_view(reinterpret_cast<const char*>(b.data.data()), 4), "MPCI");
+  EXPECT_EQ(b.get<std::uint16_t>(4), 2);
+  EXPECT_EQ(b.get<std::uint16_t>(6), 0b101000);
+  EXPECT_EQ(b.get<std::uint32_t>(8), 9u);
+  EXPECT_EQ(b.get<double>(16), 1.5);
+  EXPECT_EQ(b.get<double>(72), 30.0);
+  EXPECT_EQ(b.get<double>(144), -5.5);
+  EXPECT_EQ(b.get<double>(152), 7.25);
+  EXPECT_EQ(b.get<double>(160), 0.125);
+  EXPECT_EQ(b.get<double>(168), 0.0);
+  EXPECT_EQ(b.get<double>(176), 42.5);
+  // Version 1 from the same sample: 144 bytes, version 1, no position flags.
+  Bytes v1(144);
+  native::encode_input(p, std::span<std::uint8_t, 144>(v1.data.data(), 144));
+  EXPECT_EQ(v1.get<std::uint16_t>(4), 1);
+  EXPECT_EQ(v1.get<std::uint16_t>(6), 0);
+}
+
 // Every reason, each leaving the caller's packet untouched.
 TEST(NativeProtocol, RejectsBadInputWithItsReasonAndLeavesTheOutputAlone) {
   auto status_of = [](const Bytes& b) {
@@ -111,7 +226,9 @@ TEST(NativeProtocol, RejectsBadInputWithItsReasonAndLeavesTheOutputAlone) {
   longer.data.push_back(0);
   EXPECT_EQ(status_of(longer), DecodeStatus::kTooLong);
   EXPECT_EQ(status_of(documented_input().text(0, "MPCO")), DecodeStatus::kBadMagic);
-  EXPECT_EQ(status_of(documented_input().put<std::uint16_t>(4, 2)), DecodeStatus::kBadVersion);
+  EXPECT_EQ(status_of(documented_input().put<std::uint16_t>(4, 3)), DecodeStatus::kBadVersion);
+  // Version 2 is 184 bytes: 144 saying version 2 is a truncated version 2 packet.
+  EXPECT_EQ(status_of(documented_input().put<std::uint16_t>(4, 2)), DecodeStatus::kTooShort);
   EXPECT_EQ(status_of(documented_input().put<std::uint16_t>(4, 0)), DecodeStatus::kBadVersion);
   EXPECT_EQ(status_of(documented_input().put(16, nan)), DecodeStatus::kNonFinite);
   EXPECT_EQ(status_of(documented_input().put(40, inf)), DecodeStatus::kNonFinite);

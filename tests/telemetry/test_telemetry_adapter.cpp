@@ -117,6 +117,26 @@ TEST(TorcsTelemetry, RejectsMalformedDatagrams) {
   EXPECT_EQ(decode_torcs_telemetry(spike.bytes().data, s), DecodeStatus::kAbsurd);
 }
 
+// The world position is columns 2-4 (bytes 4, 8, 12), in TORCS's world frame, which is ISO's.
+TEST(TorcsTelemetry, CarriesTheWorldPosition) {
+  Torcs p;
+  p["x"] = 602.75f;
+  p["y"] = -1167.5f;
+  p["z"] = 4.125f;
+  Bytes b = p.bytes();
+  EXPECT_EQ(b.get<float>(4), 602.75f);  // the documented offset, independently of the code
+  const VehicleSample s = decoded("torcs", b).vehicle;
+  EXPECT_TRUE(s.has_position);
+  EXPECT_EQ(s.position, Eigen::Vector3d(602.75, -1167.5, 4.125));
+  EXPECT_FALSE(s.has_lap_distance);  // the recorder sends none
+  // An absurd position is dropped, the motion kept (it was accepted before positions were read).
+  Torcs far;
+  far["x"] = 1e30f;
+  const VehicleSample f = decoded("torcs", far.bytes()).vehicle;
+  EXPECT_FALSE(f.has_position);
+  EXPECT_NEAR(f.specific_force.z(), kGravity, kTol);
+}
+
 // The recorded lap (data/), each row sent as the live datagram: the sample keeps the physics
 // of the lap (eq. 12 of the paper: lateral specific force ~ v_x r in steady cornering).
 TEST(TorcsTelemetry, RecordedLapAsLiveDatagramsKeepsItsPhysics) {
@@ -191,6 +211,41 @@ TEST(ForzaTelemetry, RaceOffIsPausedAndEveryVariantIsRead) {
   }
 }
 
+// The Dash tail (Turn 10's documentation): PositionX, Y, Z at its start and DistanceTraveled
+// 48 bytes on (after Speed, Power, Torque, TireTemp x4, Boost, Fuel); the tail starts at 232 in
+// FM7's 311-byte and FM2023's 331-byte packets, at 244 in Forza Horizon's 324-byte one.
+TEST(ForzaTelemetry, DashVariantsCarryTheWorldPositionAndDistance) {
+  struct Variant {
+    std::size_t size, tail;
+  };
+  for (const Variant v : {Variant{311, 232}, Variant{324, 244}, Variant{331, 232}}) {
+    // World X right, Y up, Z forward (left-handed) -> ISO x = Z, y = -X, z = Y.
+    Bytes b = forza(v.size)
+                  .put(v.tail, 3.5f)
+                  .put(v.tail + 4, 2.25f)
+                  .put(v.tail + 8, 100.5f)
+                  .put(v.tail + 48, 1234.5f);
+    const VehicleSample s = decoded("forza", b).vehicle;
+    EXPECT_TRUE(s.has_position) << v.size;
+    EXPECT_EQ(s.position, Eigen::Vector3d(100.5, -3.5, 2.25)) << v.size;
+    EXPECT_TRUE(s.has_distance_travelled) << v.size;
+    EXPECT_EQ(s.distance_travelled, 1234.5) << v.size;
+    EXPECT_FALSE(s.has_lap_distance) << v.size;  // DistanceTraveled counts on across laps
+  }
+  // The Sled packet has no tail.
+  const VehicleSample sled = decoded("forza", forza(232)).vehicle;
+  EXPECT_FALSE(sled.has_position);
+  EXPECT_FALSE(sled.has_distance_travelled);
+  // A NaN position or distance is dropped; the sample (motion) is kept as before.
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  const VehicleSample bad =
+      decoded("forza", forza(311).put(236, nan).put(280, nan).put(28, 2.0f)).vehicle;
+  EXPECT_FALSE(bad.has_position);
+  EXPECT_EQ(bad.position, Eigen::Vector3d::Zero());
+  EXPECT_FALSE(bad.has_distance_travelled);
+  EXPECT_NEAR(bad.specific_force.x(), 2.0, kTol);
+}
+
 TEST(ForzaTelemetry, RejectsMalformedDatagrams) {
   TelemetrySample s;
   EXPECT_EQ(decode_forza_telemetry(forza(231).data, s), DecodeStatus::kTooShort);
@@ -230,6 +285,17 @@ TEST(BeamngTelemetry, SignsOfAcceleratingTurningLeftAndNoseUp) {
   EXPECT_NEAR(n.specific_force.x(), kGravity * std::sin(0.1), kTol);
   EXPECT_LT(n.attitude.y(), 0.0);
   EXPECT_LT(n.angular_velocity.y(), 0.0);
+}
+
+// posX, posY, posZ at bytes 4, 8, 12 (motionSim.lua), world frame, z up.
+TEST(BeamngTelemetry, CarriesTheWorldPosition) {
+  const VehicleSample s =
+      decoded("beamng", beamng().put(4, -250.5f).put(8, 731.25f).put(12, 12.75f)).vehicle;
+  EXPECT_TRUE(s.has_position);
+  EXPECT_EQ(s.position, Eigen::Vector3d(-250.5, 731.25, 12.75));
+  EXPECT_FALSE(s.has_lap_distance);
+  const VehicleSample far = decoded("beamng", beamng().put(4, 3e38f)).vehicle;
+  EXPECT_FALSE(far.has_position);
 }
 
 TEST(BeamngTelemetry, RejectsMalformedDatagrams) {

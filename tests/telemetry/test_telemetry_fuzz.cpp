@@ -52,6 +52,10 @@ std::vector<Format> formats() {
   Bytes native(144);
   native.text(0, "MPCI").put<std::uint16_t>(4, 1).put<std::uint16_t>(6, 6).put(40, 9.81);
   f.push_back({"mpcue", &decode_native_telemetry, native.data});
+  Bytes native_v2(184);  // with a position, lap distance and distance travelled declared
+  native_v2.text(0, "MPCI").put<std::uint16_t>(4, 2).put<std::uint16_t>(6, 0b111110);
+  native_v2.put(40, 9.81).put(144, 100.0).put(168, 50.0).put(176, 500.0);
+  f.push_back({"mpcue v2", &decode_native_telemetry, native_v2.data});
   Bytes torcs(76);
   f.push_back({"torcs", &decode_torcs_telemetry, torcs.data});
   Bytes forza(324);

@@ -50,7 +50,8 @@ struct VehicleLog {
 /// validation, which replaces each by the channel's last finite value.
 void check_channel_coverage(const VehicleLog& log, std::string_view name_for_errors);
 
-/// Formats samples in mpcue's schema. The optional column groups (alpha_*, roll/pitch/yaw) are
+/// Formats samples in mpcue's schema. The optional column groups (alpha_*, roll/pitch/yaw,
+/// pos_*, lap_distance, distance_travelled) are
 /// written when the samples have them; they must then all have them (else
 /// std::invalid_argument), so that reading the text back gives the same samples, bit for bit.
 [[nodiscard]] std::string format_vehicle_log(std::span<const VehicleSample> samples);

@@ -53,8 +53,14 @@ struct SampleBounds {
   double max_tilt = std::numbers::pi;     ///< rad, |roll| and |pitch|
   double max_yaw = 1e4;                   ///< rad: some simulators do not wrap the heading
   double max_time = 1e9;                  ///< s, |t|
+  double max_position = 1e7;              ///< m per component of the world position (if present)
+  double max_distance = 1e8;              ///< m, |lap_distance| and |distance_travelled|
 };
 inline constexpr SampleBounds kSampleBounds{};
+
+/// Finite and within kSampleBounds.max_position: what an adapter whose packet always carries a
+/// position requires to flag it present (a bad one is dropped, the sample kept).
+[[nodiscard]] bool is_plausible_position(const Eigen::Vector3d& position) noexcept;
 
 /// kNonFinite, kAbsurd or kOk for a decoded sample (only the fields its flags declare valid).
 [[nodiscard]] DecodeStatus check_sample(const VehicleSample& s,

@@ -1,7 +1,8 @@
 #pragma once
-// mpcue's own UDP protocol, version 1 (docs/protocol.md): an input packet a vehicle simulation
-// sends (one VehicleSample), and an output packet mpcue sends to the platform's controller (pose,
-// per-axis velocity and acceleration, leg lengths, the start/park/stop state, status bits).
+// mpcue's own UDP protocol (docs/protocol.md): an input packet a vehicle simulation sends (one
+// VehicleSample; version 2 adds the position, version 1 is still accepted), and an output packet
+// mpcue sends to the platform's controller (pose, per-axis velocity and acceleration, leg lengths,
+// the start/park/stop state, status bits).
 //
 // Both are little-endian with fixed offsets (the kIn* / kOut* constants below are the
 // documentation's table), encoded and decoded field by field. Decoding and encoding are
@@ -20,7 +21,10 @@
 
 namespace mpcue::native {
 
+/// The output packet's version, and the input packet's oldest one (still accepted).
 inline constexpr std::uint16_t kProtocolVersion = 1;
+/// The input packet's newest version: version 1 followed by the position and the distances.
+inline constexpr std::uint16_t kInputVersion2 = 2;
 
 // ---- Input packet: simulator -> mpcue (144 bytes) ----
 inline constexpr std::array<std::uint8_t, 4> kInputMagic{'M', 'P', 'C', 'I'};
@@ -35,7 +39,12 @@ inline constexpr std::size_t kInAngularVelocity = 48;      // f64 x3 p q r, rad/
 inline constexpr std::size_t kInVelocity = 72;             // f64 x3, m/s, body axes
 inline constexpr std::size_t kInAngularAcceleration = 96;  // f64 x3, rad/s^2
 inline constexpr std::size_t kInAttitude = 120;            // f64 x3 roll pitch yaw, rad
-inline constexpr std::size_t kInputPacketSize = 144;
+inline constexpr std::size_t kInputPacketSize = 144;       // version 1
+// Version 2 appends (each read only if its flag is set, else taken as 0):
+inline constexpr std::size_t kInPosition = 144;           // f64 x3 world x y z, m (ISO axes)
+inline constexpr std::size_t kInLapDistance = 168;        // f64, m from the start/finish line
+inline constexpr std::size_t kInDistanceTravelled = 176;  // f64, m since the race start
+inline constexpr std::size_t kInputPacketSizeV2 = 184;
 
 /// Bits of the input flags field. Bits not listed are reserved: senders set them to 0 and v1
 /// receivers ignore them (so a v1 extension may use them without a version change).
@@ -43,6 +52,10 @@ enum InputFlags : std::uint16_t {
   kPaused = 1u << 0,
   kHasAttitude = 1u << 1,
   kHasAngularAcceleration = 1u << 2,
+  // Version 2 only (a version 1 packet's bits 3-5 are reserved and ignored):
+  kHasPosition = 1u << 3,
+  kHasLapDistance = 1u << 4,
+  kHasDistanceTravelled = 1u << 5,
 };
 
 struct InputPacket {
@@ -50,12 +63,20 @@ struct InputPacket {
   VehicleSample sample;
 };
 
-/// Always exactly kInputPacketSize bytes into `out`.
+/// Version 1: always exactly kInputPacketSize bytes into `out` (position and distances are not
+/// sent: a version 1 receiver would refuse the longer packet).
 void encode_input(const InputPacket& packet,
                   std::span<std::uint8_t, kInputPacketSize> out) noexcept;
 
-/// kOk and `out` filled, or the reason and `out` untouched. Checks, in this order: size, magic,
-/// version, finiteness, bounds (check_sample).
+/// Version 2: always exactly kInputPacketSizeV2 bytes into `out`, with the position and distances
+/// the sample has (has_position, has_lap_distance, has_distance_travelled).
+void encode_input(const InputPacket& packet,
+                  std::span<std::uint8_t, kInputPacketSizeV2> out) noexcept;
+
+/// Either version (its size is the version's: 144 or 184 bytes). kOk and `out` filled, or the
+/// reason and `out` untouched. Checks, in this order: size (below 144: kTooShort, above 184:
+/// kTooLong), magic, version (not 1 or 2: kBadVersion), the version's exact size, finiteness,
+/// bounds (check_sample).
 [[nodiscard]] DecodeStatus decode_input(std::span<const std::uint8_t> bytes,
                                         InputPacket& out) noexcept;
 
