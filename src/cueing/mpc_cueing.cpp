@@ -23,6 +23,8 @@ std::string_view to_string(ReferencePrediction p) noexcept {
       return "oracle";
     case ReferencePrediction::kVehicle:
       return "vehicle";
+    case ReferencePrediction::kTrack:
+      return "track";
   }
   return "?";
 }
@@ -32,8 +34,9 @@ ReferencePrediction reference_prediction_from_string(std::string_view name) {
   if (name == "decay") return ReferencePrediction::kDecay;
   if (name == "oracle") return ReferencePrediction::kOracle;
   if (name == "vehicle") return ReferencePrediction::kVehicle;
+  if (name == "track") return ReferencePrediction::kTrack;
   throw std::invalid_argument("unknown reference prediction '" + std::string(name) +
-                              "' (known: hold, decay, vehicle, oracle)");
+                              "' (known: hold, decay, vehicle, track, oracle)");
 }
 
 namespace {
@@ -213,6 +216,9 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     : parameters_(p), sample_time_(sample_time) {
   layout_ = mpc_stage_layout(p, sample_time);
   if (!(p.decay_time > 0.0)) throw std::invalid_argument("mpc: decay_time must be positive");
+  // The track preview's live guess is this MPC's own `decay`.
+  parameters_.track_preview.fallback_decay_time = p.decay_time;
+  if (p.prediction == ReferencePrediction::kTrack) validate(parameters_.track_preview);
   if (!(p.transient_time >= 0.0)) throw std::invalid_argument("mpc: transient_time must be >= 0");
   if (!(p.limit_margin >= 0.0 && p.limit_margin < 0.5))
     throw std::invalid_argument("mpc: limit_margin must be in [0, 0.5)");
@@ -365,6 +371,7 @@ void MpcCueing::predict_reference(const CueingReference& now) noexcept {
         break;
       case ReferencePrediction::kOracle:
       case ReferencePrediction::kVehicle:
+      case ReferencePrediction::kTrack:
         // The previewed future (true or predicted) where it is known, then held.
         reference_[k] = k - 1 < preview_.size() ? as_vector(preview_[k - 1]) : reference_[k - 1];
         break;

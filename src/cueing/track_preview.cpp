@@ -23,7 +23,7 @@ double finite_or_zero(double v) noexcept { return std::isfinite(v) ? v : 0.0; }
 void validate(const TrackPreviewSettings& s) {
   const auto positive = [](double v, const char* key) {
     if (!(std::isfinite(v) && v > 0.0))
-      throw std::invalid_argument(std::string("[track_preview] ") + key +
+      throw std::invalid_argument(std::string("[mpc.track_preview] ") + key +
                                   " must be a positive number");
   };
   positive(s.spacing, "spacing");
@@ -38,15 +38,15 @@ void validate(const TrackPreviewSettings& s) {
   positive(s.settle_time, "settle_time");
   positive(s.fallback_decay_time, "fallback_decay_time");
   if (!(std::isfinite(s.max_speed_ratio) && s.max_speed_ratio >= 1.0))
-    throw std::invalid_argument("[track_preview] max_speed_ratio must be at least 1");
+    throw std::invalid_argument("[mpc.track_preview] max_speed_ratio must be at least 1");
   if (s.max_heading_error >= 3.14159)
-    throw std::invalid_argument("[track_preview] max_heading_error must be below pi");
+    throw std::invalid_argument("[mpc.track_preview] max_heading_error must be below pi");
   if (s.max_lap_length / s.spacing > 1e7)
     throw std::invalid_argument(
-        "[track_preview] max_lap_length / spacing must be at most 1e7 points");
+        "[mpc.track_preview] max_lap_length / spacing must be at most 1e7 points");
   if (s.min_lap_length <= 2.0 * s.close_radius || s.min_lap_length > s.max_lap_length)
     throw std::invalid_argument(
-        "[track_preview] min_lap_length must exceed 2 close_radius and not max_lap_length");
+        "[mpc.track_preview] min_lap_length must exceed 2 close_radius and not max_lap_length");
 }
 
 TrackPreview::TrackPreview(const TrackPreviewSettings& settings, double sample_time)

@@ -4,12 +4,16 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <numbers>
 #include <random>
+#include <vector>
 
 #include "mpcue/cueing/classical_washout.hpp"
+#include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 
@@ -104,6 +108,106 @@ TEST(MotionCueingChain, AtRestTheCommandIsNeutral) {
   for (int k = 0; k < 100; ++k) tick = chain.tick(rest);
   for (const AxisState& a : tick.command.axes) EXPECT_EQ(a.position, 0.0);
   EXPECT_EQ(chain.limit_hits().ticks, 0u);
+}
+
+// An oval (200 m straights, 60 m half circles) driven at 30 m/s: the vehicle sample at distance s.
+VehicleSample oval_sample(double s, double t, bool with_position) {
+  constexpr double kStraight = 200.0, kRadius = 60.0, kSpeed = 30.0;
+  const double arc = std::numbers::pi * kRadius, lap = 2.0 * kStraight + 2.0 * arc;
+  s = std::fmod(s, lap);
+  double curvature = 0.0;
+  Eigen::Vector2d p;
+  if (s < kStraight) {
+    p = {s, 0.0};
+  } else if (s < kStraight + arc) {
+    const double a = (s - kStraight) / kRadius;
+    p = {kStraight + kRadius * std::sin(a), kRadius - kRadius * std::cos(a)};
+    curvature = 1.0 / kRadius;
+  } else if (s < 2.0 * kStraight + arc) {
+    p = {kStraight - (s - kStraight - arc), 2.0 * kRadius};
+  } else {
+    const double a = (s - 2.0 * kStraight - arc) / kRadius;
+    p = {-kRadius * std::sin(a), kRadius + kRadius * std::cos(a)};
+    curvature = 1.0 / kRadius;
+  }
+  // The curvature the driver steers ramps in over 20 m around each junction (as a clothoid
+  // would); the position stays the plain oval's, close enough to name the place.
+  const auto ramp = [](double d) { return std::clamp(0.5 + d / 20.0, 0.0, 1.0); };
+  const double junctions[] = {kStraight, kStraight + arc, 2.0 * kStraight + arc, lap};
+  curvature = (ramp(s - junctions[0]) - ramp(s - junctions[1]) + ramp(s - junctions[2]) -
+               ramp(s - junctions[3]) + ramp(s + lap - junctions[3])) /
+              kRadius;
+  VehicleSample v;
+  v.t = t;
+  v.velocity = {kSpeed, 0.0, 0.0};
+  v.specific_force = {0.0, kSpeed * kSpeed * curvature, kGravity};
+  v.angular_velocity = {0.0, 0.0, kSpeed * curvature};
+  v.position = {p.x(), p.y(), 0.0};
+  v.has_position = with_position;
+  return v;
+}
+
+MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformLimits& limits) {
+  MpcParameters m;
+  m.prediction = prediction;
+  return MotionCueingChain(InputLimits{}, PreprocessingParameters::side_slip(),
+                           std::make_unique<MpcCueing>(m, limits, kDt), limits, kDt);
+}
+
+TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
+  // The reference does not depend on the algorithm, so one run gives the true future of the
+  // other: from lap 2 on the lap memory's prediction must be near it, far nearer than `decay`'s.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  const double lap_time = (400.0 + 2.0 * std::numbers::pi * 60.0) / 30.0;
+  const int ticks = static_cast<int>(3.0 * lap_time / kDt);
+  std::vector<CueingReference> truth;
+  {
+    MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kDecay, limits);
+    for (int n = 0; n < ticks + 200; ++n)
+      truth.push_back(chain.tick(oval_sample(30.0 * kDt * n, n * kDt, true)).reference);
+  }
+  MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kTrack, limits);
+  ASSERT_NE(chain.track_preview(), nullptr);
+  double track_error = 0.0, decay_error = 0.0;
+  long count = 0;
+  for (int n = 0; n < ticks; ++n) {
+    const ChainTick& tick = chain.tick(oval_sample(30.0 * kDt * n, n * kDt, true));
+    expect_safe(limits, tick, n);
+    if (n * kDt < 2.0 * lap_time + 2.0) continue;
+    ASSERT_EQ(chain.track_preview()->state(), TrackPreviewState::kPreviewing) << n;
+    const std::span<const CueingReference> predicted = chain.prediction();
+    ASSERT_EQ(predicted.size(), 100u);  // the default 1 s horizon at 100 Hz
+    for (std::size_t k = 0; k < predicted.size(); ++k) {
+      const CueingReference& future = truth[static_cast<std::size_t>(n) + k + 1];
+      const double decayed = std::exp(-static_cast<double>(k + 1) * kDt / 0.5);
+      track_error += std::pow(predicted[k].specific_force.y() - future.specific_force.y(), 2);
+      decay_error +=
+          std::pow(tick.reference.specific_force.y() * decayed - future.specific_force.y(), 2);
+      ++count;
+    }
+  }
+  // RMS over every tick of lap 3 and every stage of the horizon, m/s^2. (The maximum is not a
+  // fair measure: the curvature steps where straight meets circle, and a step remembered 1 m
+  // apart is off by its whole height for a tick.)
+  track_error = std::sqrt(track_error / count);
+  decay_error = std::sqrt(decay_error / count);
+  EXPECT_GT(decay_error, 0.1);                // the guess is poor at a curve's entry and exit
+  EXPECT_LT(track_error, 0.1 * decay_error);  // the memory is not
+}
+
+TEST(MotionCueingChain, TrackPreviewWithoutPositionsIsTheDecayGuess) {
+  const PlatformLimits limits = platform_preset("generic-mid");
+  MotionCueingChain track = make_mpc_chain(ReferencePrediction::kTrack, limits);
+  MotionCueingChain decay = make_mpc_chain(ReferencePrediction::kDecay, limits);
+  for (int n = 0; n < 9000; ++n) {  // three laps, no position sent
+    const VehicleSample s = oval_sample(30.0 * kDt * n, n * kDt, false);
+    const ChainTick& a = track.tick(s);
+    const ChainTick& b = decay.tick(s);
+    for (int i = 0; i < kAxes; ++i)
+      ASSERT_NEAR(a.command.axes[i].position, b.command.axes[i].position, 1e-12) << n;
+  }
+  EXPECT_EQ(track.track_preview()->memory_points(), 0u);
+  EXPECT_FALSE(track.track_preview()->has_lap());
 }
 
 }  // namespace

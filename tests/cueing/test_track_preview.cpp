@@ -273,7 +273,7 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   };
   TrackPreviewSettings s;
   s.spacing = 0.0;
-  EXPECT_NE(message(s).find("[track_preview] spacing"), std::string::npos);
+  EXPECT_NE(message(s).find("[mpc.track_preview] spacing"), std::string::npos);
   s = {};
   s.match_radius = std::nan("");
   EXPECT_NE(message(s).find("match_radius"), std::string::npos);
@@ -284,7 +284,9 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   s.min_lap_length = 10.0;
   EXPECT_NE(message(s).find("min_lap_length"), std::string::npos);
   EXPECT_EQ(message(TrackPreviewSettings{}), "");
-  EXPECT_DOUBLE_EQ(TrackPreview::memory_bytes_per_km(TrackPreviewSettings{}), 80000.0);
+  s = {};
+  s.spacing = 2.0;  // 500 points of 80 bytes
+  EXPECT_DOUBLE_EQ(TrackPreview::memory_bytes_per_km(s), 40000.0);
 }
 
 }  // namespace

@@ -21,7 +21,8 @@ struct CueingReference {
   bool paused = false;
 };
 
-class SolverDiagnostics;  // solver_diagnostics.hpp
+class SolverDiagnostics;      // solver_diagnostics.hpp
+struct TrackPreviewSettings;  // track_preview.hpp
 
 class CueingAlgorithm {
  public:
@@ -42,6 +43,11 @@ class CueingAlgorithm {
   /// prediction (Preprocessor::predict). They arrive through preview() before step().
   [[nodiscard]] virtual std::size_t prediction_length() const noexcept { return 0; }
   [[nodiscard]] virtual double prediction_transient_time() const noexcept { return 0.0; }
+  /// The settings of a track preview (lap memory) the algorithm wants its prediction_length()
+  /// references from instead (the chain keeps the memory, track_preview.hpp); nullptr: none.
+  [[nodiscard]] virtual const TrackPreviewSettings* track_preview_settings() const noexcept {
+    return nullptr;
+  }
   /// The solver's diagnostics of an algorithm that solves optimisation problems (the MPC), so
   /// that runs and reports need not know the algorithm's type; nullptr for one that solves none
   /// (the washout). Valid as long as the algorithm.

@@ -5,11 +5,14 @@
 // This is the library call a simulator makes every control period.
 
 #include <memory>
+#include <optional>
+#include <span>
 #include <vector>
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/input_validation.hpp"
 #include "mpcue/cueing/preprocessing.hpp"
+#include "mpcue/cueing/track_preview.hpp"
 #include "mpcue/platform/final_limiter.hpp"
 
 namespace mpcue {
@@ -43,6 +46,13 @@ class MotionCueingChain {
   }
   [[nodiscard]] const LimitHits& limit_hits() const noexcept { return limiter_.hits(); }
   [[nodiscard]] const Preprocessor& preprocessor() const noexcept { return preprocessor_; }
+  /// The references predicted for the algorithm this tick (the vehicle or track prediction;
+  /// empty when the algorithm predicts for itself).
+  [[nodiscard]] std::span<const CueingReference> prediction() const noexcept { return prediction_; }
+  /// The lap memory, when the algorithm predicts by track preview (else nullptr).
+  [[nodiscard]] const TrackPreview* track_preview() const noexcept {
+    return track_ ? &*track_ : nullptr;
+  }
   [[nodiscard]] const CueingAlgorithm& algorithm() const noexcept { return *algorithm_; }
   [[nodiscard]] const PlatformLimits& platform() const noexcept { return limiter_.limits(); }
   [[nodiscard]] double sample_time() const noexcept { return sample_time_; }
@@ -54,6 +64,7 @@ class MotionCueingChain {
   std::unique_ptr<CueingAlgorithm> algorithm_;
   FinalLimiter limiter_;
   std::vector<CueingReference> prediction_;  ///< sized at set-up: no allocation in tick()
+  std::optional<TrackPreview> track_;        ///< the lap memory of a track-preview prediction
   ChainTick last_;
 };
 

@@ -15,6 +15,7 @@
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/solver_diagnostics.hpp"
+#include "mpcue/cueing/track_preview.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 
@@ -30,9 +31,13 @@ enum class ReferencePrediction {
   /// From the vehicle's own state (live): the centrifugal part and the course rate persist
   /// through the pre-processing filters, the side-slip transients decay (Preprocessor::predict).
   kVehicle,
+  /// Track preview (live): from the second lap on, what the reference did at the same place on
+  /// the last lap, time-warped to the current speed; `decay` where nothing is remembered (the
+  /// first lap, another line, no position). The chain keeps the lap memory (track_preview.hpp).
+  kTrack,
 };
 [[nodiscard]] std::string_view to_string(ReferencePrediction p) noexcept;
-/// "hold", "decay" or "oracle"; throws std::invalid_argument otherwise.
+/// "hold", "decay", "vehicle", "track" or "oracle"; throws std::invalid_argument otherwise.
 [[nodiscard]] ReferencePrediction reference_prediction_from_string(std::string_view name);
 
 /// Weights of one subsystem's cost (SI units squared in the denominators).
@@ -59,6 +64,8 @@ struct MpcParameters {
   ReferencePrediction prediction = ReferencePrediction::kDecay;
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
+  /// The lap memory of kTrack ([mpc.track_preview]); its live guess is `decay` with decay_time.
+  TrackPreviewSettings track_preview;
   std::string vestibular_model = "telban-cardullo";
   MpcWeights longitudinal{.perceived_force = 1.0,
                           .perceived_rate = 10.0,
@@ -151,9 +158,14 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   void track_actual(const PlatformCommand& command) noexcept override;
   [[nodiscard]] std::string_view name() const noexcept override { return "mpc"; }
   [[nodiscard]] std::size_t prediction_length() const noexcept override {
-    return parameters_.prediction == ReferencePrediction::kVehicle
+    return parameters_.prediction == ReferencePrediction::kVehicle ||
+                   parameters_.prediction == ReferencePrediction::kTrack
                ? static_cast<std::size_t>(layout_.horizon_periods)
                : 0;
+  }
+  [[nodiscard]] const TrackPreviewSettings* track_preview_settings() const noexcept override {
+    return parameters_.prediction == ReferencePrediction::kTrack ? &parameters_.track_preview
+                                                                 : nullptr;
   }
   [[nodiscard]] double prediction_transient_time() const noexcept override {
     return parameters_.transient_time;

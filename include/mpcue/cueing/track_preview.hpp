@@ -30,7 +30,7 @@
 namespace mpcue {
 
 struct TrackPreviewSettings {
-  double spacing = 1.0;              ///< m between remembered points
+  double spacing = 0.5;              ///< m between remembered points
   double max_lap_length = 25000.0;   ///< m: the longest lap remembered (sets the memory size)
   double match_radius = 6.0;         ///< m off the remembered line: farther, the drive departed
   double max_heading_error = 0.6;    ///< rad between the course and the line: more, departed
@@ -43,7 +43,7 @@ struct TrackPreviewSettings {
   double settle_time = 0.3;          ///< s: the current reference's offset from the memory fades
   double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
 };
-/// Throws std::invalid_argument naming the [track_preview] key of an invalid setting.
+/// Throws std::invalid_argument naming the [mpc.track_preview] key of an invalid setting.
 void validate(const TrackPreviewSettings& settings);
 
 enum class TrackPreviewState : std::uint8_t {
