@@ -473,6 +473,9 @@ int run_cli(int argc, char** argv) {
                         "s, then park and exit (default: run until a signal)");
   serve_cmd->add_option("--status-json", serve_options.status_json,
                         "JSON status lines, one a second, to this file (- for standard output)");
+  serve_cmd->add_option("--controller-output", serve_options.controller_output,
+                        "TOML file: frames for a motion controller (template or preset) over "
+                        "serial or UDP, besides the output packets (docs/controller-output.md)");
   serve_cmd->add_flag("--quiet,-q", serve_options.quiet, "no console status line");
   serve_cmd->add_flag("--realtime", serve_options.realtime,
                       "lock memory (mlockall) and run the loop under SCHED_FIFO; needs root or "

@@ -18,6 +18,7 @@
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/server/control_port.hpp"
+#include "mpcue/server/controller_output.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/output_link.hpp"
 #include "mpcue/server/real_time.hpp"
@@ -77,9 +78,15 @@ int serve(const ServeOptions& o) {
   const UdpEndpoint listen = endpoint(o.listen), send_to = endpoint(o.send);
   std::optional<std::uint32_t> source;
   if (!o.source.empty()) source = address(o.source);
-  MotionServer server(config, o.algorithm, resolve_platform_description(o.platform), o.server);
+  const PlatformDescription platform = resolve_platform_description(o.platform);
+  MotionServer server(config, o.algorithm, platform, o.server);
   TelemetryInput input = set_up("", [&] { return TelemetryInput(listen, source); });
   OutputLink output = set_up("", [&] { return OutputLink(send_to); });
+  std::optional<ControllerOutput> controller;
+  if (!o.controller_output.empty()) {
+    const ControllerOutputSettings settings = load_controller_output(o.controller_output);
+    set_up("", [&] { controller.emplace(settings, platform); });
+  }
   std::optional<ControlPort> control;
   if (!o.control.empty()) {
     const UdpEndpoint control_endpoint = endpoint(o.control);
@@ -108,6 +115,11 @@ int serve(const ServeOptions& o) {
         per_tick > 1 ? fmt::format(" at {:g} Hz", output_rate) : "", o.algorithm, o.rate,
         o.platform, control ? fmt::format(", control on {}", o.control) : "",
         o.realtime ? fmt::format(", SCHED_FIFO {}", o.realtime_priority) : "");
+  if (!o.quiet && controller)
+    std::cerr << fmt::format(
+        "mpcue serve: controller output: {}, a frame each {}\n", controller->description(),
+        controller->settings().every == ControllerOutputSettings::Every::kTick ? "control tick"
+                                                                               : "output packet");
 
   const double T = config.sample_time;
   LoopStatistics window(T), run(T);
@@ -118,13 +130,24 @@ int serve(const ServeOptions& o) {
   if (o.realtime)
     set_up("--realtime: ", [&] { enter_real_time({.priority = o.realtime_priority}); });
   const double start = monotonic_time();
-  const auto snapshot = [&server, &output, &control, start](double now, const LoopSummary& loop) {
+  // A frame to the controller; a serial error stops that output for good and, by default, parks
+  // the platform (docs/controller-output.md, "Safety").
+  const auto to_controller = [&controller, &server](const native::OutputPacket& p) {
+    if (controller->write(p) &&
+        controller->settings().on_error == ControllerOutputSettings::OnError::kPark)
+      server.request_park();
+  };
+  const bool controller_every_packet =
+      controller && controller->settings().every == ControllerOutputSettings::Every::kOutputPacket;
+  const auto snapshot = [&server, &output, &control, &controller, start](double now,
+                                                                         const LoopSummary& loop) {
     StatusSnapshot s;
     s.t = now - start;
     s.loop = loop;
     s.counters = server.counters();
     s.output = output.counters();
     if (control) s.control = control->counters();
+    if (controller) s.controller = controller->counters();
     s.state = server.state();
     s.input_stale = server.input_stale();
     return s;
@@ -141,8 +164,10 @@ int serve(const ServeOptions& o) {
       // Between control ticks: the last command carried forward to now.
       const double tau = wake - last_wake;
       if (tau < T) {
-        native::encode_output(server.extrapolate(wake - start, tau), packet);
+        const native::OutputPacket& between = server.extrapolate(wake - start, tau);
+        native::encode_output(between, packet);
         output.send(packet);
+        if (controller_every_packet) to_controller(between);
       }
       slot = (slot + 1) % per_tick;
       next += T_out;
@@ -169,6 +194,7 @@ int serve(const ServeOptions& o) {
     const double compute = monotonic_time() - t0;
     native::encode_output(out, packet);
     output.send(packet);
+    if (controller) to_controller(out);
     // Nothing reaches the platform: an error, not a silent run.
     if (output.counters().packets_sent == 0 && wake - start >= kSendGrace) break;
 
@@ -205,6 +231,13 @@ int serve(const ServeOptions& o) {
         fmt::format("serve: no output packet could be sent to {}: {} (all {} sends failed)",
                     to_string(send_to), std::strerror(sent.last_send_error), sent.send_errors));
   if (!o.quiet) std::cerr << "mpcue serve: whole run: " << status_line(summary);
+  if (controller && controller->counters().stopped)
+    throw std::runtime_error(fmt::format(
+        "serve: the controller output stopped after a serial error ({}) at frame {}{}",
+        std::strerror(controller->counters().stop_error), controller->counters().frames_sent,
+        controller->settings().on_error == ControllerOutputSettings::OnError::kPark
+            ? "; the platform was parked"
+            : ""));
   return 0;
 }
 

@@ -27,11 +27,13 @@ struct ServeOptions {
   std::vector<std::string> control_sources;
   std::string algorithm = "mpc";
   std::string platform = "generic-mid";
-  std::string config;          ///< TOML file (empty: defaults)
-  double rate = 100.0;         ///< Hz; must match the configuration's control period
-  double output_rate = 0.0;    ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
-  double duration = 0.0;       ///< s, then park and exit (0: until a signal or "quit")
-  std::string status_json;     ///< JSON status lines to this file ("-": standard output)
+  std::string config;        ///< TOML file (empty: defaults)
+  double rate = 100.0;       ///< Hz; must match the configuration's control period
+  double output_rate = 0.0;  ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
+  double duration = 0.0;     ///< s, then park and exit (0: until a signal or "quit")
+  std::string status_json;   ///< JSON status lines to this file ("-": standard output)
+  /// TOML file of an output to a motion controller (docs/controller-output.md; empty: none)
+  std::string controller_output;
   bool quiet = false;          ///< no console status line
   bool realtime = false;       ///< lock memory and run the loop under SCHED_FIFO
   int realtime_priority = 50;  ///< SCHED_FIFO priority, 1..99

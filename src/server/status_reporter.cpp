@@ -13,13 +13,13 @@ std::string status_line(const StatusSnapshot& s) {
   return fmt::format(
       "t {:7.1f} s  rate {:6.1f} Hz  tick median {:6.1f} us max {:7.1f} us  period p50 {:5.2f} "
       "p99 {:5.2f} max {:6.2f} ms  misses {}  packets {} ok {} rejected {} stale {} resync  "
-      "send errors {}{}{}  state {}{}\n",
+      "send errors {}{}{}{}  state {}{}\n",
       s.t, s.loop.rate, 1e6 * s.loop.compute_median, 1e6 * s.loop.compute_max,
       1e3 * s.loop.period_p50, 1e3 * s.loop.period_p99, 1e3 * s.loop.period_max, c.deadline_misses,
       c.decode.accepted(), c.decode.rejected(), c.stale_sequence, c.sequence_resyncs, o.send_errors,
       o.send_errors > 0 ? fmt::format(" ({})", std::strerror(o.last_send_error)) : "",
       s.control.refused > 0 ? fmt::format("  control refused {}", s.control.refused) : "",
-      to_string(s.state), s.input_stale ? " (no input)" : "");
+      controller_status(s.controller), to_string(s.state), s.input_stale ? " (no input)" : "");
 }
 
 std::string status_json(const StatusSnapshot& s, bool summary) {
@@ -38,6 +38,12 @@ std::string status_json(const StatusSnapshot& s, bool summary) {
       c.decode.rejected(), c.stale_sequence, c.sequence_resyncs, c.watchdog_trips,
       s.output.packets_sent, s.output.send_errors, s.control.accepted, s.control.refused,
       s.control.ignored, to_string(s.state), s.input_stale ? "true" : "false");
+  if (s.controller.enabled)
+    j += fmt::format(
+        ", \"controller_frames\": {}, \"controller_dropped\": {}, \"controller_errors\": {}, "
+        "\"controller_stopped\": {}",
+        s.controller.frames_sent, s.controller.frames_dropped, s.controller.send_errors,
+        s.controller.stopped ? "true" : "false");
   if (summary)
     j += fmt::format(", \"summary\": true, \"deadline_miss_rate\": {:.6f}",
                      s.loop.deadline_miss_rate());

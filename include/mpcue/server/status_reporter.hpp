@@ -12,6 +12,7 @@
 
 #include "mpcue/platform/motion_supervisor.hpp"
 #include "mpcue/server/control_port.hpp"
+#include "mpcue/server/controller_output.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/motion_server.hpp"
 #include "mpcue/server/output_link.hpp"
@@ -26,6 +27,7 @@ struct StatusSnapshot {
   ServerCounters counters;
   OutputCounters output;
   ControlCounters control;
+  ControllerCounters controller;  ///< all zero without --controller-output
   MotionState state = MotionState::kParked;
   bool input_stale = false;
 };
