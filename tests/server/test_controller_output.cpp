@@ -37,6 +37,7 @@ struct PseudoTerminal {
     if (master < 0 || ::grantpt(master) != 0 || ::unlockpt(master) != 0) std::abort();
     slave = ::ptsname(master);
     ::fcntl(master, F_SETFL, ::fcntl(master, F_GETFL) | O_NONBLOCK);
+    ::fcntl(master, F_SETFD, FD_CLOEXEC);
   }
   ~PseudoTerminal() { close(); }
   void close() {
