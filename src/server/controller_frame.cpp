@@ -132,6 +132,7 @@ std::optional<Source> source_named(std::string_view name) {
   }
   if (name == "seq") return Source{FieldSource::kSequence, 0};
   if (name == "state") return Source{FieldSource::kState, 0};
+  if (name == "t") return Source{FieldSource::kTime, 0};
   return std::nullopt;
 }
 
@@ -173,7 +174,7 @@ FrameStep compile_field(std::string_view body, std::size_t position,
   const std::optional<Source> source = source_named(name);
   if (!source)
     refuse(fmt::format("unknown field '{}' (leg1..leg6, x y z roll pitch yaw, vx vy vz vroll "
-                       "vpitch vyaw, seq, state)",
+                       "vpitch vyaw, seq, state, t)",
                        printable(name)),
            position, body);
   step.source = source->source;
@@ -216,6 +217,8 @@ FrameStep compile_field(std::string_view body, std::size_t position,
   if (scale && lo)
     refuse("give a range (NAME:LO:HI) or a scale (NAME*K), not both", position, body);
   if (!scale && !lo) refuse("needs a range (NAME:LO:HI) or a scale (NAME*K)", position, body);
+  if (step.source == FieldSource::kTime && lo)
+    refuse("t takes a scale (t*K), not a range", position, body);
   if (step.source == FieldSource::kLegLength && !platform.hexapod)
     refuse(fmt::format("'{}' needs a hexapod platform ('{}' is Cartesian)", name,
                        printable(platform.limits.name)),
@@ -275,6 +278,8 @@ double field_value(const FrameStep& s, const native::OutputPacket& p) noexcept {
       return p.pose.axes[i].position;
     case FieldSource::kAxisVelocity:
       return p.pose.axes[i].velocity;
+    case FieldSource::kTime:
+      return p.t;
     default:
       return 0.0;
   }
@@ -406,7 +411,7 @@ constexpr std::array<ControllerPreset, 3> kPresets{{
      "\\xFF\\xFFS", "\\xFF\\xFFE", 115200,
      "FlyPT Mover binary hexapod frame (Gabe-H/Simulator-Controller): six legs as 0..65535"},
     {"vr-head-pose",
-     "MPVR {seq} {x*1000000} {y*1000000} {z*1000000} {roll*1000000} {pitch*1000000} "
+     "MPVR {seq} {t*1000} {x*1000000} {y*1000000} {z*1000000} {roll*1000000} {pitch*1000000} "
      "{yaw*1000000} {state}\\n",
      "", "", 115200,
      "the pose at the driver's head for VR motion compensation: um and urad, text, one line"},

@@ -241,7 +241,8 @@ TEST(ControllerOutput, TheVrPresetSendsThePoseAtTheHeadInMicrometresAndMicroradi
   s.address = to_string(receiver.local_endpoint());
   ControllerOutput out(s, hexapod());
   std::mt19937 rng(9);
-  const native::OutputPacket p = random_packet(rng);
+  native::OutputPacket p = random_packet(rng);
+  p.t = 12.3456;
   EXPECT_FALSE(out.write(p));
   ASSERT_TRUE(receiver.wait_readable(1000));
   std::array<std::uint8_t, 256> b{};
@@ -249,11 +250,12 @@ TEST(ControllerOutput, TheVrPresetSendsThePoseAtTheHeadInMicrometresAndMicroradi
   const std::string line(reinterpret_cast<const char*>(b.data()), r.size);
   ASSERT_EQ(line.back(), '\n');
   char magic[8] = {};
-  long seq = -1, state = -1;
+  long seq = -1, state = -1, ms = -1;
   long v[6] = {};
-  ASSERT_EQ(std::sscanf(line.c_str(), "%4s %ld %ld %ld %ld %ld %ld %ld %ld", magic, &seq, &v[0],
-                        &v[1], &v[2], &v[3], &v[4], &v[5], &state),
-            9);
+  ASSERT_EQ(std::sscanf(line.c_str(), "%4s %ld %ld %ld %ld %ld %ld %ld %ld %ld", magic, &seq, &ms,
+                        &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &state),
+            10);
+  EXPECT_EQ(ms, 12346) << "t = 12.3456 s in ms";
   EXPECT_STREQ(magic, "MPVR");
   EXPECT_EQ(seq, 0);
   for (int a = 0; a < kAxes; ++a)
@@ -337,6 +339,7 @@ TEST(ControllerFrame, BadTemplatesAreRefusedWithOneLineNamingTheProblemAndWhere)
       {"", "no field"},
       {"A{leg1:0:4095}", "needs a hexapod platform", true},
       {"A{x:0:1:2:3}", "too many ':' parts"},
+      {"A{t:0:1000}", "t takes a scale"},
   };
   for (const Case& c : cases) {
     try {
@@ -377,8 +380,8 @@ std::int64_t decode_field(const std::vector<std::uint8_t>& bytes, const std::str
 }
 
 TEST(ControllerFrame, AnyValueHoweverHostileGivesFieldsInsideTheirIntegerRanges) {
-  const std::vector<std::string> names{"leg1", "leg4", "leg6", "x",     "z",   "yaw",
-                                       "vx",   "vyaw", "roll", "pitch", "seq", "state"};
+  const std::vector<std::string> names{"leg1", "leg4", "leg6",  "x",   "z",     "yaw", "vx",
+                                       "vyaw", "roll", "pitch", "seq", "state", "t"};
   const std::vector<std::pair<std::string, int>> encodings{
       {"dec", 0},   {"u8", 1},    {"i8", 1},    {"u16le", 2}, {"u16be", 2}, {"i16le", 2},
       {"i16be", 2}, {"u32le", 4}, {"u32be", 4}, {"i32le", 4}, {"i32be", 4}};
@@ -407,7 +410,7 @@ TEST(ControllerFrame, AnyValueHoweverHostileGivesFieldsInsideTheirIntegerRanges)
     if (count) {
       lo = 0;
       hi = encoding == "dec" ? std::numeric_limits<std::uint32_t>::max() : emax;
-    } else if (rng() % 2 == 0) {
+    } else if (rng() % 2 == 0 || name == "t") {
       body += "*" + std::to_string(std::uniform_real_distribution<double>(-1e6, 1e6)(rng));
     } else {
       std::uniform_int_distribution<std::int64_t> d(emin, emax);
@@ -426,6 +429,7 @@ TEST(ControllerFrame, AnyValueHoweverHostileGivesFieldsInsideTheirIntegerRanges)
       a.position = hostile[rng() % std::size(hostile)];
       a.velocity = hostile[rng() % std::size(hostile)];
     }
+    p.t = hostile[rng() % std::size(hostile)];
     p.state = static_cast<MotionState>(rng() % 6);
     std::array<std::uint8_t, kMaxControllerFrame> out{};
     const std::size_t n = program.format(p, static_cast<std::uint32_t>(rng()), out);

@@ -9,10 +9,11 @@
 //
 // A field is {NAME:LO:HI[:ENCODING]} (the quantity's physical range mapped linearly onto the
 // integers LO..HI, clamped) or {NAME*SCALE[:ENCODING]} (SCALE times the SI value, rounded and
-// clamped to the encoding's range); seq and state take no range. The template is compiled once,
-// at set-up, into a fixed program that a bad template never reaches (one line naming the problem
-// and its position); formatting a frame is then real-time: no allocation, no exceptions, no I/O,
-// into a fixed buffer, every field inside its integer range whatever the packet holds.
+// clamped to the encoding's range); seq and state take no range, t (the server's time) a scale. The
+// template is compiled once, at set-up, into a fixed program that a bad template never reaches (one
+// line naming the problem and its position); formatting a frame is then real-time: no allocation,
+// no exceptions, no I/O, into a fixed buffer, every field inside its integer range whatever the
+// packet holds.
 
 #include <array>
 #include <cstddef>
@@ -52,6 +53,7 @@ enum class FieldSource : std::uint8_t {
   kAxisVelocity,  ///< vx vy vz vroll vpitch vyaw: range +-the axis' velocity limit
   kSequence,      ///< seq: frames formatted since start, wrapping at the encoding's width
   kState,         ///< state: the motion state's wire number (native::WireMotionState)
+  kTime,          ///< t: the packet's server time, s (a scale only, e.g. {t*1000} in ms)
 };
 
 /// One compiled step: literal bytes or one field.
