@@ -84,6 +84,7 @@
 
 // config: TOML configuration and platform files
 #include "mpcue/config/configuration.hpp"
+#include "mpcue/config/controller_output_file.hpp"
 #include "mpcue/config/platform_file.hpp"
 
 // run: drives and the offline run
@@ -101,6 +102,8 @@
 
 // server: the real-time motion server
 #include "mpcue/server/control_port.hpp"
+#include "mpcue/server/controller_frame.hpp"
+#include "mpcue/server/controller_output.hpp"
 #include "mpcue/server/input_guards.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/motion_server.hpp"
