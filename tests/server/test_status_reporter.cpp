@@ -75,6 +75,28 @@ TEST(StatusReporter, TheSummaryCarriesItsMissRate) {
   EXPECT_NEAR(j["deadline_miss_rate"].get<double>(), 4.0 / 100.0, 1e-6);
 }
 
+TEST(StatusReporter, TheControllerOutputShowsOnlyWhenThereIsOneAndSaysWhenItStopped) {
+  StatusSnapshot s = example();
+  EXPECT_EQ(status_line(s).find("controller"), std::string::npos);
+  EXPECT_FALSE(nlohmann::json::parse(status_json(s, false)).contains("controller_frames"));
+  s.controller.enabled = true;
+  s.controller.frames_sent = 250;
+  s.controller.frames_dropped = 3;
+  EXPECT_NE(status_line(s).find("  controller 250 frames 3 dropped  state"), std::string::npos)
+      << status_line(s);
+  s.controller.stopped = true;
+  s.controller.stop_error = EIO;
+  EXPECT_NE(status_line(s).find("controller STOPPED (" + std::string(std::strerror(EIO)) +
+                                ") after 250 frames"),
+            std::string::npos)
+      << status_line(s);
+  const nlohmann::json j = nlohmann::json::parse(status_json(s, false));
+  EXPECT_EQ(j["controller_frames"].get<int>(), 250);
+  EXPECT_EQ(j["controller_dropped"].get<int>(), 3);
+  EXPECT_EQ(j["controller_errors"].get<int>(), 0);
+  EXPECT_TRUE(j["controller_stopped"].get<bool>());
+}
+
 TEST(StatusReporter, WithoutStreamsNothingIsWritten) {
   StatusReporter reporter(nullptr, nullptr);
   reporter.publish(example());  // must not crash on the writer thread
