@@ -30,6 +30,10 @@ find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
 find_package(PNG REQUIRED)
+# The live view's HTTP server (serve --http, docs/live-view.md): Debian's cpp-httplib, whose
+# pkg-config flags (its OpenSSL, zlib and Brotli switches) must match the library it was built as.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HTTPLIB REQUIRED IMPORTED_TARGET cpp-httplib)
 
 add_library(mpcue_warnings INTERFACE)
 target_compile_options(mpcue_warnings INTERFACE -Wall -Wextra -Wpedantic -Werror)
@@ -100,7 +104,7 @@ foreach(pair IN ITEMS "logs|fmt::fmt"
                       "config|tomlplusplus::tomlplusplus;fmt::fmt"
                       "run|fmt::fmt"
                       "report|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
-                      "server|fmt::fmt"
+                      "server|fmt::fmt;PkgConfig::HTTPLIB"
                       "app|fmt::fmt;CLI11::CLI11")
   string(REPLACE "|" ";" parts "${pair}")
   list(POP_FRONT parts stage)
@@ -109,6 +113,20 @@ foreach(pair IN ITEMS "logs|fmt::fmt"
     target_link_libraries(mpcue_${stage} PRIVATE ${parts})
   endif()
 endforeach()
+# The live view's page, embedded at build time (cmake/embed_live_view.cmake).
+set(MPCUE_LIVE_VIEW_SOURCES ${CMAKE_CURRENT_SOURCE_DIR}/src/server/live_view/index.html
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/server/live_view/live_view.js
+                            ${CMAKE_CURRENT_SOURCE_DIR}/src/server/live_view/live_view.css)
+set(MPCUE_LIVE_VIEW_HEADER ${CMAKE_CURRENT_BINARY_DIR}/generated/live_view_assets.hpp)
+add_custom_command(
+  OUTPUT ${MPCUE_LIVE_VIEW_HEADER}
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_CURRENT_SOURCE_DIR}/src/server/live_view
+          -DOUTPUT=${MPCUE_LIVE_VIEW_HEADER} -P ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_live_view.cmake
+  DEPENDS ${MPCUE_LIVE_VIEW_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/cmake/embed_live_view.cmake
+  COMMENT "Embedding the live view's page")
+target_sources(mpcue_server PRIVATE ${MPCUE_LIVE_VIEW_HEADER})
+target_include_directories(mpcue_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
+
 add_library(mpcue_all INTERFACE)
 target_link_libraries(mpcue_all INTERFACE mpcue_app)
 add_library(mpcue::mpcue ALIAS mpcue_all)

@@ -102,6 +102,8 @@
 // server: the real-time motion server
 #include "mpcue/server/control_port.hpp"
 #include "mpcue/server/input_guards.hpp"
+#include "mpcue/server/live_frame.hpp"
+#include "mpcue/server/live_view.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/motion_server.hpp"
 #include "mpcue/server/output_link.hpp"

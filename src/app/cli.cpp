@@ -474,6 +474,9 @@ int run_cli(int argc, char** argv) {
   serve_cmd->add_option("--status-json", serve_options.status_json,
                         "JSON status lines, one a second, to this file (- for standard output)");
   serve_cmd->add_flag("--quiet,-q", serve_options.quiet, "no console status line");
+  serve_cmd->add_option("--http", serve_options.http,
+                        "live view in a browser on [HOST:]PORT (HOST default 127.0.0.1; "
+                        "docs/live-view.md)");
   serve_cmd->add_flag("--realtime", serve_options.realtime,
                       "lock memory (mlockall) and run the loop under SCHED_FIFO; needs root or "
                       "CAP_SYS_NICE");

@@ -18,6 +18,8 @@
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/server/control_port.hpp"
+#include "mpcue/server/live_frame.hpp"
+#include "mpcue/server/live_view.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/output_link.hpp"
 #include "mpcue/server/real_time.hpp"
@@ -77,7 +79,8 @@ int serve(const ServeOptions& o) {
   const UdpEndpoint listen = endpoint(o.listen), send_to = endpoint(o.send);
   std::optional<std::uint32_t> source;
   if (!o.source.empty()) source = address(o.source);
-  MotionServer server(config, o.algorithm, resolve_platform_description(o.platform), o.server);
+  const PlatformDescription platform = resolve_platform_description(o.platform);
+  MotionServer server(config, o.algorithm, platform, o.server);
   TelemetryInput input = set_up("", [&] { return TelemetryInput(listen, source); });
   OutputLink output = set_up("", [&] { return OutputLink(send_to); });
   std::optional<ControlPort> control;
@@ -88,6 +91,18 @@ int serve(const ServeOptions& o) {
     set_up("", [&] { control.emplace(control_endpoint, allowed); });
   } else if (!o.control_sources.empty()) {
     throw std::invalid_argument("serve: --control-source needs --control");
+  }
+  // The live view: its HTTP threads start here, before --realtime, at normal priority.
+  std::optional<LiveFeed> live_feed;
+  OperatorMailbox live_commands;
+  std::optional<LiveViewServer> live_view;
+  if (!o.http.empty()) {
+    const LiveViewSettings http = set_up("", [&] { return parse_live_view_address(o.http); });
+    live_feed.emplace(config);
+    set_up("", [&] { live_view.emplace(http, platform, live_feed->channel(), live_commands); });
+    // Always printed (also with --quiet): the token is what lets a remote browser park the rig.
+    std::cerr << fmt::format("mpcue serve: live view on {}, control token {}\n", live_view->url(),
+                             live_view->token());
   }
   std::ofstream json_file;
   std::ostream* json = nullptr;
@@ -111,6 +126,7 @@ int serve(const ServeOptions& o) {
 
   const double T = config.sample_time;
   LoopStatistics window(T), run(T);
+  LoopSummary last_window;  // the last status window's, for the live view
   std::array<std::uint8_t, native::kOutputPacketSize> packet{};
   std::optional<StatusReporter> reporter;
   // Before --realtime: the reporter stays a normal thread.
@@ -151,14 +167,18 @@ int serve(const ServeOptions& o) {
     const bool missed = wake - next > 0.5 * T;  // started more than half a period late
     // Telemetry: everything waiting (bounded), every valid sample into the anti-alias filter.
     (void)input.read_into(server);
+    ControlRequest request;
     if (control) {
       // Every waiting datagram within a quarter period, so that no flood holds a command back.
-      const ControlRequest request = control->read(wake + 0.25 * T);
-      if (request.motion == ControlCommand::kEmergencyStop) server.emergency_stop();
-      if (request.motion == ControlCommand::kPark) server.request_park();
-      if (request.motion == ControlCommand::kResume) server.request_resume();
+      request = control->read(wake + 0.25 * T);
       if (request.quit) g_signalled.store(true);
     }
+    if (live_view) {  // the page's buttons: an atomic exchange, never a wait
+      request.motion = prevailing_command(request.motion, live_commands.take());
+    }
+    if (request.motion == ControlCommand::kEmergencyStop) server.emergency_stop();
+    if (request.motion == ControlCommand::kPark) server.request_park();
+    if (request.motion == ControlCommand::kResume) server.request_resume();
     if ((g_signalled.load() || (o.duration > 0.0 && wake - start >= o.duration)) && !quitting) {
       quitting = true;
       quit_started = wake;
@@ -176,8 +196,11 @@ int serve(const ServeOptions& o) {
     window.record(period, compute, missed);
     run.record(period, compute, missed);
     last_wake = wake;
+    if (live_feed)
+      live_feed->publish(server, out, output.counters(), {period, compute, last_window});
     if (wake - last_status >= 1.0) {
-      reporter->publish(snapshot(wake, window.summary(wake - last_status)));
+      last_window = window.summary(wake - last_status);
+      reporter->publish(snapshot(wake, last_window));
       window.clear();
       last_status = wake;
     }

@@ -3,8 +3,9 @@
 // simulator's telemetry, every valid sample anti-alias filtered to the control rate), a fixed-rate
 // tick on an absolute monotonic clock, UDP out (native output packets), a text control port
 // (commands from 127.0.0.1 or --control-source only; every waiting datagram read each tick, a stop
-// winning), a status line once a second and the same as JSON lines, a clean park on SIGINT/SIGTERM,
-// an error when no output packet can be sent. docs/protocol.md describes the packets.
+// winning), the live view's page and buttons (--http), a status line once a second and the same as
+// JSON lines, a clean park on SIGINT/SIGTERM, an error when no output packet can be sent.
+// docs/protocol.md describes the packets.
 //
 // The pieces are the server stage's (include/mpcue/server/: TelemetryInput, ControlPort,
 // OutputLink, StatusReporter, real_time.hpp); this command checks the options, wires them and
@@ -32,6 +33,7 @@ struct ServeOptions {
   double output_rate = 0.0;    ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
   double duration = 0.0;       ///< s, then park and exit (0: until a signal or "quit")
   std::string status_json;     ///< JSON status lines to this file ("-": standard output)
+  std::string http;            ///< live view on [HOST:]PORT (empty: none; docs/live-view.md)
   bool quiet = false;          ///< no console status line
   bool realtime = false;       ///< lock memory and run the loop under SCHED_FIFO
   int realtime_priority = 50;  ///< SCHED_FIFO priority, 1..99

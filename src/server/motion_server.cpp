@@ -109,6 +109,7 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
   }
   const ActuatorCommand& command =
       cued ? platform_.tick(&cued->command, cued->limited) : platform_.tick(nullptr);
+  cued_ = cued;
   out_ = native::make_output(++sequence_, t, command, state(), status);
   remember(command, status);
   return out_;

@@ -88,6 +88,11 @@ class MotionServer {
   [[nodiscard]] bool has_hexapod() const noexcept { return platform_.has_hexapod(); }
   [[nodiscard]] const ServerCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MotionCueingChain& chain() const noexcept { return chain_; }
+  /// What the cueing chain produced in the last tick, stage by stage; null when the chain did
+  /// not run in it (a hexapod starting, parking, parked or stopped). For the live view.
+  [[nodiscard]] const ChainTick* last_chain_tick() const noexcept { return cued_; }
+  /// The newest control-rate sample the intake gave (at rest before any arrived).
+  [[nodiscard]] const VehicleSample& last_sample() const noexcept { return last_sample_; }
   [[nodiscard]] double sample_time() const noexcept { return chain_.sample_time(); }
 
  private:
@@ -107,7 +112,8 @@ class MotionServer {
   bool parked_by_operator_ = false;
   bool stopped_ = false;  // emergency stop (Cartesian platforms: washed out and held)
   std::uint32_t sequence_ = 0;
-  ActuatorCommand last_command_;  // what the last tick sent, for extrapolate()
+  ActuatorCommand last_command_;     // what the last tick sent, for extrapolate()
+  const ChainTick* cued_ = nullptr;  // the chain's output in the last tick, if it ran
   MotionState last_state_ = MotionState::kParked;
   std::uint16_t last_status_ = 0;
   ServerCounters counters_;

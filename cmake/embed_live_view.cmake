@@ -1,0 +1,20 @@
+# Writes the live view's page, script and style sheet (src/server/live_view/) into one C++ header
+# of string_views (OUTPUT), so that `mpcue serve --http` serves them from memory wherever the
+# binary runs. Run by the build (CMakeLists.txt) whenever one of them changes.
+set(delimiter "mpcue_asset")
+set(text "// Generated from src/server/live_view/ by cmake/embed_live_view.cmake: do not edit.\n")
+string(APPEND text "#pragma once\n#include <string_view>\nnamespace mpcue::live_view_assets {\n")
+foreach(pair IN ITEMS "kIndexHtml|index.html" "kLiveViewJs|live_view.js" "kLiveViewCss|live_view.css")
+  string(REPLACE "|" ";" parts "${pair}")
+  list(GET parts 0 name)
+  list(GET parts 1 file)
+  file(READ "${SOURCE_DIR}/${file}" content)
+  string(FIND "${content}" ")${delimiter}\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${file} contains the raw-string delimiter )${delimiter}\"")
+  endif()
+  string(APPEND text "inline constexpr std::string_view ${name} = R\"${delimiter}(${content})${delimiter}\";\n")
+endforeach()
+string(APPEND text "}  // namespace mpcue::live_view_assets\n")
+file(WRITE "${OUTPUT}.tmp" "${text}")
+file(COPY_FILE "${OUTPUT}.tmp" "${OUTPUT}" ONLY_IF_DIFFERENT)
