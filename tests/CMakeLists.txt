@@ -67,6 +67,10 @@ if(TARGET test_app)
       MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
   endif()
 endif()
+# The live view's tests are cpp-httplib clients of it.
+if(TARGET test_server)
+  target_link_libraries(test_server PRIVATE PkgConfig::HTTPLIB)
+endif()
 # tests/run/test_drive.cpp runs the CLI once too.
 if(TARGET test_run)
   add_dependencies(test_run mpcue)
