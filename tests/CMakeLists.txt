@@ -71,6 +71,20 @@ endif()
 if(TARGET test_server)
   target_link_libraries(test_server PRIVATE PkgConfig::HTTPLIB)
 endif()
+# The live view in a real browser (tests/browser/live_view.test.mjs): Debian's chromium driven by
+# playwright-core (`npm ci` in tests/browser, which scripts/test.sh runs). It skips (exit 77),
+# saying why, without node, chromium or playwright-core; its screenshot is build/browser/.
+find_program(MPCUE_NODE node)
+if(MPCUE_NODE)
+  add_test(NAME LiveViewBrowser.PoseAndTracesMoveAndParkParks
+           COMMAND ${MPCUE_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/browser/live_view.test.mjs
+                   $<TARGET_FILE:mpcue> ${CMAKE_BINARY_DIR}/browser)
+else()
+  add_test(NAME LiveViewBrowser.PoseAndTracesMoveAndParkParks
+           COMMAND sh -c "echo 'SKIPPED: no node (apt-get install nodejs)'; exit 77")
+endif()
+set_tests_properties(LiveViewBrowser.PoseAndTracesMoveAndParkParks PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 240 LABELS browser)
 # tests/run/test_drive.cpp runs the CLI once too.
 if(TARGET test_run)
   add_dependencies(test_run mpcue)

@@ -112,7 +112,7 @@
     camera.up.set(0, 0, 1);  // ISO 8855: z up
     scene.add(new THREE.AmbientLight(0xffffff, 0.55));
     const sun = new THREE.DirectionalLight(0xffffff, 0.7); sun.position.set(2, 3, 5); scene.add(sun);
-    const grid = new THREE.GridHelper(4, 20, 0x33404d, 0x222a33); grid.rotation.x = Math.PI / 2; scene.add(grid);
+    const grid = new THREE.GridHelper(6, 30, 0x33404d, 0x222a33); grid.rotation.x = Math.PI / 2; scene.add(grid);
     scene.add(new THREE.AxesHelper(0.4));
     const v = { renderer, scene, camera, platform: p, legs: [] };
     const head = new THREE.Mesh(new THREE.SphereGeometry(0.035, 16, 12), new THREE.MeshLambertMaterial({ color: 0xffd54f }));
@@ -136,8 +136,10 @@
         const leg = new THREE.Mesh(new THREE.CylinderGeometry(0.018, 0.018, 1, 10), new THREE.MeshLambertMaterial({ color: 0x3cb44b }));
         scene.add(leg); v.legs.push(leg);
       }
-      camera.position.set(-2.2, -2.0, 1.6 + v.m0.z);
-      v.target = new THREE.Vector3(0, 0, v.m0.z * 0.6);
+      // Far enough to see the whole base, from behind and to the right of the driver.
+      const r = Math.max(0.4, ...hx.base_joints.map((b) => Math.hypot(b[0], b[1])));
+      camera.position.set(-3.0 * r, -2.7 * r, v.m0.z + 1.6 * r);
+      v.target = new THREE.Vector3(0, 0, v.m0.z * 0.5);
     } else {
       // A Cartesian platform: its box of positions around the neutral head point, and the pose.
       const a = p.axes;
