@@ -20,6 +20,9 @@ packages=(
 )
 # Octave (its exact active-set qp) is the independent oracle of the solver tests.
 packages+=(octave)
+# The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and
+# the browser its test drives (tests/browser/, playwright-core from npm).
+packages+=(libcpp-httplib-dev libjs-three chromium)
 missing_of() {
   local p
   for p in "$@"; do
@@ -38,6 +41,12 @@ mapfile -t missing < <(missing_of "${packages[@]}")
 if [ ${#missing[@]} -gt 0 ]; then
   echo "mpcue: installing ${missing[*]}" >&2
   apt_install "${missing[@]}"
+fi
+# node and npm for the browser test: Debian's, unless some node (>= 20, what playwright-core
+# needs) is already there.
+if ! command -v node >/dev/null || ! command -v npm >/dev/null; then
+  echo "mpcue: installing nodejs npm (for the browser test)" >&2
+  apt_install nodejs npm
 fi
 if [ $with_torcs -eq 1 ] && [ -n "$(missing_of torcs)" ]; then
   echo "mpcue: installing torcs (for the live end-to-end test)" >&2

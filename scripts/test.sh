@@ -7,6 +7,9 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 ./scripts/install-deps.sh --with-torcs
 jobs=${MPCUE_JOBS:-2}
+# The browser test's npm packages (tests/browser/package-lock.json; no browser download: it
+# drives Debian's chromium).
+npm ci --prefix tests/browser --no-audit --no-fund >/dev/null
 
 echo "== Release build and tests"
 cmake -S . -B build -DCMAKE_BUILD_TYPE=Release >/dev/null

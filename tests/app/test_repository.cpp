@@ -18,7 +18,8 @@ namespace fs = std::filesystem;
 
 const fs::path kRoot = MPCUE_SOURCE_DIR;
 
-// What a clone holds of its own (build folders and git's store are not the project's text).
+// What a clone holds of its own (build folders, git's store and npm's packages are not the
+// project's text).
 const std::vector<std::string> kTopLevel = {
     "src",      "include", "tests",  "bench", "scripts",   "docs",           "fuzz",
     "examples", "tools",   "config", "data",  "README.md", "CMakeLists.txt", ".clang-format"};
@@ -35,7 +36,15 @@ std::vector<fs::path> project_text_files() {
   for (const std::string& name : kTopLevel) {
     const fs::path top = kRoot / name;
     if (fs::is_directory(top)) {
-      for (const auto& entry : fs::recursive_directory_iterator(top)) consider(entry.path());
+      // The browser test's npm packages (npm ci, tests/browser/) are not the project's text.
+      for (auto it = fs::recursive_directory_iterator(top);
+           it != fs::recursive_directory_iterator(); ++it) {
+        if (it->is_directory() && it->path().filename() == "node_modules") {
+          it.disable_recursion_pending();
+          continue;
+        }
+        consider(it->path());
+      }
     } else {
       consider(top);
     }

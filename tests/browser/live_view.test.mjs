@@ -31,8 +31,8 @@ if (!fs.existsSync(chromiumPath)) skip(`no ${chromiumPath} (apt-get install chro
 let chromium;
 try {
   ({ chromium } = await import('playwright-core'));
-} catch {
-  skip(`playwright-core is not installed (npm ci in ${here})`);
+} catch (e) {
+  skip(`playwright-core cannot be loaded (${e.code || e.message}): npm ci in ${here}`);
 }
 
 const checks = [];
