@@ -341,7 +341,8 @@ TEST(Serve, BadOptionsGiveAClearError) {
        {"--listen nowhere", "--listen 127.0.0.1:99999", "--rate 0", "--format carrier-pigeon",
         "--platform no-such-rig", "--output-rate 150", "--output-rate 4000", "--pause-after -1",
         "--pause-after 9", "--control-source 127.0.0.2",
-        "--control 127.0.0.1:45999 --control-source nowhere"}) {
+        "--control 127.0.0.1:45999 --control-source nowhere", "--http nowhere:80",
+        "--http 127.0.0.1:99999", "--http 8080x"}) {
     const cli_test::Outcome run = cli_test::run("serve --duration 0.1 " + args);
     EXPECT_NE(run.exit_code, 0) << args;
     EXPECT_NE(run.output.find("error"), std::string::npos) << args << ": " << run.output;
