@@ -177,6 +177,7 @@ struct LiveViewServer::Impl {
     http.set_keep_alive_timeout(2);
     http.set_read_timeout(5);
     http.set_write_timeout(2);
+    http.set_payload_max_length(4096);  // the buttons send no body: nothing large is read
     routes();
     bound_port = s.port == 0 ? http.bind_to_any_port(s.host) : s.port;
     if (bound_port <= 0 || (s.port != 0 && !http.bind_to_port(s.host, s.port)))
@@ -201,7 +202,12 @@ struct LiveViewServer::Impl {
     const std::string given = req.has_header("X-Mpcue-Token")
                                   ? req.get_header_value("X-Mpcue-Token")
                                   : req.get_param_value("token");
-    return given == token;
+    // Compared in a time that does not depend on where the first difference is.
+    if (given.size() != token.size()) return false;
+    unsigned char difference = 0;
+    for (std::size_t i = 0; i < token.size(); ++i)
+      difference |= static_cast<unsigned char>(given[i] ^ token[i]);
+    return difference == 0;
   }
 
   void routes() {

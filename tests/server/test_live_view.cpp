@@ -271,9 +271,11 @@ TEST_F(LiveViewHttp, ParkAndResumeNeedTheTokenAndAStopAlwaysWorks) {
     const auto refused = c.Post(path, "", "text/plain");
     ASSERT_TRUE(refused);
     EXPECT_EQ(refused->status, 403) << path;
-    const auto wrong = c.Post(path, {{"X-Mpcue-Token", "open"}}, "", "text/plain");
-    ASSERT_TRUE(wrong);
-    EXPECT_EQ(wrong->status, 403) << path;
+    for (const char* guess : {"open", "sesamf", "SESAME"}) {
+      const auto wrong = c.Post(path, {{"X-Mpcue-Token", guess}}, "", "text/plain");
+      ASSERT_TRUE(wrong);
+      EXPECT_EQ(wrong->status, 403) << path << " " << guess;
+    }
   }
   EXPECT_EQ(mailbox.take(), ControlCommand::kNone);  // nothing reached the loop
 
