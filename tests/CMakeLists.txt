@@ -68,9 +68,11 @@ if(TARGET test_app)
   endif()
 endif()
 # The live view's tests are cpp-httplib clients of it.
-if(TARGET test_server)
-  target_link_libraries(test_server PRIVATE PkgConfig::HTTPLIB)
-endif()
+foreach(t IN ITEMS test_server test_app)
+  if(TARGET ${t})
+    target_link_libraries(${t} PRIVATE PkgConfig::HTTPLIB)
+  endif()
+endforeach()
 # The live view in a real browser (tests/browser/live_view.test.mjs): Debian's chromium driven by
 # playwright-core (`npm ci` in tests/browser, which scripts/test.sh runs). It skips (exit 77),
 # saying why, without node, chromium or playwright-core; its screenshot is build/browser/.

@@ -1,7 +1,8 @@
 // `mpcue serve` end to end over real UDP sockets on loopback: this test plays the simulator (a
 // left turn at 100 Hz with lost, duplicated and garbage datagrams) and the platform controller
 // (it receives the output packets). Checks: the rate, every output finite and inside the
-// limits, the cue's sign, the status stream, and the clean park at the end.
+// limits, the cue's sign, the status stream, and the clean park at the end; the live view's
+// buttons (--http) against the real loop.
 #include <unistd.h>
 
 #include <gtest/gtest.h>
@@ -28,6 +29,9 @@
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
+// After Eigen: the resolver header cpp-httplib includes defines the macro `_res`, a parameter
+// name in Eigen's products.
+#include <httplib.h>
 
 namespace mpcue {
 namespace {
@@ -261,6 +265,61 @@ TEST(Serve, StopActsWithinATickUnderAControlFloodAndForeignCommandsAreRefused) {
   EXPECT_TRUE(last.value("summary", false)) << last.dump();
   EXPECT_EQ(last["control_refused"].get<int>(), 2);  // the foreign resume and quit
   EXPECT_GT(last["control_ignored"].get<int>(), 6000);
+}
+
+// Issue 16: the live view's buttons reach the loop of the real command. Park without the token is
+// refused (the rig keeps cueing), a stop without one acts within a few ticks.
+TEST(Serve, TheLiveViewStopsWithoutTheTokenAndRefusesItsParkWithout) {
+  const int base = 38000 + static_cast<int>(getpid() % 10000);
+  const int telemetry_port = base, output_port = base + 1, http_port = base + 2;
+  const int control_port = base + 3;
+  const UdpSocket receiver = udp_socket(output_port);
+  const UdpSocket simulator = udp_socket(0);
+  std::vector<native::OutputPacket> outputs;
+  std::uint32_t stop_after = 0;
+  int park_status = 0, stop_status = 0;
+  {
+    const cli_test::BackgroundCommand server(fmt::format(
+        "{} serve --listen 127.0.0.1:{} --send 127.0.0.1:{} --http 127.0.0.1:{} --control "
+        "127.0.0.1:{} --algorithm washout --platform generic-hexapod --duration 20 --quiet",
+        MPCUE_CLI_PATH, telemetry_port, output_port, http_port, control_port));
+    ASSERT_TRUE(wait_for_first_output(receiver, outputs)) << server.output();
+    httplib::Client http("127.0.0.1", http_port);
+    http.set_read_timeout(5);
+    int k = 0;
+    const auto feed_until = [&](auto done, int max_ticks) {
+      for (int i = 0; i < max_ticks && !done(); ++i, ++k) {
+        send_to(simulator, telemetry_port, left_turn_packet(k));
+        drain(receiver, outputs);
+        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+      }
+    };
+    feed_until([&] { return !outputs.empty() && outputs.back().state == MotionState::kCueing; },
+               3000);
+    ASSERT_EQ(outputs.back().state, MotionState::kCueing);
+    const auto park = http.Post("/api/park", "", "text/plain");
+    ASSERT_TRUE(park);
+    park_status = park->status;
+    feed_until([] { return false; }, 30);  // 0.3 s: still cueing
+    EXPECT_EQ(outputs.back().state, MotionState::kCueing);
+    stop_after = outputs.back().sequence;
+    const auto stop = http.Post("/api/stop", "", "text/plain");
+    ASSERT_TRUE(stop);
+    stop_status = stop->status;
+    feed_until([] { return false; }, 30);
+    loopback::send_text(control_port, "quit");
+    receive_until_exit(server, receiver, outputs);
+  }
+  EXPECT_EQ(park_status, 403);
+  EXPECT_EQ(stop_status, 200);
+  std::uint32_t first_stopped = 0;
+  for (const native::OutputPacket& p : outputs)
+    if (first_stopped == 0 &&
+        (p.state == MotionState::kEmergencyStop || p.state == MotionState::kStopped))
+      first_stopped = p.sequence;
+  ASSERT_GT(first_stopped, 0u) << "the stop never acted";
+  // The POST returns once the mailbox has it; the loop takes it at its next tick.
+  EXPECT_LE(first_stopped, stop_after + 10);
 }
 
 // Issue 9, item 10: a destination no packet can reach (broadcast without permission: every
