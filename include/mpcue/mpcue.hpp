@@ -105,6 +105,8 @@
 #include "mpcue/server/controller_frame.hpp"
 #include "mpcue/server/controller_output.hpp"
 #include "mpcue/server/input_guards.hpp"
+#include "mpcue/server/live_frame.hpp"
+#include "mpcue/server/live_view.hpp"
 #include "mpcue/server/loop_statistics.hpp"
 #include "mpcue/server/motion_server.hpp"
 #include "mpcue/server/output_link.hpp"
