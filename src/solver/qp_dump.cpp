@@ -17,6 +17,8 @@ namespace {
 
 constexpr const char* kMagic = "mpcue_qp";
 constexpr int kVersion = 1;
+// Version 2: every stage carries its own A, B, Q, S, R (stage-varying problems).
+constexpr int kVersionStageVarying = 2;
 
 std::string num(double v) {
   if (std::isnan(v)) return "nan";
@@ -118,7 +120,8 @@ void write_qp_dump(std::ostream& os, const QpDump& dump) {
   const StageData& s = dump.stage;
   const int N = dump.horizon;
   os << "# mpcue LQ optimal-control QP (docs/solver.md)\n";
-  os << kMagic << ' ' << kVersion << '\n';
+  const bool varying = d.time_varying();
+  os << kMagic << ' ' << (varying ? kVersionStageVarying : kVersion) << '\n';
   if (!dump.name.empty()) os << "# name: " << dump.name << '\n';
   os << "nx " << d.nx() << "\nnu " << d.nu() << "\nN " << N << "\nnbx " << d.nbx() << "\nng "
      << d.ng() << '\n';
@@ -145,6 +148,14 @@ void write_qp_dump(std::ostream& os, const QpDump& dump) {
     write_row(os, "ubx", s.ubx[k]);
     write_row(os, "lg", s.lg[k]);
     write_row(os, "ug", s.ug[k]);
+    if (varying) {
+      const LqStageModel m = d.at(k);
+      write_matrix(os, "A", m.A);
+      write_matrix(os, "B", m.B);
+      write_matrix(os, "Q", m.Q);
+      write_matrix(os, "S", m.S);
+      write_matrix(os, "R", m.R);
+    }
   }
   os << "terminal\n";
   write_row(os, "p", s.p);
@@ -178,7 +189,8 @@ QpDump read_qp_dump(std::istream& is) {
   Tokens tk(is);
   tk.expect(kMagic);
   const int version = tk.integer();
-  if (version != kVersion) tk.fail("unsupported version " + std::to_string(version));
+  if (version != kVersion && version != kVersionStageVarying)
+    tk.fail("unsupported version " + std::to_string(version));
   QpDump dump;
   tk.expect("nx");
   const int nx = tk.integer();
@@ -219,6 +231,16 @@ QpDump read_qp_dump(std::istream& is) {
     s.ubx[k] = tk.row("ubx", nbx);
     s.lg[k] = tk.row("lg", ng);
     s.ug[k] = tk.row("ug", ng);
+    if (version == kVersionStageVarying) {
+      LqStageModel m;
+      m.A = tk.matrix("A", nx, nx);
+      m.B = tk.matrix("B", nx, nu);
+      m.Q = tk.matrix("Q", nx, nx);
+      m.S = tk.matrix("S", nx, nu);
+      m.R = tk.matrix("R", nu, nu);
+      d.stage_models.push_back(std::move(m));
+      d.stage_model.push_back(k);
+    }
   }
   tk.expect("terminal");
   s.p = tk.row("p", nx);

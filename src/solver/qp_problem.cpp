@@ -45,6 +45,34 @@ void LqProblemData::validate() const {
   if (!symmetric(Q) || !symmetric(R) || !symmetric(P)) fail("Q, R and P must be symmetric");
   Eigen::LLT<Eigen::MatrixXd> llt(R);
   if (llt.info() != Eigen::Success) fail("R must be positive definite");
+  for (std::size_t i = 0; i < stage_models.size(); ++i) {
+    const LqStageModel& s = stage_models[i];
+    const std::string which = "stage_models[" + std::to_string(i) + "]: ";
+    if (s.A.rows() != n || s.A.cols() != n || s.B.rows() != n || s.B.cols() != m ||
+        s.Q.rows() != n || s.Q.cols() != n || s.S.rows() != n || s.S.cols() != m ||
+        s.R.rows() != m || s.R.cols() != m)
+      fail(which + "sizes differ from A, B, Q, S, R");
+    if (!(s.A.allFinite() && s.B.allFinite() && s.Q.allFinite() && s.S.allFinite() &&
+          s.R.allFinite()))
+      fail(which + "non-finite entries");
+    if (!symmetric(s.Q) || !symmetric(s.R)) fail(which + "Q and R must be symmetric");
+    Eigen::LLT<Eigen::MatrixXd> llt_k(s.R);
+    if (llt_k.info() != Eigen::Success) fail(which + "R must be positive definite");
+  }
+  for (int i : stage_model)
+    if (i < 0 || i >= static_cast<int>(stage_models.size())) fail("stage_model entry out of range");
+}
+
+void LqProblemData::validate(int horizon) const {
+  validate();
+  if (!stage_model.empty() && static_cast<int>(stage_model.size()) != horizon)
+    throw std::invalid_argument("LqProblemData: stage_model must have one entry per stage (" +
+                                std::to_string(horizon) + ")");
+}
+
+LqStageModel LqProblemData::at(int k) const {
+  if (stage_model.empty()) return {A, B, Q, S, R};
+  return stage_models[static_cast<std::size_t>(stage_model[static_cast<std::size_t>(k)])];
 }
 
 StageData make_stage_data(const LqProblemData& data, int horizon) {
@@ -69,7 +97,14 @@ double evaluate_objective(const LqProblemData& d, const StageData& s,
   const int horizon = static_cast<int>(u.size());
   double J = 0.0;
   for (int k = 0; k < horizon; ++k) {
-    J += 0.5 * x[k].dot(d.Q * x[k]) + x[k].dot(d.S * u[k]) + 0.5 * u[k].dot(d.R * u[k]) +
+    const bool own = d.time_varying();
+    const LqStageModel* m =
+        own ? &d.stage_models[static_cast<std::size_t>(d.stage_model[static_cast<std::size_t>(k)])]
+            : nullptr;
+    const Eigen::MatrixXd& Q = own ? m->Q : d.Q;
+    const Eigen::MatrixXd& S = own ? m->S : d.S;
+    const Eigen::MatrixXd& R = own ? m->R : d.R;
+    J += 0.5 * x[k].dot(Q * x[k]) + x[k].dot(S * u[k]) + 0.5 * u[k].dot(R * u[k]) +
          s.q[k].dot(x[k]) + s.r[k].dot(u[k]);
   }
   J += 0.5 * x[horizon].dot(d.P * x[horizon]) + s.p.dot(x[horizon]);

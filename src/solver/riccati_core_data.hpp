@@ -91,19 +91,28 @@ class Core final : public CoreBase {
   // Per-stage offsets of the one-sided rows inside a stage block of nc slots.
   int off_lu, off_uu, off_lx, off_ux, off_lg, off_ug;
 
-  // Time-invariant data in fixed-size (or fixed-capacity) form.
-  MatXX A, Q, P;
-  MatXU B, S;
-  MatUX St;  // S'
-  MatUU R;
+  // One stage's dynamics and cost in fixed-size (or fixed-capacity) form.
+  struct StageModel {
+    MatXX A, Q;
+    MatXU B, S;
+    MatUX St;  // S'
+    MatUU R;
+    MatXZ BA;  // [B A]
+    // Explicit column-major transposes: Eigen's coefficient-based products vectorise along the
+    // columns of the left factor, so A'v, B'v and [B A]'M are cheaper with A', B', [B A]' stored.
+    MatXX At;
+    MatUX Bt;
+    MatZX BAt;
+    MatZZ Hcost;  // [R S'; S Q]
+  };
+  // The distinct stage models (one if time-invariant) and the model of each stage k = 0..N-1.
+  std::vector<StageModel> models;
+  std::vector<int> model_of;
+  [[nodiscard]] const StageModel& at(int k) const {
+    return models[static_cast<std::size_t>(model_of[static_cast<std::size_t>(k)])];
+  }
+  MatXX P;
   VecX c;
-  MatXZ BA;  // [B A]
-  // Explicit column-major transposes: Eigen's coefficient-based products vectorise along the
-  // columns of the left factor, so A'v, B'v and [B A]'M are cheaper with A', B', [B A]' stored.
-  MatXX At;
-  MatUX Bt;
-  MatZX BAt;
-  MatZZ Hcost;  // [R S'; S Q]
   MatGX Cg;
   MatGU Dg;
   std::vector<int> idxbx;
@@ -198,25 +207,36 @@ Core<NX, NU>::Core(const LqProblemData& d, int horizon) {
   off_lg = 2 * nu + 2 * nbx;
   off_ug = 2 * nu + 2 * nbx + ng;
 
-  A = d.A;
-  Q = d.Q;
   P = d.P;
-  B = d.B;
-  S = d.S;
-  St = d.S.transpose();
-  R = d.R;
   c = d.c;
-  BA.resize(nx, nu + nx);
-  BA.leftCols(nu) = d.B;
-  BA.rightCols(nx) = d.A;
-  At = d.A.transpose();
-  Bt = d.B.transpose();
-  BAt = BA.transpose();
-  Hcost.resize(nu + nx, nu + nx);
-  Hcost.topLeftCorner(nu, nu) = d.R;
-  Hcost.topRightCorner(nu, nx) = d.S.transpose();
-  Hcost.bottomLeftCorner(nx, nu) = d.S;
-  Hcost.bottomRightCorner(nx, nx) = d.Q;
+  const auto stage_model = [this](const LqStageModel& sm) {
+    StageModel m;
+    m.A = sm.A;
+    m.Q = sm.Q;
+    m.B = sm.B;
+    m.S = sm.S;
+    m.St = sm.S.transpose();
+    m.R = sm.R;
+    m.BA.resize(nx, nu + nx);
+    m.BA.leftCols(nu) = sm.B;
+    m.BA.rightCols(nx) = sm.A;
+    m.At = sm.A.transpose();
+    m.Bt = sm.B.transpose();
+    m.BAt = m.BA.transpose();
+    m.Hcost.resize(nu + nx, nu + nx);
+    m.Hcost.topLeftCorner(nu, nu) = sm.R;
+    m.Hcost.topRightCorner(nu, nx) = sm.S.transpose();
+    m.Hcost.bottomLeftCorner(nx, nu) = sm.S;
+    m.Hcost.bottomRightCorner(nx, nx) = sm.Q;
+    return m;
+  };
+  if (d.time_varying()) {
+    for (const LqStageModel& sm : d.stage_models) models.push_back(stage_model(sm));
+    model_of = d.stage_model;
+  } else {
+    models.push_back(stage_model({d.A, d.B, d.Q, d.S, d.R}));
+    model_of.assign(static_cast<std::size_t>(N), 0);
+  }
   Cg.resize(ng, nx);
   Dg.resize(ng, nu);
   if (ng > 0) {

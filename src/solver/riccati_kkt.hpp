@@ -74,9 +74,10 @@ bool Core<NX, NU>::factorise(const Eigen::VectorXd* weights, Factorisation& f) {
   VecG wg(ng);
   for (int k = N - 1; k >= 0; --k) {
     // [R S'; S Q] + [B A]' P_{k+1} [B A], one product for all four blocks.
-    M.noalias() = f.P[k + 1].lazyProduct(BA);
-    H = Hcost;
-    H.noalias() += BAt.lazyProduct(M);
+    const StageModel& sm = at(k);
+    M.noalias() = f.P[k + 1].lazyProduct(sm.BA);
+    H = sm.Hcost;
+    H.noalias() += sm.BAt.lazyProduct(M);
     Ruu = H.topLeftCorner(nu, nu);
     if (weights != nullptr) {
       const double* wk = weights->data() + k * nc;
@@ -121,12 +122,13 @@ void Core<NX, NU>::solve_lq(const Factorisation& f, const VecX& x0, const std::v
     wv = s[k + 1];
     wv.noalias() += f.P[k + 1].lazyProduct(b[k]);
     ru = gr[k];
-    ru.noalias() += Bt.lazyProduct(wv);
+    const StageModel& sm = at(k);
+    ru.noalias() += sm.Bt.lazyProduct(wv);
     y.noalias() = f.Linv[k].lazyProduct(ru);
     kff[k].noalias() = -f.Linv[k].transpose().lazyProduct(y);
     if (k == 0) break;
     s[k] = gq[k];
-    s[k].noalias() += At.lazyProduct(wv);
+    s[k].noalias() += sm.At.lazyProduct(wv);
     s[k].noalias() += f.K[k].transpose().lazyProduct(ru);
   }
   xo[0] = x0;
@@ -135,8 +137,9 @@ void Core<NX, NU>::solve_lq(const Factorisation& f, const VecX& x0, const std::v
     uo[k] = kff[k];
     uo[k].noalias() += f.K[k].lazyProduct(xo[k]);
     xo[k + 1] = b[k];
-    xo[k + 1].noalias() += A.lazyProduct(xo[k]);
-    xo[k + 1].noalias() += B.lazyProduct(uo[k]);
+    const StageModel& sm = at(k);
+    xo[k + 1].noalias() += sm.A.lazyProduct(xo[k]);
+    xo[k + 1].noalias() += sm.B.lazyProduct(uo[k]);
     pio[k + 1] = s[k + 1];
     pio[k + 1].noalias() += f.P[k + 1].lazyProduct(xo[k + 1]);
   }

@@ -29,8 +29,8 @@ struct RiccatiQpSolver::Impl {
   std::unique_ptr<detail::CoreBase> core;
 
   Impl(const LqProblemData& d, int horizon, const Settings& st) : data(d), settings(st) {
-    data.validate();
     if (horizon < 1) throw std::invalid_argument("RiccatiQpSolver: horizon must be >= 1");
+    data.validate(horizon);
     if (settings.max_iterations < 1) {
       throw std::invalid_argument("RiccatiQpSolver: max_iterations must be >= 1");
     }

@@ -51,9 +51,10 @@ double Core<NX, NU>::dual_residual(const StageData& st) {
     if (k < N) {
       VecU& ru = rdu[k];
       ru = st.r[k];
-      ru.noalias() += R.lazyProduct(u[k]);
-      ru.noalias() += St.lazyProduct(x[k]);
-      ru.noalias() += Bt.lazyProduct(pi[k + 1]);
+      const StageModel& sm = at(k);
+      ru.noalias() += sm.R.lazyProduct(u[k]);
+      ru.noalias() += sm.St.lazyProduct(x[k]);
+      ru.noalias() += sm.Bt.lazyProduct(pi[k + 1]);
       for (int i = 0; i < nu; ++i) ru(i) -= lk[off_lu + i] - lk[off_uu + i];
       if (ng > 0) ru.noalias() -= Dg.transpose().lazyProduct(dl);
       res = std::max(res, inf_norm(ru));
@@ -65,9 +66,10 @@ double Core<NX, NU>::dual_residual(const StageData& st) {
     }
     if (k < N) {
       rx = st.q[k];
-      rx.noalias() += Q.lazyProduct(x[k]);
-      rx.noalias() += S.lazyProduct(u[k]);
-      rx.noalias() += At.lazyProduct(pi[k + 1]);
+      const StageModel& sm = at(k);
+      rx.noalias() += sm.Q.lazyProduct(x[k]);
+      rx.noalias() += sm.S.lazyProduct(u[k]);
+      rx.noalias() += sm.At.lazyProduct(pi[k + 1]);
       if (ng > 0) rx.noalias() -= Cg.transpose().lazyProduct(dl);
     } else {
       rx = st.p;
@@ -87,8 +89,8 @@ double Core<NX, NU>::dynamics_residual(const VecX& x0) {
   for (int k = 0; k < N; ++k) {
     VecX& e = dyn[k];
     e = c - x[k + 1];
-    e.noalias() += A.lazyProduct(x[k]);
-    e.noalias() += B.lazyProduct(u[k]);
+    e.noalias() += at(k).A.lazyProduct(x[k]);
+    e.noalias() += at(k).B.lazyProduct(u[k]);
     res = std::max(res, inf_norm(e));
   }
   return res;

@@ -155,8 +155,8 @@ void Core<NX, NU>::start_warm(const VecX& x0) {
     u[k] = uw[k];
     u[k].noalias() += Kw[k].lazyProduct(x[k] - xw[k]);
     x[k + 1] = c;
-    x[k + 1].noalias() += A.lazyProduct(x[k]);
-    x[k + 1].noalias() += B.lazyProduct(u[k]);
+    x[k + 1].noalias() += at(k).A.lazyProduct(x[k]);
+    x[k + 1].noalias() += at(k).B.lazyProduct(u[k]);
     pi[k + 1] = piw[k + 1];
   }
   lam = lamw;
@@ -210,8 +210,9 @@ void Core<NX, NU>::write_solution(const StageData& st, Solution& out) const {
   };
   double J = 0.0;
   for (int k = 0; k < N; ++k) {
-    J += 0.5 * x[k].dot(Q.lazyProduct(x[k])) + x[k].dot(S.lazyProduct(u[k])) +
-         0.5 * u[k].dot(R.lazyProduct(u[k])) + dot(st.q[k], x[k]) + dot(st.r[k], u[k]);
+    const StageModel& sm = at(k);
+    J += 0.5 * x[k].dot(sm.Q.lazyProduct(x[k])) + x[k].dot(sm.S.lazyProduct(u[k])) +
+         0.5 * u[k].dot(sm.R.lazyProduct(u[k])) + dot(st.q[k], x[k]) + dot(st.r[k], u[k]);
   }
   J += 0.5 * x[N].dot(P.lazyProduct(x[N])) + dot(st.p, x[N]);
   out.objective = J;

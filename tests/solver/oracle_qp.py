@@ -59,7 +59,8 @@ def parse_dump(path):
         return np.array([number() for _ in range(r * c)]).reshape(r, c)
 
     expect("mpcue_qp")
-    assert int(nxt()) == 1
+    version = int(nxt())
+    assert version in (1, 2), f"unsupported version {version}"
     d = {}
     for key in ("nx", "nu", "N", "nbx", "ng"):
         expect(key)
@@ -79,11 +80,17 @@ def parse_dump(path):
     d["x0"] = row("x0", nx)
     st = {k: [] for k in ("q", "r", "lbu", "ubu", "lbx", "ubx", "lg", "ug")}
     sizes = {"q": nx, "r": nu, "lbu": nu, "ubu": nu, "lbx": nbx, "ubx": nbx, "lg": ng, "ug": ng}
+    # Stage-wise dynamics and cost: version 2 carries them in every stage, version 1 shares them.
+    for key in ("Ak", "Bk", "Qk", "Sk", "Rk"):
+        st[key] = []
     for k in range(N):
         expect("stage")
         assert int(nxt()) == k
         for key in ("q", "r", "lbu", "ubu", "lbx", "ubx", "lg", "ug"):
             st[key].append(row(key, sizes[key]))
+        for key, r, c in (("A", nx, nx), ("B", nx, nu), ("Q", nx, nx), ("S", nx, nu),
+                          ("R", nu, nu)):
+            st[key + "k"].append(matrix(key, r, c) if version == 2 else d[key])
     expect("terminal")
     d["p"] = row("p", nx)
     st["lbx"].append(row("lbx", nbx))
@@ -94,20 +101,21 @@ def parse_dump(path):
 
 def condense(d):
     nx, nu, N = d["nx"], d["nu"], d["N"]
-    A, B, c, x0 = d["A"], d["B"], d["c"], d["x0"]
+    c, x0 = d["c"], d["x0"]
     n = N * nu
     # X_k = Gx[k] U + hx[k], k = 0..N
     Gx = [np.zeros((nx, n)) for _ in range(N + 1)]
     hx = [np.zeros(nx) for _ in range(N + 1)]
     hx[0] = x0.copy()
     for k in range(N):
+        A, B = d["Ak"][k], d["Bk"][k]
         Gx[k + 1] = A @ Gx[k]
         Gx[k + 1][:, k * nu:(k + 1) * nu] += B
         hx[k + 1] = A @ hx[k] + c
     H = np.zeros((n, n))
     f = np.zeros(n)
     for k in range(N + 1):
-        Qk = d["P"] if k == N else d["Q"]
+        Qk = d["P"] if k == N else d["Qk"][k]
         qk = d["p"] if k == N else d["q"][k]
         G, hk = Gx[k], hx[k]
         H += G.T @ Qk @ G
@@ -115,10 +123,10 @@ def condense(d):
         if k < N:
             E = np.zeros((nu, n))
             E[:, k * nu:(k + 1) * nu] = np.eye(nu)
-            SE = d["S"] @ E  # x_k' S u_k
+            SE = d["Sk"][k] @ E  # x_k' S u_k
             H += G.T @ SE + SE.T @ G
             f += SE.T @ hk
-            H += E.T @ d["R"] @ E
+            H += E.T @ d["Rk"][k] @ E
             f += E.T @ d["r"][k]
     H = 0.5 * (H + H.T)
     rows, lo, hi = [], [], []
@@ -153,7 +161,7 @@ def objective(d, xs, us):
     J = 0.0
     for k in range(N):
         x, u = xs[k], us[k]
-        J += 0.5 * x @ d["Q"] @ x + x @ d["S"] @ u + 0.5 * u @ d["R"] @ u
+        J += 0.5 * x @ d["Qk"][k] @ x + x @ d["Sk"][k] @ u + 0.5 * u @ d["Rk"][k] @ u
         J += d["q"][k] @ x + d["r"][k] @ u
     J += 0.5 * xs[N] @ d["P"] @ xs[N] + d["p"] @ xs[N]
     return J

@@ -21,9 +21,17 @@ inline constexpr int kMaxStates = 12;
 inline constexpr int kMaxInputs = 4;
 inline constexpr int kMaxGeneralConstraints = 6;
 
-/// The time-invariant part of the problem. Sizes: A nx*nx, B nx*nu, c nx, Q nx*nx, S nx*nu,
+/// The dynamics and stage cost of one stage when they vary over the horizon (move blocking with
+/// stages of unequal length: each length has its own discretisation and cost weight). Sizes as
+/// the LqProblemData members of the same names.
+struct LqStageModel {
+  Eigen::MatrixXd A, B, Q, S, R;
+};
+
+/// The fixed part of the problem. Sizes: A nx*nx, B nx*nu, c nx, Q nx*nx, S nx*nu,
 /// R nu*nu, P nx*nx, Cg ng*nx, Dg ng*nu. Q and P symmetric positive semidefinite, R symmetric
 /// positive definite (the solver does not check semidefiniteness of Q and P; R is checked).
+/// Time-invariant unless stage_models is given.
 struct LqProblemData {
   Eigen::MatrixXd A, B;
   Eigen::VectorXd c;
@@ -32,13 +40,25 @@ struct LqProblemData {
   std::vector<int> idxbx;
   /// General stage constraints lg_k <= Cg x_k + Dg u_k <= ug_k, k = 0..N-1 (ng rows, may be 0).
   Eigen::MatrixXd Cg, Dg;
+  /// Stage-varying dynamics and cost (optional): if stage_model is not empty it has one entry
+  /// per stage k = 0..N-1 and stage k uses stage_models[stage_model[k]] in place of
+  /// (A, B, Q, S, R); c, P, the constraint rows stay shared. Empty: every stage uses (A, B, Q,
+  /// S, R). A few distinct models shared by many stages keep the solver's data small.
+  std::vector<LqStageModel> stage_models;
+  std::vector<int> stage_model;
 
   [[nodiscard]] int nx() const { return static_cast<int>(A.rows()); }
   [[nodiscard]] int nu() const { return static_cast<int>(B.cols()); }
   [[nodiscard]] int nbx() const { return static_cast<int>(idxbx.size()); }
   [[nodiscard]] int ng() const { return static_cast<int>(Cg.rows()); }
+  [[nodiscard]] bool time_varying() const { return !stage_model.empty(); }
+  /// Stage k's dynamics and cost (the shared ones when not time-varying). Copies: set-up and
+  /// offline use only.
+  [[nodiscard]] LqStageModel at(int k) const;
   /// Throws std::invalid_argument with a clear message if sizes or values are inconsistent.
   void validate() const;
+  /// Also checks that stage_model (if given) has `horizon` valid entries.
+  void validate(int horizon) const;
 };
 
 /// The time-varying part, stage-wise arrays. Build it with make_stage_data() (correct sizes, zero
