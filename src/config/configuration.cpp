@@ -1,6 +1,7 @@
 #include "mpcue/config/configuration.hpp"
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <toml++/toml.h>
 #include <cmath>
@@ -17,8 +18,9 @@
 namespace mpcue {
 namespace {
 
+// std::vector<double>*: a list of times (an empty one is written commented out: not set).
 using Target = std::variant<double*, std::string*, Eigen::Vector3d*, PreprocessingMode*, int*,
-                            ReferencePrediction*>;
+                            ReferencePrediction*, std::vector<double>*>;
 
 struct Binding {
   std::string section;  // dotted table path
@@ -275,6 +277,16 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                  .warn_max = 0.2,
                  .warn_why = "coarse stages track fast cues poorly",
                  .unit = "s"}});
+  b.push_back({"mpc", "block_times", &m.block_times,
+               "non-uniform move blocking: each QP stage's length, s, short first (rounded to "
+               "whole control periods; replaces horizon_time and block_time, the horizon is the "
+               "sum; not set: uniform)",
+               R{.min = 0.0,
+                 .max = 10.0,
+                 .min_open = true,
+                 .warn_max = 1.0,
+                 .warn_why = "a stage this long hides the motion inside it",
+                 .unit = "s"}});
   b.push_back({"mpc", "prediction", &m.prediction,
                "reference over the horizon: \"hold\", \"decay\", \"vehicle\" or \"oracle\" "
                "(offline upper bound)"});
@@ -437,7 +449,8 @@ void cross_checks(const RunConfiguration& c, std::string_view source,
     throw ConfigError(fmt::format("{}: {}", source, e.what()));
   }
   const double block = layout.block_periods * c.sample_time;
-  if (c.mpc.block_time > 0.0 && std::abs(block - c.mpc.block_time) > 0.1 * c.mpc.block_time)
+  if (c.mpc.block_times.empty() && c.mpc.block_time > 0.0 &&
+      std::abs(block - c.mpc.block_time) > 0.1 * c.mpc.block_time)
     emit_warning(warnings,
                  fmt::format("{}: [mpc] block_time = {} s becomes {} control periods "
                              "({} s) at the {} s control period",
@@ -471,6 +484,10 @@ void check_all(RunConfiguration& c, std::string_view source, std::vector<std::st
     else if (auto* v = std::get_if<Eigen::Vector3d*>(&b.target))
       for (int k = 0; k < 3; ++k)
         check_setting(source, fmt::format("{}[{}]", key_name(b), k), (**v)[k], b.range,
+                      c.sample_time, warnings);
+    else if (auto* list = std::get_if<std::vector<double>*>(&b.target))
+      for (std::size_t k = 0; k < (*list)->size(); ++k)
+        check_setting(source, fmt::format("{}[{}]", key_name(b), k), (**list)[k], b.range,
                       c.sample_time, warnings);
   }
   cross_checks(c, source, warnings);
@@ -624,6 +641,16 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
               if (!v || !std::isfinite(*v)) throw wrong("an array of 3 numbers");
               (**vec)[i] = *v;
             }
+          } else if (auto* list = std::get_if<std::vector<double>*>(&target)) {
+            const toml::array* arr = node.as_array();
+            if (!arr || arr->empty())
+              throw wrong("a non-empty array of times, s (leave the key out for uniform stages)");
+            (*list)->clear();
+            for (const toml::node& e : *arr) {
+              const auto v = e.value<double>();
+              if (!v || !std::isfinite(*v)) throw wrong("an array of times, s");
+              (*list)->push_back(*v);
+            }
           }
         }
       };
@@ -667,6 +694,13 @@ std::string to_toml(const RunConfiguration& configuration) {
     if (auto* v = std::get_if<Eigen::Vector3d*>(&b.target))
       value = fmt::format("[{}, {}, {}]", format_double((**v)[0]), format_double((**v)[1]),
                           format_double((**v)[2]));
+    bool unset = false;
+    if (auto* list = std::get_if<std::vector<double>*>(&b.target)) {
+      unset = (*list)->empty();
+      std::vector<std::string> entries;
+      for (double e : **list) entries.push_back(format_double(e));
+      value = fmt::format("[{}]", fmt::join(entries, ", "));
+    }
     const bool ranged = !std::holds_alternative<std::string*>(b.target) &&
                         !std::holds_alternative<PreprocessingMode*>(b.target) &&
                         !std::holds_alternative<ReferencePrediction*>(b.target);
@@ -676,7 +710,7 @@ std::string to_toml(const RunConfiguration& configuration) {
       const std::string plausible = describe_plausible(b.range);
       if (!plausible.empty()) range += fmt::format(", {}", plausible);
     }
-    out += fmt::format("{} = {}  # {}{}\n", b.key, value, b.comment, range);
+    out += fmt::format("{}{} = {}  # {}{}\n", unset ? "# " : "", b.key, value, b.comment, range);
   }
   return out;
 }

@@ -52,9 +52,42 @@ MpcStageLayout mpc_stage_layout(const MpcParameters& p, double sample_time) {
     throw std::invalid_argument("[mpc] horizon_time must be a positive time, s");
   if (!(p.block_time >= 0.0) || !std::isfinite(p.block_time))
     throw std::invalid_argument("[mpc] block_time must be >= 0 s");
+  MpcStageLayout l;
+  if (!p.block_times.empty()) {
+    // Non-uniform: one stage per entry, each in whole control periods to the nearest.
+    const std::size_t n = p.block_times.size();
+    if (n < 2) throw std::invalid_argument("[mpc] block_times must list at least 2 stages (has 1)");
+    if (n > static_cast<std::size_t>(kMaxMpcStages))
+      throw std::invalid_argument("[mpc] block_times lists " + std::to_string(n) +
+                                  " stages: at most " + std::to_string(kMaxMpcStages));
+    long total = 0;
+    for (std::size_t i = 0; i < n; ++i) {
+      const double t = p.block_times[i];
+      const std::string entry =
+          "[mpc] block_times entry " + std::to_string(i + 1) + " (" + number(t) + ")";
+      if (!(t > 0.0) || !std::isfinite(t))
+        throw std::invalid_argument(entry + " must be a positive time, s");
+      const double periods = std::round(t / sample_time);
+      if (periods < 1.0)
+        throw std::invalid_argument(entry + " is shorter than half a control period (" +
+                                    number(sample_time) + " s)");
+      if (periods > kMaxMpcHorizonPeriods)
+        throw std::invalid_argument(entry + " is longer than " +
+                                    std::to_string(kMaxMpcHorizonPeriods) + " control periods");
+      l.stage_periods.push_back(static_cast<int>(periods));
+      total += static_cast<long>(periods);
+    }
+    if (total > kMaxMpcHorizonPeriods)
+      throw std::invalid_argument("[mpc] block_times sum to " + std::to_string(total) +
+                                  " control periods: at most " +
+                                  std::to_string(kMaxMpcHorizonPeriods));
+    l.block_periods = l.stage_periods.front();
+    l.stages = static_cast<int>(n);
+    l.horizon_periods = static_cast<int>(total);
+    return l;
+  }
   // Whole control periods, to the nearest (a block of 0.05 s is 5 periods at 100 Hz, 50 at
   // 1 kHz, 17 at 333 Hz); the stages cover the horizon to the nearest stage.
-  MpcStageLayout l;
   const double block = std::max(1.0, std::round(p.block_time / sample_time));
   const double stages = std::round(p.horizon_time / (block * sample_time));
   if (stages < 2.0)
@@ -72,6 +105,7 @@ MpcStageLayout mpc_stage_layout(const MpcParameters& p, double sample_time) {
   l.block_periods = static_cast<int>(block);
   l.stages = static_cast<int>(stages);
   l.horizon_periods = l.stages * l.block_periods;
+  l.stage_periods.assign(static_cast<std::size_t>(l.stages), l.block_periods);
   return l;
 }
 
@@ -228,6 +262,49 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   const int N = layout_.stages;
   const int horizon = layout_.horizon_periods;  // control periods
   const double stage_time = sample_time * layout_.block_periods;
+  const bool uniform = layout_.uniform();
+  const std::vector<int>& lengths = layout_.stage_periods;
+
+  // The stage grid. Stage k starts at period start[k]; its cost stands for its duration, so it
+  // is weighted by its length over the mean stage length (the objective approximates the time
+  // integral, in the units of today's uniform stages: uniform stages weigh exactly 1). The
+  // perceived reference at stage time k is averaged over the periods from half the previous
+  // stage before to half this stage after it (uniform: +-block/2, as before).
+  std::vector<int> start(static_cast<std::size_t>(N) + 1, 0);
+  for (int k = 0; k < N; ++k)
+    start[static_cast<std::size_t>(k) + 1] =
+        start[static_cast<std::size_t>(k)] + lengths[static_cast<std::size_t>(k)];
+  const auto weight_of = [&](int periods) {
+    return static_cast<double>(periods * N) / static_cast<double>(horizon);
+  };
+  window_first_.assign(static_cast<std::size_t>(N) + 1, 0);
+  window_last_.assign(static_cast<std::size_t>(N) + 1, 0);
+  stage_weight_.assign(static_cast<std::size_t>(N) + 1, 1.0);
+  for (int k = 0; k <= N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const int before = k > 0 ? lengths[ku - 1] / 2 : 0;
+    const int after = lengths[std::min(ku, static_cast<std::size_t>(N) - 1)] / 2;
+    window_first_[ku] = std::max(0, start[ku] - before);
+    window_last_[ku] = std::min(horizon, start[ku] + after);
+    // The terminal linear term goes with the last stage's weight (as the terminal cost does).
+    stage_weight_[ku] = weight_of(lengths[std::min(ku, static_cast<std::size_t>(N) - 1)]);
+  }
+  stage_of_period_.assign(static_cast<std::size_t>(horizon), 0);
+  for (int k = 0; k < N; ++k)
+    for (int j = start[static_cast<std::size_t>(k)]; j < start[static_cast<std::size_t>(k) + 1];
+         ++j)
+      stage_of_period_[static_cast<std::size_t>(j)] = k;
+  decay_factor_.assign(static_cast<std::size_t>(horizon) + 1, 1.0);
+  for (int k = 0; k <= horizon; ++k)
+    decay_factor_[static_cast<std::size_t>(k)] =
+        std::exp(-static_cast<double>(k) * sample_time / p.decay_time);
+  // The distinct stage lengths (non-uniform only): one discretisation and cost each.
+  std::vector<int> distinct;
+  if (!uniform) {
+    distinct = lengths;
+    std::sort(distinct.begin(), distinct.end());
+    distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
+  }
 
   solver::Settings settings;
   settings.max_iterations = p.max_iterations;
@@ -247,6 +324,12 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     // The QP's model: the same continuous system, inputs held over a stage (move blocking).
     const MpcSubsystemModel staged =
         layout_.block_periods == 1 ? m : make_mpc_subsystem(kind, vestibular, stage_time);
+    // Non-uniform: each distinct stage length discretised exactly (zero-order hold at its
+    // duration), stage k using the one of its length.
+    std::vector<MpcSubsystemModel> per_length;
+    for (int periods : distinct)
+      per_length.push_back(
+          periods == 1 ? m : make_mpc_subsystem(kind, vestibular, periods * sample_time));
     sub.weights = kind == MpcSubsystemKind::kLongitudinalPitch ? p.longitudinal
                   : kind == MpcSubsystemKind::kLateralRoll     ? p.lateral
                   : kind == MpcSubsystemKind::kVertical        ? p.vertical
@@ -277,7 +360,26 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.data.Q = Q;
     sub.data.S = Eigen::MatrixXd::Zero(n, nu);
     sub.data.R = R;
-    sub.data.P = p.terminal_scale * solve_dare(staged.Ad, staged.Bd, Q, R);
+    if (uniform) {
+      sub.data.P = p.terminal_scale * solve_dare(staged.Ad, staged.Bd, Q, R);
+    } else {
+      for (std::size_t i = 0; i < distinct.size(); ++i) {
+        const double weight = weight_of(distinct[i]);
+        sub.data.stage_models.push_back({per_length[i].Ad, per_length[i].Bd, weight * Q,
+                                         Eigen::MatrixXd::Zero(n, nu), weight * R});
+      }
+      for (int periods : lengths)
+        sub.data.stage_model.push_back(static_cast<int>(
+            std::lower_bound(distinct.begin(), distinct.end(), periods) - distinct.begin()));
+      // The shared matrices (unused by the stages) as the first stage's; the terminal cost the
+      // infinite-horizon cost-to-go of stages like the last one.
+      const solver::LqStageModel first = sub.data.at(0), last = sub.data.at(N - 1);
+      sub.data.A = first.A;
+      sub.data.B = first.B;
+      sub.data.Q = first.Q;
+      sub.data.R = first.R;
+      sub.data.P = p.terminal_scale * solve_dare(last.A, last.B, last.Q, last.R);
+    }
     if (!sub.data.P.allFinite())
       throw std::invalid_argument(weights +
                                   " give no finite terminal cost (keep the weights "
@@ -360,8 +462,7 @@ void MpcCueing::predict_reference(const CueingReference& now) noexcept {
         reference_[k] = reference_[0];
         break;
       case ReferencePrediction::kDecay:
-        reference_[k] = reference_[0] *
-                        std::exp(-static_cast<double>(k) * sample_time_ / parameters_.decay_time);
+        reference_[k] = reference_[0] * decay_factor_[k];
         break;
       case ReferencePrediction::kOracle:
       case ReferencePrediction::kVehicle:
@@ -401,24 +502,26 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     // Linear terms of the tracking cost at the stage times: -(w_f f_ref C_f' + w_r w_ref C_r'),
     // with the perceived reference averaged over the periods around each stage time (a point
     // sample every `block` periods aliases a rough reference: measured on the TORCS lap with
-    // the oracle, f_y 0.68 x the washout's sampled against 0.4x averaged).
-    const double wf = s.weights.perceived_force, wr = s.weights.perceived_rate;
-    const int half = block / 2;
+    // the oracle, f_y 0.68 x the washout's sampled against 0.4x averaged), times the stage's
+    // weight (1 for uniform stages).
     for (int k = 0; k <= N; ++k) {
-      Eigen::VectorXd& q = k < N ? s.stage.q[static_cast<std::size_t>(k)] : s.stage.p;
-      const int first = std::max(0, k * block - half), last = std::min(horizon, k * block + half);
+      const auto ku = static_cast<std::size_t>(k);
+      Eigen::VectorXd& q = k < N ? s.stage.q[ku] : s.stage.p;
+      const int first = window_first_[ku], last = window_last_[ku];
       double force = 0.0, rate = 0.0;
       for (int j = first; j <= last; ++j) {
         force += s.force_reference[static_cast<std::size_t>(j)];
         rate += s.rate_reference[static_cast<std::size_t>(j)];
       }
       const double share = 1.0 / static_cast<double>(last - first + 1);
+      const double wf = stage_weight_[ku] * s.weights.perceived_force;
+      const double wr = stage_weight_[ku] * s.weights.perceived_rate;
       q.setZero();
       if (m.has_force) q.noalias() -= (wf * force * share) * m.perceived_force.transpose();
       if (m.has_rate) q.noalias() -= (wr * rate * share) * m.perceived_rate.transpose();
     }
 
-    // The previous solution is the warm start; once a whole stage has passed, shift it.
+    // The previous solution is the warm start; once the first stage has passed, shift it.
     if (s.solved_once && ++s.periods_since_shift >= block) {
       s.qp->shift_warm_start();
       s.periods_since_shift = 0;
@@ -441,7 +544,8 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
       ++counters_.fallbacks;
       if (s.has_plan && s.plan_offset + 1 < horizon) {
         // The shifted previous plan: the input of the stage this control period falls in.
-        s.u = s.plan[static_cast<std::size_t>(++s.plan_offset / block)];
+        s.u = s.plan[static_cast<std::size_t>(
+            stage_of_period_[static_cast<std::size_t>(++s.plan_offset)])];
       } else {
         // Brake to rest: the acceleration that stops each platform state within a tick.
         ++counters_.braking_fallbacks;

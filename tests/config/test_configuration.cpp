@@ -6,6 +6,7 @@
 #include <fstream>
 #include <numbers>
 #include <sstream>
+#include <vector>
 
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/presets.hpp"
@@ -92,6 +93,26 @@ TEST(Configuration, ErrorsNameTheFileAndTheKey) {
   expect_error("[mpc]\nmax_iterations = 1.5\n", "[mpc] max_iterations");
   expect_error("[mpc]\nprediction = \"crystal-ball\"\n", "[mpc] prediction");
   expect_error("[mpc]\nhorizon = 100\n", "horizon_time");
+}
+
+TEST(Configuration, BlockTimesAreAListOfStageLengths) {
+  // Non-uniform move blocking: read, written back, refused with the key named.
+  const RunConfiguration c =
+      parse_configuration("[mpc]\nblock_times = [0.01, 0.02, 0.05, 0.2]\n", "blocks.toml");
+  EXPECT_EQ(c.mpc.block_times, (std::vector<double>{0.01, 0.02, 0.05, 0.2}));
+  const std::string text = to_toml(c);
+  EXPECT_NE(text.find("\nblock_times = [0.01, 0.02, 0.05, 0.2]  #"), std::string::npos);
+  EXPECT_EQ(parse_configuration(text, "back.toml").mpc.block_times, c.mpc.block_times);
+  // Not set: written commented out, and reads back as not set (uniform).
+  const std::string defaults = to_toml(default_configuration());
+  EXPECT_NE(defaults.find("\n# block_times = []  #"), std::string::npos);
+  EXPECT_TRUE(parse_configuration(defaults, "defaults.toml").mpc.block_times.empty());
+  expect_error("[mpc]\nblock_times = []\n", "[mpc] block_times");
+  expect_error("[mpc]\nblock_times = 0.05\n", "[mpc] block_times");
+  expect_error("[mpc]\nblock_times = [0.05, \"x\"]\n", "[mpc] block_times");
+  expect_error("[mpc]\nblock_times = [0.05]\n", "[mpc] block_times must list at least 2");
+  expect_error("[mpc]\nblock_times = [0.05, -0.01]\n", "[mpc] block_times[1]");
+  expect_error("[mpc]\nblock_times = [0.05, 0.001]\n", "half a control period");
 }
 
 TEST(PlatformFile, PresetsAndFilesRoundTrip) {

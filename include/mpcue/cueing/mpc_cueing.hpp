@@ -56,6 +56,12 @@ struct MpcParameters {
   /// number of control periods (at least 1); 0 or anything below half a period plans every
   /// period (no blocking). Cost per tick is about linear in the stage count.
   double block_time = 0.05;
+  /// Non-uniform move blocking, s: each QP stage's length, short stages first (for example
+  /// 4 x 0.01, 4 x 0.05, 12 x 0.2 s: 20 stages, 2.6 s). Each rounded to whole control periods;
+  /// the model is discretised exactly per stage length and the stage costs are weighted by the
+  /// stage's duration. When not empty it replaces horizon_time and block_time (the horizon is
+  /// the sum). Empty (the default): uniform stages of block_time over horizon_time.
+  std::vector<double> block_times;
   ReferencePrediction prediction = ReferencePrediction::kDecay;
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
@@ -114,13 +120,23 @@ struct MpcParameters {
 
 /// The horizon and move blocking in control periods, from the times in seconds.
 struct MpcStageLayout {
-  int block_periods = 1;    ///< control periods per QP stage: round(block_time / T), >= 1
+  /// Control periods per QP stage: round(block_time / T), >= 1 (non-uniform: the first stage's)
+  int block_periods = 1;
   int stages = 2;           ///< QP stages: round(horizon_time / (block_periods T)), >= 2
-  int horizon_periods = 2;  ///< stages x block_periods (the horizon actually predicted)
+  int horizon_periods = 2;  ///< the sum of the stage lengths (the horizon actually predicted)
+  /// Control periods of each stage (stages entries; all block_periods when uniform).
+  std::vector<int> stage_periods;
+  [[nodiscard]] bool uniform() const noexcept {
+    for (int n : stage_periods)
+      if (n != block_periods) return false;
+    return true;
+  }
 };
-/// At the default 100 Hz: 5 periods per stage, 20 stages, 100 periods. Throws
-/// std::invalid_argument naming the [mpc] key when the times give fewer than 2 stages or more
-/// than kMaxMpcStages, or a horizon above kMaxMpcHorizonPeriods control periods.
+/// At the default 100 Hz: 5 periods per stage, 20 stages, 100 periods. With block_times: one
+/// stage per entry, each round(t / T) periods. Throws std::invalid_argument naming the [mpc] key
+/// when the times give fewer than 2 stages or more than kMaxMpcStages, a horizon above
+/// kMaxMpcHorizonPeriods control periods, or a block_times entry that is not a positive time of
+/// at least half a control period.
 [[nodiscard]] MpcStageLayout mpc_stage_layout(const MpcParameters& parameters, double sample_time);
 inline constexpr int kMaxMpcStages = 200;
 inline constexpr int kMaxMpcHorizonPeriods = 20000;
@@ -185,6 +201,12 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   /// Predicted reference inputs over the horizon, per control period: k = 0..horizon,
   /// [f_x f_y f_z w_x w_y w_z].
   std::vector<Eigen::Matrix<double, 6, 1>> reference_;
+  /// The stage grid, precomputed at set-up (k = 0..stages): each stage time's window of control
+  /// periods whose perceived reference is averaged, and the weight of the stage's cost (its
+  /// duration over the mean stage's: 1 for uniform stages); the stage of each period of the
+  /// horizon (fallback plans); exp(-k T / decay_time) for k = 0..horizon.
+  std::vector<int> window_first_, window_last_, stage_of_period_;
+  std::vector<double> stage_weight_, decay_factor_;
   std::span<const CueingReference> preview_;
   MpcTickStatistics last_;
   MpcCounters counters_;
