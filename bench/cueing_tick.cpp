@@ -41,16 +41,13 @@ const std::vector<mpcue::VehicleSample>& drive() {
   return samples;
 }
 
-// Runs the MPC tick (state.range: horizon, block, warm) over `samples`, kPasses times.
-void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSample>& samples) {
+// Runs the MPC tick with `p` over `samples`, kPasses times, warm or cold.
+void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSample>& samples,
+                   const mpcue::MpcParameters& p, bool cold) {
   if (samples.empty()) {
     state.SkipWithError("drive not available");
     return;
   }
-  mpcue::MpcParameters p;
-  p.horizon_time = static_cast<double>(state.range(0)) * kDt;  // ranges in control periods
-  p.block_time = static_cast<double>(state.range(1)) * kDt;
-  const bool cold = state.range(2) == 0;
   auto algorithm =
       std::make_unique<mpcue::MpcCueing>(p, mpcue::platform_preset("generic-mid"), kDt);
   mpcue::MpcCueing* mpc = algorithm.get();
@@ -90,6 +87,14 @@ void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSamp
   state.counters["max_us"] = tick_us.back();
 }
 
+// state.range: horizon, block (control periods), warm.
+void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSample>& samples) {
+  mpcue::MpcParameters p;
+  p.horizon_time = static_cast<double>(state.range(0)) * kDt;  // ranges in control periods
+  p.block_time = static_cast<double>(state.range(1)) * kDt;
+  run_mpc_ticks(state, samples, p, state.range(2) == 0);
+}
+
 void BM_MpcTick(benchmark::State& state) { run_mpc_ticks(state, drive()); }
 // kPasses passes over the 10 s drive (1001 ticks each): per-tick medians, p99 and worst case
 // over the whole drive, constrained stretches included; the time column is the mean tick.
@@ -118,6 +123,34 @@ void BM_MpcTickTorcs(benchmark::State& state) { run_mpc_ticks(state, torcs_lap()
 BENCHMARK(BM_MpcTickTorcs)
     ->ArgsProduct({{100, 200}, {5}, {1}})
     ->ArgNames({"N", "block", "warm"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kPasses* kTorcsTicks);
+
+// Non-uniform move blocking (docs/mpc.md): state.range(0) is the horizon in seconds, 1 = today's
+// default (20 uniform stages of 50 ms), 2 and 3 = the 20-stage lists of docs/mpc.md; range(1)
+// picks the drive (0 double-s, 1 the TORCS lap). Warm.
+void BM_MpcTickBlocks(benchmark::State& state) {
+  mpcue::MpcParameters p;
+  if (state.range(0) == 2)
+    p.block_times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05,
+                     0.1,  0.1,  0.1,  0.1,  0.15, 0.15, 0.2,  0.2,  0.25, 0.25};
+  if (state.range(0) == 3)
+    p.block_times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.05, 0.05, 0.05, 0.1, 0.1,
+                     0.1,  0.15, 0.15, 0.2,  0.2,  0.25, 0.3,  0.35, 0.4, 0.4};
+  run_mpc_ticks(state, state.range(1) == 0 ? drive() : torcs_lap(), p, false);
+}
+BENCHMARK(BM_MpcTickBlocks)
+    ->Args({1, 0})
+    ->Args({2, 0})
+    ->Args({3, 0})
+    ->ArgNames({"horizon_s", "torcs"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kPasses* kDriveTicks);
+BENCHMARK(BM_MpcTickBlocks)
+    ->Args({1, 1})
+    ->Args({2, 1})
+    ->Args({3, 1})
+    ->ArgNames({"horizon_s", "torcs"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kTorcsTicks);
 

@@ -263,6 +263,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   const int horizon = layout_.horizon_periods;  // control periods
   const double stage_time = sample_time * layout_.block_periods;
   const bool uniform = layout_.uniform();
+  uniform_ = uniform;
   const std::vector<int>& lengths = layout_.stage_periods;
 
   // The stage grid. Stage k starts at period start[k]; its cost stands for its duration, so it
@@ -521,8 +522,11 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
       if (m.has_rate) q.noalias() -= (wr * rate * share) * m.perceived_rate.transpose();
     }
 
-    // The previous solution is the warm start; once the first stage has passed, shift it.
-    if (s.solved_once && ++s.periods_since_shift >= block) {
+    // The previous solution is the warm start; once a whole stage has passed, shift it. Not
+    // with stages of unequal length: stage k+1 of the last plan is later than the new stage k
+    // (up to its own length), while the unshifted plan is one period off (measured at 3 s:
+    // 2.6 against 3.4 iterations per QP on double-s, tick median 139 against 157 us).
+    if (uniform_ && s.solved_once && ++s.periods_since_shift >= block) {
       s.qp->shift_warm_start();
       s.periods_since_shift = 0;
     }

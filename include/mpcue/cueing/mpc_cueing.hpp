@@ -207,6 +207,7 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   /// horizon (fallback plans); exp(-k T / decay_time) for k = 0..horizon.
   std::vector<int> window_first_, window_last_, stage_of_period_;
   std::vector<double> stage_weight_, decay_factor_;
+  bool uniform_ = true;  ///< all stages of block_periods (the warm start is shifted by a stage)
   std::span<const CueingReference> preview_;
   MpcTickStatistics last_;
   MpcCounters counters_;
