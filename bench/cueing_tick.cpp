@@ -126,11 +126,14 @@ BENCHMARK(BM_MpcTickTorcs)
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kTorcsTicks);
 
-// Non-uniform move blocking (docs/mpc.md): state.range(0) is the horizon in seconds, 1 = today's
-// default (20 uniform stages of 50 ms), 2 and 3 = the 20-stage lists of docs/mpc.md; range(1)
-// picks the drive (0 double-s, 1 the TORCS lap). Warm.
+// Non-uniform move blocking (docs/mpc.md), all with 20 QP stages: state.range(0) = 0 is today's
+// default (1 s of uniform 50 ms stages), 1, 2 and 3 the non-uniform lists of that many seconds
+// of docs/mpc.md; range(1) picks the drive (0 double-s, 1 the TORCS lap). Warm.
 void BM_MpcTickBlocks(benchmark::State& state) {
   mpcue::MpcParameters p;
+  if (state.range(0) == 1)
+    p.block_times = {0.01, 0.01, 0.02, 0.02, 0.03, 0.03, 0.04, 0.04, 0.05, 0.05,
+                     0.05, 0.05, 0.06, 0.06, 0.07, 0.07, 0.08, 0.08, 0.09, 0.09};
   if (state.range(0) == 2)
     p.block_times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.05, 0.05, 0.05, 0.05, 0.05,
                      0.1,  0.1,  0.1,  0.1,  0.15, 0.15, 0.2,  0.2,  0.25, 0.25};
@@ -140,17 +143,13 @@ void BM_MpcTickBlocks(benchmark::State& state) {
   run_mpc_ticks(state, state.range(1) == 0 ? drive() : torcs_lap(), p, false);
 }
 BENCHMARK(BM_MpcTickBlocks)
-    ->Args({1, 0})
-    ->Args({2, 0})
-    ->Args({3, 0})
-    ->ArgNames({"horizon_s", "torcs"})
+    ->ArgsProduct({{0, 1, 2, 3}, {0}})
+    ->ArgNames({"nonuniform_s", "torcs"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kDriveTicks);
 BENCHMARK(BM_MpcTickBlocks)
-    ->Args({1, 1})
-    ->Args({2, 1})
-    ->Args({3, 1})
-    ->ArgNames({"horizon_s", "torcs"})
+    ->ArgsProduct({{0, 1, 2, 3}, {1}})
+    ->ArgNames({"nonuniform_s", "torcs"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kTorcsTicks);
 
