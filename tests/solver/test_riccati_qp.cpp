@@ -115,6 +115,47 @@ TEST(RiccatiQp, ConstrainedSolutionsSatisfyKkt) {
               static_cast<double>(total_iterations) / count, count);
 }
 
+TEST(RiccatiQp, StageModelsEqualToTheSharedOnesSolveIdentically) {
+  // The stage-varying path (LqProblemData::stage_models) with every stage on a copy of the
+  // shared matrices, spread over two identical models, computes what the time-invariant one
+  // does, to the bit; stage models out of range or of the wrong count are refused.
+  std::mt19937 rng(29);
+  const BoundMix mixes[] = {BoundMix::kInputs, BoundMix::kStates, BoundMix::kMixed,
+                            BoundMix::kGeneral};
+  int solved = 0;
+  for (int trial = 0; trial < 20; ++trial) {
+    RandomQpShape shape{3 + static_cast<int>(rng() % 6), 1 + static_cast<int>(rng() % 2),
+                        10 + static_cast<int>(rng() % 41), mixes[trial % 4]};
+    const QpDump qp = make_random_qp(rng, shape);
+    LqProblemData varying = qp.data;
+    const LqStageModel shared{qp.data.A, qp.data.B, qp.data.Q, qp.data.S, qp.data.R};
+    varying.stage_models = {shared, shared};
+    for (int k = 0; k < qp.horizon; ++k) varying.stage_model.push_back(k % 2);
+    RiccatiQpSolver a(qp.data, qp.horizon, tight()), b(varying, qp.horizon, tight());
+    Solution sa = make_solution(qp.data, qp.horizon), sb = make_solution(varying, qp.horizon);
+    // Whatever the time-invariant solve ends with (a few hit tight()'s iteration cap), the
+    // stage-varying one ends the same way at the same iterate.
+    const Status status = a.solve(qp.x0, qp.stage, sa);
+    EXPECT_EQ(b.solve(qp.x0, qp.stage, sb), status) << qp.name;
+    solved += status == Status::kSolved ? 1 : 0;
+    EXPECT_EQ(a.info().iterations, b.info().iterations) << qp.name;
+    for (int k = 0; k < qp.horizon; ++k)
+      EXPECT_EQ((sa.u[k] - sb.u[k]).cwiseAbs().maxCoeff(), 0.0) << qp.name << " stage " << k;
+    EXPECT_EQ(sa.objective, sb.objective) << qp.name;
+  }
+  EXPECT_GE(solved, 15);
+  const QpDump qp = make_random_qp(rng, RandomQpShape{});
+  LqProblemData bad = qp.data;
+  bad.stage_models = {{qp.data.A, qp.data.B, qp.data.Q, qp.data.S, qp.data.R}};
+  bad.stage_model.assign(static_cast<std::size_t>(qp.horizon), 1);  // no model 1
+  EXPECT_THROW(RiccatiQpSolver(bad, qp.horizon), std::invalid_argument);
+  bad.stage_model.assign(static_cast<std::size_t>(qp.horizon) - 1, 0);  // one entry short
+  EXPECT_THROW(RiccatiQpSolver(bad, qp.horizon), std::invalid_argument);
+  bad.stage_model.assign(static_cast<std::size_t>(qp.horizon), 0);
+  bad.stage_models[0].R = -bad.stage_models[0].R;  // not positive definite
+  EXPECT_THROW(RiccatiQpSolver(bad, qp.horizon), std::invalid_argument);
+}
+
 TEST(RiccatiQp, SolveDoesNotAllocate) {
   std::mt19937 rng(14);
   for (BoundMix mix : {BoundMix::kNone, BoundMix::kMixed, BoundMix::kGeneral}) {
