@@ -57,6 +57,7 @@
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/preprocessing.hpp"
 #include "mpcue/cueing/solver_diagnostics.hpp"
+#include "mpcue/cueing/track_preview.hpp"
 
 // evaluation: kinematics at the head, the perception a run is judged by, metrics, the achievable
 // bound

@@ -295,37 +295,6 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   b.push_back({"mpc", "transient_time", &m.transient_time,
                "\"vehicle\" prediction: decay time of the side-slip transients v_y', beta', s",
                R{.min = 0.0, .max = 100.0, .unit = "s"}});
-  TrackPreviewSettings& tp = m.track_preview;
-  const R kMetres{.min = 0.0, .max = 1e5, .min_open = true, .unit = "m"};
-  const R kSeconds{.min = 0.0, .max = 100.0, .min_open = true, .unit = "s"};
-  b.push_back({"mpc.track_preview", "spacing", &tp.spacing,
-               "\"track\" prediction: metres between remembered points", kMetres});
-  b.push_back({"mpc.track_preview", "max_lap_length", &tp.max_lap_length,
-               "longest lap remembered, m (the memory: 80 kB per km at 1 m spacing)", kMetres});
-  b.push_back({"mpc.track_preview", "match_radius", &tp.match_radius,
-               "farther from the remembered line than this, m, the drive has departed", kMetres});
-  b.push_back({"mpc.track_preview", "max_heading_error", &tp.max_heading_error,
-               "course against the remembered line above this, rad, the drive has departed",
-               R{.min = 0.0, .max = 3.0, .min_open = true, .unit = "rad"}});
-  b.push_back({"mpc.track_preview", "close_radius", &tp.close_radius,
-               "the first lap closes when the vehicle passes within this of its start, m",
-               kMetres});
-  b.push_back({"mpc.track_preview", "min_lap_length", &tp.min_lap_length,
-               "metres driven before the first lap can close", kMetres});
-  b.push_back({"mpc.track_preview", "min_speed", &tp.min_speed,
-               "slower than this, m/s, nothing is matched (pits, a spin)",
-               R{.min = 0.0, .max = 100.0, .min_open = true, .unit = "m/s"}});
-  b.push_back({"mpc.track_preview", "drop_after", &tp.drop_after,
-               "metres driven off the memory before it is dropped and a new lap recorded",
-               kMetres});
-  b.push_back({"mpc.track_preview", "max_speed_ratio", &tp.max_speed_ratio,
-               "the time warp (current / remembered speed) is kept within 1/this .. this",
-               R{.min = 1.0, .max = 10.0, .unit = ""}});
-  b.push_back({"mpc.track_preview", "blend_time", &tp.blend_time,
-               "seconds to blend between the memory and the decay guess", kSeconds});
-  b.push_back({"mpc.track_preview", "settle_time", &tp.settle_time,
-               "seconds over which the current reference's offset from the memory fades",
-               kSeconds});
   b.push_back(
       {"mpc", "vestibular_model", &m.vestibular_model, "\"telban-cardullo\" or \"reid-nahon\""});
   b.push_back({"mpc", "terminal_scale", &m.terminal_scale,
@@ -362,6 +331,37 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   b.push_back({"mpc", "warm_restart_iterations", &m.warm_restart_iterations,
                "a warm-started QP unsolved after this many iterations restarts cold (0 = never)",
                R{.min = 0.0, .max = 1000.0, .unit = ""}});
+  TrackPreviewSettings& tp = m.track_preview;
+  const R kMetres{.min = 0.0, .max = 1e5, .min_open = true, .unit = "m"};
+  const R kSeconds{.min = 0.0, .max = 100.0, .min_open = true, .unit = "s"};
+  b.push_back({"mpc.track_preview", "spacing", &tp.spacing,
+               "\"track\" prediction: metres between remembered points", kMetres});
+  b.push_back({"mpc.track_preview", "max_lap_length", &tp.max_lap_length,
+               "longest lap remembered, m (the memory: 80 kB per km at 1 m spacing)", kMetres});
+  b.push_back({"mpc.track_preview", "match_radius", &tp.match_radius,
+               "farther from the remembered line than this, m, the drive has departed", kMetres});
+  b.push_back({"mpc.track_preview", "max_heading_error", &tp.max_heading_error,
+               "course against the remembered line above this, rad, the drive has departed",
+               R{.min = 0.0, .max = 3.0, .min_open = true, .unit = "rad"}});
+  b.push_back({"mpc.track_preview", "close_radius", &tp.close_radius,
+               "the first lap closes when the vehicle passes within this of its start, m",
+               kMetres});
+  b.push_back({"mpc.track_preview", "min_lap_length", &tp.min_lap_length,
+               "metres driven before the first lap can close", kMetres});
+  b.push_back({"mpc.track_preview", "min_speed", &tp.min_speed,
+               "slower than this, m/s, nothing is matched (pits, a spin)",
+               R{.min = 0.0, .max = 100.0, .min_open = true, .unit = "m/s"}});
+  b.push_back({"mpc.track_preview", "drop_after", &tp.drop_after,
+               "metres driven off the memory before it is dropped and a new lap recorded",
+               kMetres});
+  b.push_back({"mpc.track_preview", "max_speed_ratio", &tp.max_speed_ratio,
+               "the time warp (current / remembered speed) is kept within 1/this .. this",
+               R{.min = 1.0, .max = 10.0, .unit = ""}});
+  b.push_back({"mpc.track_preview", "blend_time", &tp.blend_time,
+               "seconds to blend between the memory and the decay guess", kSeconds});
+  b.push_back({"mpc.track_preview", "settle_time", &tp.settle_time,
+               "seconds over which the current reference's offset from the memory fades",
+               kSeconds});
   for (auto [name, w] :
        {std::pair{"mpc.longitudinal", &m.longitudinal}, std::pair{"mpc.lateral", &m.lateral},
         std::pair{"mpc.vertical", &m.vertical}, std::pair{"mpc.yaw", &m.yaw}}) {
