@@ -16,6 +16,7 @@
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
+#include "support/oval_circuit.hpp"
 
 namespace mpcue {
 namespace {
@@ -110,43 +111,6 @@ TEST(MotionCueingChain, AtRestTheCommandIsNeutral) {
   EXPECT_EQ(chain.limit_hits().ticks, 0u);
 }
 
-// An oval (200 m straights, 60 m half circles) driven at 30 m/s: the vehicle sample at distance s.
-VehicleSample oval_sample(double s, double t, bool with_position) {
-  constexpr double kStraight = 200.0, kRadius = 60.0, kSpeed = 30.0;
-  const double arc = std::numbers::pi * kRadius, lap = 2.0 * kStraight + 2.0 * arc;
-  s = std::fmod(s, lap);
-  double curvature = 0.0;
-  Eigen::Vector2d p;
-  if (s < kStraight) {
-    p = {s, 0.0};
-  } else if (s < kStraight + arc) {
-    const double a = (s - kStraight) / kRadius;
-    p = {kStraight + kRadius * std::sin(a), kRadius - kRadius * std::cos(a)};
-    curvature = 1.0 / kRadius;
-  } else if (s < 2.0 * kStraight + arc) {
-    p = {kStraight - (s - kStraight - arc), 2.0 * kRadius};
-  } else {
-    const double a = (s - 2.0 * kStraight - arc) / kRadius;
-    p = {-kRadius * std::sin(a), kRadius + kRadius * std::cos(a)};
-    curvature = 1.0 / kRadius;
-  }
-  // The curvature the driver steers ramps in over 20 m around each junction (as a clothoid
-  // would); the position stays the plain oval's, close enough to name the place.
-  const auto ramp = [](double d) { return std::clamp(0.5 + d / 20.0, 0.0, 1.0); };
-  const double junctions[] = {kStraight, kStraight + arc, 2.0 * kStraight + arc, lap};
-  curvature = (ramp(s - junctions[0]) - ramp(s - junctions[1]) + ramp(s - junctions[2]) -
-               ramp(s - junctions[3]) + ramp(s + lap - junctions[3])) /
-              kRadius;
-  VehicleSample v;
-  v.t = t;
-  v.velocity = {kSpeed, 0.0, 0.0};
-  v.specific_force = {0.0, kSpeed * kSpeed * curvature, kGravity};
-  v.angular_velocity = {0.0, 0.0, kSpeed * curvature};
-  v.position = {p.x(), p.y(), 0.0};
-  v.has_position = with_position;
-  return v;
-}
-
 MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformLimits& limits) {
   MpcParameters m;
   m.prediction = prediction;
@@ -158,20 +122,22 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
   // The reference does not depend on the algorithm, so one run gives the true future of the
   // other: from lap 2 on the lap memory's prediction must be near it, far nearer than `decay`'s.
   const PlatformLimits limits = platform_preset("generic-mid");
-  const double lap_time = (400.0 + 2.0 * std::numbers::pi * 60.0) / 30.0;
+  const double lap_time = test_support::kOvalLapLength / test_support::kOvalSpeed;
   const int ticks = static_cast<int>(3.0 * lap_time / kDt);
   std::vector<CueingReference> truth;
   {
     MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kDecay, limits);
     for (int n = 0; n < ticks + 200; ++n)
-      truth.push_back(chain.tick(oval_sample(30.0 * kDt * n, n * kDt, true)).reference);
+      truth.push_back(
+          chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true)).reference);
   }
   MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kTrack, limits);
   ASSERT_NE(chain.track_preview(), nullptr);
   double track_error = 0.0, decay_error = 0.0;
   long count = 0;
   for (int n = 0; n < ticks; ++n) {
-    const ChainTick& tick = chain.tick(oval_sample(30.0 * kDt * n, n * kDt, true));
+    const ChainTick& tick =
+        chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true));
     expect_safe(limits, tick, n);
     if (n * kDt < 2.0 * lap_time + 2.0) continue;
     ASSERT_EQ(chain.track_preview()->state(), TrackPreviewState::kPreviewing) << n;
@@ -200,7 +166,7 @@ TEST(MotionCueingChain, TrackPreviewWithoutPositionsIsTheDecayGuess) {
   MotionCueingChain track = make_mpc_chain(ReferencePrediction::kTrack, limits);
   MotionCueingChain decay = make_mpc_chain(ReferencePrediction::kDecay, limits);
   for (int n = 0; n < 9000; ++n) {  // three laps, no position sent
-    const VehicleSample s = oval_sample(30.0 * kDt * n, n * kDt, false);
+    const VehicleSample s = test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, false);
     const ChainTick& a = track.tick(s);
     const ChainTick& b = decay.tick(s);
     for (int i = 0; i < kAxes; ++i)

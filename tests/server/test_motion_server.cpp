@@ -16,11 +16,14 @@
 #include <vector>
 
 #include "mpcue/config/platform_file.hpp"
+#include "mpcue/cueing/algorithm_factory.hpp"
+#include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "support/allocation_counter.hpp"
 #include "support/on_the_wire.hpp"
+#include "support/oval_circuit.hpp"
 
 namespace mpcue {
 namespace {
@@ -474,6 +477,46 @@ TEST(MotionServer, ARestartedSimulatorIsFollowedAgain) {
   EXPECT_GE(fresh_after, 0) << "still deaf after " << 3 * timeout_ticks << " ticks";
   EXPECT_LE(fresh_after, timeout_ticks + 2);
   EXPECT_GT(s.counters().stale_sequence, dropped_before);
+}
+
+TEST(MotionServer, TrackPreviewFromLivePositionsCuesAsTheOfflineChain) {
+  // Native version 2 packets carry the position: in the server the lap memory closes its lap and
+  // previews from lap 2, and every tick's command is the one the same chain computes offline on
+  // the same samples (one packet per tick: the intake passes each unchanged).
+  RunConfiguration config = default_configuration();
+  config.mpc.prediction = ReferencePrediction::kTrack;
+  const PlatformDescription platform = resolve_platform_description("generic-mid");
+  MotionServer s(config, "mpc", platform, ServerSettings{});
+  MotionCueingChain offline(
+      config.input_limits, config.preprocessing,
+      make_algorithm("mpc", config.washout, config.mpc, platform.limits, config.sample_time),
+      platform.limits, config.sample_time);
+  const double T = config.sample_time;
+  const int ticks =
+      static_cast<int>(2.5 * test_support::kOvalLapLength / (test_support::kOvalSpeed * T));
+  double worst = 0.0;
+  int compared = 0;
+  for (int k = 0; k < ticks; ++k) {
+    const VehicleSample v =
+        test_support::oval_circuit_sample(test_support::kOvalSpeed * T * k, T * k, true);
+    std::array<std::uint8_t, native::kInputPacketSizeV2> bytes{};
+    native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
+    s.receive(bytes);
+    (void)s.tick(T * k);
+    const ChainTick& expected = offline.tick(v);
+    const ChainTick* served = s.last_chain_tick();
+    ASSERT_NE(served, nullptr) << k;
+    for (int a = 0; a < kAxes; ++a)
+      worst = std::max(
+          worst, std::abs(served->command.axes[a].position - expected.command.axes[a].position));
+    ++compared;
+  }
+  EXPECT_EQ(compared, ticks);
+  EXPECT_LT(worst, 1e-12);
+  ASSERT_NE(s.chain().track_preview(), nullptr);
+  EXPECT_TRUE(s.chain().track_preview()->has_lap());
+  EXPECT_EQ(s.chain().track_preview()->state(), TrackPreviewState::kPreviewing);
+  EXPECT_NEAR(s.chain().track_preview()->lap_length(), test_support::kOvalLapLength, 1.0);
 }
 
 TEST(SequenceFilter, DropsLatePacketsAndFollowsARestart) {
