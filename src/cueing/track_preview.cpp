@@ -62,7 +62,7 @@ double TrackPreview::memory_bytes_per_km(const TrackPreviewSettings& settings) n
   return 1000.0 / settings.spacing * static_cast<double>(sizeof(Point));
 }
 
-void TrackPreview::reset() noexcept {
+void TrackPreview::forget() noexcept {
   count_ = 0;
   closed_ = false;
   recorded_length_ = lap_length_ = 0.0;
@@ -70,6 +70,10 @@ void TrackPreview::reset() noexcept {
   fraction_ = 0.0;
   offline_distance_ = 0.0;
   state_ = TrackPreviewState::kRecording;
+}
+
+void TrackPreview::reset() noexcept {
+  forget();
   confidence_ = 0.0;
   has_position_ = false;
   speed_ = 0.0;
@@ -81,13 +85,7 @@ void TrackPreview::reset() noexcept {
 
 void TrackPreview::start_recording(const Eigen::Vector2d& position) noexcept {
   if (count_ > 0) ++dropped_;
-  count_ = 0;
-  closed_ = false;
-  recorded_length_ = lap_length_ = 0.0;
-  index_ = 0;
-  fraction_ = 0.0;
-  offline_distance_ = 0.0;
-  state_ = TrackPreviewState::kRecording;
+  forget();
   memory_[0] = Point{.position = position, .length = 0.0, .speed = speed_, .reference = now_};
   count_ = 1;
 }

@@ -29,6 +29,7 @@
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
+#include "support/native_packets.hpp"
 // After Eigen: the resolver header cpp-httplib includes defines the macro `_res`, a parameter
 // name in Eigen's products.
 #include <httplib.h>
@@ -36,34 +37,14 @@
 namespace mpcue {
 namespace {
 
+using test_support::drain;
+using test_support::left_turn_packet;
+
 using loopback::send_to;
 using loopback::udp_socket;
 
 std::size_t last_sequence_seen(const std::vector<native::OutputPacket>& outputs) {
   return outputs.empty() ? 0 : outputs.back().sequence;
-}
-
-// Telemetry sample k (100 Hz) of a steady left turn, as a native packet.
-std::array<std::uint8_t, native::kInputPacketSize> left_turn_packet(int k) {
-  VehicleSample v;
-  v.t = 0.01 * k;
-  v.velocity = {20.0, 0.0, 0.0};
-  v.specific_force = {0.0, 3.0, kGravity};
-  v.angular_velocity = {0.0, 0.0, 0.15};
-  std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-  native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
-  return bytes;
-}
-
-// Every output packet waiting on the (non-blocking) receiver, decoded.
-void drain(const UdpSocket& receiver, std::vector<native::OutputPacket>& outputs) {
-  std::array<std::uint8_t, 512> buf{};
-  for (UdpReceipt r; (r = receiver.receive(buf)).has_datagram();) {
-    native::OutputPacket p;
-    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), r.size), p) ==
-        DecodeStatus::kOk)
-      outputs.push_back(p);
-  }
 }
 
 // The server streams from its first tick, so its first output packet says it has bound its

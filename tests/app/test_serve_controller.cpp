@@ -23,9 +23,13 @@
 #include "app/loopback.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/telemetry/native_protocol.hpp"
+#include "support/native_packets.hpp"
 
 namespace mpcue {
 namespace {
+
+using test_support::drain;
+using test_support::left_turn_packet;
 
 using loopback::send_to;
 using loopback::udp_socket;
@@ -41,27 +45,6 @@ UdpSocket receiver() {
 int free_port() {
   const UdpSocket s(UdpEndpoint{kLoopbackAddress, 0});
   return s.local_endpoint().port;
-}
-
-std::array<std::uint8_t, native::kInputPacketSize> left_turn(int k) {
-  VehicleSample v;
-  v.t = 0.01 * k;
-  v.velocity = {20.0, 0.0, 0.0};
-  v.specific_force = {0.0, 3.0, kGravity};
-  v.angular_velocity = {0.0, 0.0, 0.15};
-  std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-  native::encode_input({static_cast<std::uint32_t>(k + 1), v}, bytes);
-  return bytes;
-}
-
-void drain(const UdpSocket& receiver, std::vector<native::OutputPacket>& outputs) {
-  std::array<std::uint8_t, 512> buf{};
-  for (UdpReceipt r; (r = receiver.receive(buf)).has_datagram();) {
-    native::OutputPacket p;
-    if (native::decode_output(std::span<const std::uint8_t>(buf.data(), r.size), p) ==
-        DecodeStatus::kOk)
-      outputs.push_back(p);
-  }
 }
 
 std::filesystem::path write_file(const std::string& name, const std::string& text) {
@@ -106,7 +89,7 @@ TEST(ServeController, FramesOverUdpDecodeToTheLegsOfTheSameTickWithinOneCount) {
         file.string()));
     const auto t0 = std::chrono::steady_clock::now();
     for (int k = 0; k < 350 && !server.done(); ++k) {
-      send_to(sender, telemetry_port, left_turn(k));
+      send_to(sender, telemetry_port, left_turn_packet(k));
       drain(native_receiver, outputs);
       read_frames();
       std::this_thread::sleep_until(t0 + std::chrono::milliseconds(10 * (k + 1)));
@@ -171,7 +154,8 @@ TEST(ServeController, ASerialErrorParksThePlatformStopsTheFramesAndEndsWithAnErr
     const auto t0 = std::chrono::steady_clock::now();
     std::array<std::uint8_t, 4096> buf{};
     for (int k = 0; !server.done(); ++k) {
-      send_to(sender, telemetry_port, left_turn(k));  // telemetry all along: only the error parks
+      send_to(sender, telemetry_port,
+              left_turn_packet(k));  // telemetry all along: only the error parks
       drain(native_receiver, outputs);
       if (t_close < 0.0) {
         for (ssize_t r; (r = ::read(master, buf.data(), buf.size())) > 0;)

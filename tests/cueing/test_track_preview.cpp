@@ -62,6 +62,16 @@ double max_error(const std::vector<CueingReference>& predicted, const Oval& oval
   return worst;
 }
 
+// Drives on from distance s at time t at `speed` until s reaches `until`, observing every tick.
+void drive(TrackPreview& preview, const Oval& oval, double& s, double& t, double until,
+           double speed = 30.0) {
+  while (s < until) {
+    preview.observe(oval.at(s), oval.reference(s, t));
+    s += speed * kDt;
+    t += kDt;
+  }
+}
+
 TEST(TrackPreview, FirstLapIsTheLiveGuessThenTheTrueFuture) {
   const Oval oval;
   const TrackPreviewSettings settings;
@@ -107,11 +117,7 @@ TEST(TrackPreview, TimeWarpsToTheCurrentSpeed) {
   std::vector<CueingReference> future(150);
   double s = 0.0, t = 0.0, worst = 0.0;
   const double lap = oval.length();
-  while (s < 2.0 * lap) {
-    preview.observe(oval.at(s), oval.reference(s, t));
-    s += 30.0 * kDt;
-    t += kDt;
-  }
+  drive(preview, oval, s, t, 2.0 * lap);
   int checks = 0;
   while (s < 2.8 * lap) {
     preview.observe(oval.at(s), oval.reference(s, t));
@@ -132,11 +138,7 @@ TEST(TrackPreview, ReverseDrivingIsNeverPreviewedAndDropsTheMemory) {
   const TrackPreviewSettings settings;
   TrackPreview preview(settings, kDt);
   double s = 0.0, t = 0.0;
-  while (s < 1.3 * oval.length()) {
-    preview.observe(oval.at(s), oval.reference(s, t));
-    s += 30.0 * kDt;
-    t += kDt;
-  }
+  drive(preview, oval, s, t, 1.3 * oval.length());
   ASSERT_TRUE(preview.has_lap());
   ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
   // Turn round: the same line the other way. The position matches, the heading does not.
@@ -165,11 +167,7 @@ TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
   TrackPreview preview(settings, kDt);
   std::vector<CueingReference> future(100);
   double s = 0.0, t = 0.0;
-  while (s < 1.5 * oval.length()) {
-    preview.observe(oval.at(s), oval.reference(s, t));
-    s += 30.0 * kDt;
-    t += kDt;
-  }
+  drive(preview, oval, s, t, 1.5 * oval.length());
   ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
   // A restart from the grid: the vehicle jumps back to the start and drives on.
   s = 0.0;
@@ -205,11 +203,7 @@ TEST(TrackPreview, AnotherLineBlendsBackToTheLiveGuess) {
   TrackPreview preview(settings, kDt);
   std::vector<CueingReference> future(100);
   double s = 0.0, t = 0.0;
-  while (s < 1.5 * oval.length()) {
-    preview.observe(oval.at(s), oval.reference(s, t));
-    s += 30.0 * kDt;
-    t += kDt;
-  }
+  drive(preview, oval, s, t, 1.5 * oval.length());
   ASSERT_DOUBLE_EQ(preview.confidence(), 1.0);
   for (int n = 0; n * kDt < settings.blend_time + 0.05; ++n) {
     preview.observe(oval.at(s) + Eigen::Vector2d{0.0, 20.0}, oval.reference(s, t));

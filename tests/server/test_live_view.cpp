@@ -18,16 +18,12 @@
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/server/live_frame.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/native_packets.hpp"
 
 namespace mpcue {
 namespace {
 
-std::array<std::uint8_t, native::kInputPacketSize> packet(std::uint32_t sequence,
-                                                          const VehicleSample& s) {
-  std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-  native::encode_input({sequence, s}, bytes);
-  return bytes;
-}
+using test_support::input_packet;
 
 VehicleSample turning_left(double t) {
   VehicleSample s;
@@ -105,7 +101,7 @@ TEST(LiveFeed, PublishAllocatesNothingAndCarriesTheTick) {
     LiveFeed feed(config);
     const OutputCounters sent{};
     for (int k = 0; k < 20; ++k) {
-      server.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+      server.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
       feed.publish(server, server.tick(0.01 * k), sent, {0.01, 1e-5, {}});
     }
     const long before = test_support::allocations();
@@ -113,7 +109,7 @@ TEST(LiveFeed, PublishAllocatesNothingAndCarriesTheTick) {
     double most_left_reference = 0.0, most_left_platform = 0.0;
     LiveFrame f;
     for (int k = 20; k < 600; ++k) {
-      server.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+      server.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
       last = server.tick(0.01 * k);
       feed.publish(server, last, sent, {0.01, 2e-5, {}});
       if (feed.channel().read(f)) {

@@ -22,18 +22,14 @@
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "support/allocation_counter.hpp"
+#include "support/native_packets.hpp"
 #include "support/on_the_wire.hpp"
 #include "support/oval_circuit.hpp"
 
 namespace mpcue {
 namespace {
 
-std::array<std::uint8_t, native::kInputPacketSize> packet(std::uint32_t sequence,
-                                                          const VehicleSample& s) {
-  std::array<std::uint8_t, native::kInputPacketSize> bytes{};
-  native::encode_input({sequence, s}, bytes);
-  return bytes;
-}
+using test_support::input_packet;
 
 VehicleSample turning_left(double t, double lateral = 3.0) {
   VehicleSample s;
@@ -64,7 +60,7 @@ void turn_left_for(MotionServer& s, int& k, int ticks, bool paused) {
   for (int i = 0; i < ticks; ++i, ++k) {
     VehicleSample v = turning_left(0.01 * k);
     v.paused = paused;
-    s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+    s.receive(input_packet(static_cast<std::uint32_t>(k + 1), v));
     (void)s.tick(0.01 * k);
   }
 }
@@ -73,10 +69,10 @@ TEST(MotionServer, SustainedLeftTurnIsCuedAndStalePacketsAreDropped) {
   MotionServer s = server("generic-mid");
   double most_left = 0.0, most_right = 0.0;
   for (int k = 1; k <= 400; ++k) {
-    const auto p = packet(static_cast<std::uint32_t>(k), turning_left(0.01 * k));
+    const auto p = input_packet(static_cast<std::uint32_t>(k), turning_left(0.01 * k));
     s.receive(p);
-    s.receive(p);                                                         // duplicate
-    if (k > 1) s.receive(packet(static_cast<std::uint32_t>(k - 1), {}));  // late
+    s.receive(p);                                                               // duplicate
+    if (k > 1) s.receive(input_packet(static_cast<std::uint32_t>(k - 1), {}));  // late
     const double sway = on_the_wire(s.tick(0.01 * k)).pose[Axis::kSway].position;
     if (k <= 50) most_left = std::max(most_left, sway), most_right = std::min(most_right, sway);
   }
@@ -105,7 +101,7 @@ TEST(MotionServer, GarbageAndSpikesNeverLeaveTheLimits) {
       VehicleSample v = turning_left(0.01 * k, 8.0 * n(rng));
       if (k % 17 == 0) v.specific_force.x() = 150.0;  // a kerb strike far beyond the platform
       if (k % 29 == 0) v.angular_velocity.z() = NAN;  // rejected as non-finite
-      s.receive(packet(++sequence, v));
+      s.receive(input_packet(++sequence, v));
     }
     const native::OutputPacket out = on_the_wire(s.tick(0.01 * k));
     ASSERT_TRUE(contains(limits, out.pose, 1e-9)) << "tick " << k;
@@ -121,7 +117,7 @@ TEST(MotionServer, WatchdogWashesOutThenTheHexapodParksAndResumes) {
   int k = 0;
   const auto run = [&](int ticks, bool send) {
     for (int i = 0; i < ticks; ++i, ++k) {
-      if (send) s.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+      if (send) s.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
       const native::OutputPacket out = on_the_wire(s.tick(0.01 * k));
       for (int leg = 0; leg < kLegs; ++leg) {
         ASSERT_GE(out.leg_lengths[leg], g.actuators[leg].min_length - 1e-12);
@@ -178,13 +174,13 @@ TEST(MotionServer, ReceiveAndTickDoNotAllocate) {
   MotionServer s = server("dim-hexapod", "mpc");
   std::array<std::uint8_t, 50> junk{};
   for (int k = 0; k < 50; ++k) {
-    s.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+    s.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
     (void)s.tick(0.01 * k);
   }
   const long before = test_support::allocations();
   for (int k = 50; k < 500; ++k) {
     s.receive(junk);
-    s.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+    s.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
     (void)s.tick(0.01 * k);
   }
   EXPECT_EQ(test_support::allocations(), before);
@@ -235,10 +231,10 @@ TEST(MotionServer, SoakTenMinutesOfRealTelemetryWithLossBurstsAndGarbage) {
       VehicleSample v = lap[at];
       at = (at + 1) % lap.size();
       v.t = 0.01 * k;
-      const auto bytes = packet(++sequence, v);
+      const auto bytes = input_packet(++sequence, v);
       if (gap > 0 || u(rng) < 0.05) continue;  // lost
       s.receive(bytes);
-      if (u(rng) < 0.01) s.receive(packet(sequence - 3, v));  // reordered: late
+      if (u(rng) < 0.01) s.receive(input_packet(sequence - 3, v));  // reordered: late
     }
     if (u(rng) < 0.05) {
       std::array<std::uint8_t, 144> junk{};
@@ -304,7 +300,7 @@ TEST(MotionServer, ExtrapolatedPacketsBetweenTicksStayInsideTheLimitsAndSmoothTh
     long allocations = 0;
     native::OutputPacket previous_tick, last_between;
     for (std::size_t k = 0; k < 3000; ++k) {
-      s.receive(packet(static_cast<std::uint32_t>(k + 1), lap[k]));
+      s.receive(input_packet(static_cast<std::uint32_t>(k + 1), lap[k]));
       const native::OutputPacket tick = on_the_wire(s.tick(T * static_cast<double>(k)));
       if (k > 0 && tick.state == MotionState::kCueing &&
           previous_tick.state == MotionState::kCueing) {
@@ -384,8 +380,8 @@ TEST(MotionServer, APausedFlickerLeavesTheCueingAsItWasAndAHeldPauseParks) {
       const VehicleSample v = turning_left(0.01 * k, 3.0 * std::sin(0.02 * k));
       VehicleSample w = v;
       w.paused = k == flicker_at || (k >= short_pause_at && k < short_pause_at + short_pause);
-      steady.receive(packet(static_cast<std::uint32_t>(k + 1), v));
-      flicker.receive(packet(static_cast<std::uint32_t>(k + 1), w));
+      steady.receive(input_packet(static_cast<std::uint32_t>(k + 1), v));
+      flicker.receive(input_packet(static_cast<std::uint32_t>(k + 1), w));
       const native::OutputPacket a = on_the_wire(steady.tick(0.01 * k));
       const native::OutputPacket b = on_the_wire(flicker.tick(0.01 * k));
       ASSERT_EQ(a.state, b.state) << "tick " << k;
@@ -416,13 +412,13 @@ TEST(MotionServer, PauseAfterIsConfigurableAndZeroParksAtOnce) {
                  settings);
   int k = 0;
   for (; k < 400; ++k) {
-    s.receive(packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
+    s.receive(input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k)));
     (void)s.tick(0.01 * k);
   }
   ASSERT_EQ(s.state(), MotionState::kCueing);
   VehicleSample v = turning_left(0.01 * k);
   v.paused = true;
-  s.receive(packet(static_cast<std::uint32_t>(k + 1), v));
+  s.receive(input_packet(static_cast<std::uint32_t>(k + 1), v));
   EXPECT_TRUE(s.tick(0.01 * k).status & native::kInputPaused);
   EXPECT_EQ(s.state(), MotionState::kParking);
   for (const double bad : {-0.1, std::nan(""), 6.0}) {  // negative, not a number, beyond park_after
@@ -441,7 +437,7 @@ TEST(MotionServer, ARestartedSimulatorIsFollowedAgain) {
   int k = 0;
   const auto stream = [&](std::uint32_t first, int ticks) {
     for (int i = 0; i < ticks; ++i, ++k) {
-      s.receive(packet(first + static_cast<std::uint32_t>(i), turning_left(0.01 * k)));
+      s.receive(input_packet(first + static_cast<std::uint32_t>(i), turning_left(0.01 * k)));
       (void)s.tick(0.01 * k);
     }
   };
@@ -470,7 +466,7 @@ TEST(MotionServer, ARestartedSimulatorIsFollowedAgain) {
   const int timeout_ticks = static_cast<int>(std::lround(ServerSettings{}.input_timeout / 0.01));
   int fresh_after = -1;
   for (int i = 0; i < 3 * timeout_ticks && fresh_after < 0; ++i, ++k) {
-    s.receive(packet(static_cast<std::uint32_t>(1 + i), turning_left(0.01 * k)));
+    s.receive(input_packet(static_cast<std::uint32_t>(1 + i), turning_left(0.01 * k)));
     (void)s.tick(0.01 * k);
     if (i > 0 && !s.input_stale() && s.counters().sequence_resyncs == 3u) fresh_after = i;
   }

@@ -88,6 +88,7 @@ class TrackPreview {
 
   void record(const Eigen::Vector2d& position, double speed, const Vector6& reference) noexcept;
   bool locate(const Eigen::Vector2d& position, const Eigen::Vector2d& course, bool global) noexcept;
+  void forget() noexcept;  // the memory and where the vehicle is on it, not the vehicle's speed
   void start_recording(const Eigen::Vector2d& position) noexcept;
   [[nodiscard]] Vector6 memory_at(std::size_t index, double fraction) const noexcept;
   [[nodiscard]] std::size_t next(std::size_t i) const noexcept {
