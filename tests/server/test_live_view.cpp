@@ -24,15 +24,7 @@ namespace mpcue {
 namespace {
 
 using test_support::input_packet;
-
-VehicleSample turning_left(double t) {
-  VehicleSample s;
-  s.t = t;
-  s.velocity = {20.0, 0.0, 0.0};
-  s.specific_force = {0.0, 3.0, kGravity};
-  s.angular_velocity = {0.0, 0.0, 0.15};
-  return s;
-}
+using test_support::turning_left;
 
 // A frame whose every field follows from k, so that a mix of two frames is seen.
 LiveFrame frame_of(std::uint64_t k) {

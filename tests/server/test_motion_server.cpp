@@ -30,15 +30,7 @@ namespace mpcue {
 namespace {
 
 using test_support::input_packet;
-
-VehicleSample turning_left(double t, double lateral = 3.0) {
-  VehicleSample s;
-  s.t = t;
-  s.velocity = {20.0, 0.0, 0.0};
-  s.specific_force = {0.0, lateral, kGravity};
-  s.angular_velocity = {0.0, 0.0, lateral / 20.0};
-  return s;
-}
+using test_support::turning_left;
 
 using test_support::on_the_wire;
 

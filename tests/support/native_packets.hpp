@@ -21,14 +21,19 @@ inline std::array<std::uint8_t, native::kInputPacketSize> input_packet(
   return bytes;
 }
 
-/// Tick k of a steady left turn at 20 m/s (3 m/s^2, 0.15 rad/s), sequence k + 1.
-inline std::array<std::uint8_t, native::kInputPacketSize> left_turn_packet(int k) {
+/// A steady left turn at 20 m/s with `lateral` m/s^2 (and the yaw rate lateral / 20) at time t.
+inline VehicleSample turning_left(double t, double lateral = 3.0) {
   VehicleSample v;
-  v.t = 0.01 * k;
+  v.t = t;
   v.velocity = {20.0, 0.0, 0.0};
-  v.specific_force = {0.0, 3.0, kGravity};
-  v.angular_velocity = {0.0, 0.0, 0.15};
-  return input_packet(static_cast<std::uint32_t>(k + 1), v);
+  v.specific_force = {0.0, lateral, kGravity};
+  v.angular_velocity = {0.0, 0.0, lateral / 20.0};
+  return v;
+}
+
+/// Tick k (100 Hz) of that turn at 3 m/s^2 as a datagram, sequence k + 1.
+inline std::array<std::uint8_t, native::kInputPacketSize> left_turn_packet(int k) {
+  return input_packet(static_cast<std::uint32_t>(k + 1), turning_left(0.01 * k));
 }
 
 /// Every output packet waiting on the (non-blocking) receiver, decoded, appended to `outputs`.
