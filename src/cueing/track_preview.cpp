@@ -90,8 +90,7 @@ void TrackPreview::start_recording(const Eigen::Vector2d& position) noexcept {
   count_ = 1;
 }
 
-void TrackPreview::record(const Eigen::Vector2d& position, double speed,
-                          const Vector6& reference) noexcept {
+void TrackPreview::record(const Eigen::Vector2d& position) noexcept {
   if (count_ == 0) {
     start_recording(position);
     return;
@@ -108,9 +107,7 @@ void TrackPreview::record(const Eigen::Vector2d& position, double speed,
       last.length = (start - last.position).norm();
       lap_length_ = recorded_length_ + last.length;
       closed_ = true;
-      ++laps_closed_;
       index_ = 0;
-      fraction_ = 0.0;
       const Eigen::Vector2d ab = memory_[1].position - start;
       fraction_ = std::clamp(ab.dot(position - start) / ab.squaredNorm(), 0.0, 1.0);
       return;
@@ -125,7 +122,7 @@ void TrackPreview::record(const Eigen::Vector2d& position, double speed,
   last.length = step;
   recorded_length_ += step;
   memory_[count_++] =
-      Point{.position = position, .length = 0.0, .speed = speed, .reference = reference};
+      Point{.position = position, .length = 0.0, .speed = speed_, .reference = now_};
 }
 
 bool TrackPreview::locate(const Eigen::Vector2d& position, const Eigen::Vector2d& course,
@@ -189,7 +186,7 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
       if (jump || paused_)
         start_recording(position);  // a lap is one continuous drive
       else
-        record(position, speed_, now_);
+        record(position);
       state_ = TrackPreviewState::kRecording;
     } else {
       const std::size_t before = index_;

@@ -71,7 +71,6 @@ class TrackPreview {
   [[nodiscard]] bool has_lap() const noexcept { return closed_; }
   [[nodiscard]] std::size_t memory_points() const noexcept { return count_; }
   [[nodiscard]] double lap_length() const noexcept { return closed_ ? lap_length_ : 0.0; }
-  [[nodiscard]] std::uint64_t laps_closed() const noexcept { return laps_closed_; }
   [[nodiscard]] std::uint64_t memories_dropped() const noexcept { return dropped_; }
   /// Bytes the memory takes per km of lap (set-up reserves max_lap_length of it).
   [[nodiscard]] static double memory_bytes_per_km(const TrackPreviewSettings& settings) noexcept;
@@ -86,7 +85,7 @@ class TrackPreview {
   };
   static_assert(sizeof(Point) == 80, "the documented memory size");
 
-  void record(const Eigen::Vector2d& position, double speed, const Vector6& reference) noexcept;
+  void record(const Eigen::Vector2d& position) noexcept;  // this tick's speed_ and now_
   bool locate(const Eigen::Vector2d& position, const Eigen::Vector2d& course, bool global) noexcept;
   void forget() noexcept;  // the memory and where the vehicle is on it, not the vehicle's speed
   void start_recording(const Eigen::Vector2d& position) noexcept;
@@ -116,7 +115,6 @@ class TrackPreview {
   bool paused_ = false;
   double t_ = 0.0;
   std::uint64_t search_ticks_ = 0;  // ticks lost, for the whole-memory search's period
-  std::uint64_t laps_closed_ = 0;
   std::uint64_t dropped_ = 0;
 };
 
