@@ -57,8 +57,19 @@ int main() {
   return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma") ? 0 : 1;
 }]=] MPCUE_HOST_RUNS_X86_64_V3)
 unset(CMAKE_REQUIRED_FLAGS)
-option(MPCUE_NATIVE_ARCH "Compile for x86-64-v3 (AVX2, FMA); default: if the build machine runs it"
-       ${MPCUE_HOST_RUNS_X86_64_V3})
+# Installing (docs/library.md, "-march"): a build configured with an explicit
+# -DCMAKE_INSTALL_PREFIX is one made to be installed or packaged elsewhere, and is portable
+# unless MPCUE_NATIVE_ARCH=ON asks otherwise; a build in place (no prefix: scripts/test.sh,
+# scripts/demo.sh, the benchmarks) keeps x86-64-v3 where the machine runs it. The installed
+# targets carry the choice to their consumers (INTERFACE -march, below).
+if(MPCUE_HOST_RUNS_X86_64_V3 AND CMAKE_INSTALL_PREFIX_INITIALIZED_TO_DEFAULT)
+  set(MPCUE_NATIVE_ARCH_DEFAULT ON)
+else()
+  set(MPCUE_NATIVE_ARCH_DEFAULT OFF)
+endif()
+option(MPCUE_NATIVE_ARCH
+       "Compile for x86-64-v3 (AVX2, FMA); default: if the build machine runs it and no CMAKE_INSTALL_PREFIX is given"
+       ${MPCUE_NATIVE_ARCH_DEFAULT})
 if(MPCUE_NATIVE_ARCH)
   add_compile_options(-march=x86-64-v3 -Wno-array-bounds)
 endif()
@@ -85,17 +96,21 @@ set(MPCUE_STAGE_DEPS_report "mpcue_evaluation;mpcue_logs;mpcue_config;mpcue_run"
 set(MPCUE_STAGE_DEPS_server "mpcue_telemetry;mpcue_config;mpcue_run")
 set(MPCUE_STAGE_DEPS_app "mpcue_telemetry;mpcue_logs;mpcue_config;mpcue_run;mpcue_report;mpcue_server")
 set(MPCUE_STAGES signals perception vehicle platform solver cueing evaluation telemetry logs config run report server app)
+# Include directories of every stage in the build tree: the sources' and the generated version
+# header's (installed: <prefix>/include, the install block's INCLUDES DESTINATION).
+set(MPCUE_INCLUDE_DIRS $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                       $<BUILD_INTERFACE:${CMAKE_CURRENT_BINARY_DIR}/include>)
 foreach(stage IN LISTS MPCUE_STAGES)
   file(GLOB STAGE_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/src/${stage}/*.cpp)
   list(FILTER STAGE_SOURCES EXCLUDE REGEX ".*/src/app/main\\.cpp$")
   if(STAGE_SOURCES)
     add_library(mpcue_${stage} STATIC ${STAGE_SOURCES})
-    target_include_directories(mpcue_${stage} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(mpcue_${stage} PUBLIC ${MPCUE_INCLUDE_DIRS})
     target_link_libraries(mpcue_${stage} PUBLIC Eigen3::Eigen ${MPCUE_STAGE_DEPS_${stage}}
-                                         PRIVATE mpcue_warnings)
+                                         PRIVATE $<BUILD_INTERFACE:mpcue_warnings>)
   else()
     add_library(mpcue_${stage} INTERFACE)
-    target_include_directories(mpcue_${stage} INTERFACE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+    target_include_directories(mpcue_${stage} INTERFACE ${MPCUE_INCLUDE_DIRS})
     target_link_libraries(mpcue_${stage} INTERFACE Eigen3::Eigen ${MPCUE_STAGE_DEPS_${stage}})
   endif()
 endforeach()
@@ -127,13 +142,71 @@ add_custom_command(
 target_sources(mpcue_server PRIVATE ${MPCUE_LIVE_VIEW_HEADER})
 target_include_directories(mpcue_server PRIVATE ${CMAKE_CURRENT_BINARY_DIR}/generated)
 
+# mpcue::mpcue: every stage of the library (the CLI's app stage is not part of it: its headers
+# are private). mpcue::<stage> is one stage, as an installed consumer names it too.
+set(MPCUE_LIBRARY_STAGES ${MPCUE_STAGES})
+list(REMOVE_ITEM MPCUE_LIBRARY_STAGES app)
 add_library(mpcue_all INTERFACE)
-target_link_libraries(mpcue_all INTERFACE mpcue_app)
+foreach(stage IN LISTS MPCUE_LIBRARY_STAGES)
+  target_link_libraries(mpcue_all INTERFACE mpcue_${stage})
+  add_library(mpcue::${stage} ALIAS mpcue_${stage})
+endforeach()
 add_library(mpcue::mpcue ALIAS mpcue_all)
 
 add_executable(mpcue src/app/main.cpp)
-target_link_libraries(mpcue PRIVATE mpcue::mpcue mpcue_warnings CLI11::CLI11 fmt::fmt)
+target_link_libraries(mpcue PRIVATE mpcue_app mpcue_warnings CLI11::CLI11 fmt::fmt)
 set_target_properties(mpcue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# ---- Installing: headers, the stage libraries, the CLI and the CMake package (docs/library.md).
+# One export set, mpcueTargets: mpcue::<stage> for each library stage and mpcue::mpcue for all
+# of them, in <libdir>/cmake/mpcue/ with mpcueConfig.cmake (cmake/mpcueConfig.cmake.in) and a
+# version file. The stages are static: their private dependencies are the consumer's link
+# dependencies too, so the package config finds them again (find_dependency).
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+# The packages the installed stages need, each as find_dependency's arguments (one line each).
+set(MPCUE_PACKAGE_DEPENDENCIES
+    "Eigen3 3.4 NO_MODULE"
+    "fmt"
+    "tomlplusplus"
+    "nlohmann_json 3.10"
+    "PNG")
+# pkg-config modules, each as "PREFIX module": the config remakes PkgConfig::PREFIX.
+set(MPCUE_PACKAGE_PKGCONFIG_DEPENDENCIES "HTTPLIB cpp-httplib")
+# The version, written once (project() above): the CLI's --version and the installed header.
+configure_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/version.hpp.in
+               ${CMAKE_CURRENT_BINARY_DIR}/include/mpcue/version.hpp @ONLY)
+# Eigen's heap alignment follows -march: a consumer compiled without the library's x86-64-v3
+# would free its Eigen objects with another alignment. The installed targets carry it.
+if(MPCUE_NATIVE_ARCH)
+  foreach(stage IN LISTS MPCUE_LIBRARY_STAGES)
+    target_compile_options(mpcue_${stage} INTERFACE $<INSTALL_INTERFACE:-march=x86-64-v3>)
+  endforeach()
+endif()
+foreach(stage IN LISTS MPCUE_LIBRARY_STAGES)
+  set_target_properties(mpcue_${stage} PROPERTIES EXPORT_NAME ${stage})
+endforeach()
+set_target_properties(mpcue_all PROPERTIES EXPORT_NAME mpcue)
+list(TRANSFORM MPCUE_LIBRARY_STAGES PREPEND mpcue_ OUTPUT_VARIABLE MPCUE_LIBRARY_TARGETS)
+install(TARGETS ${MPCUE_LIBRARY_TARGETS} mpcue_all EXPORT mpcueTargets
+        ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+        INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+install(TARGETS mpcue RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY include/mpcue ${CMAKE_CURRENT_BINARY_DIR}/include/mpcue
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR} FILES_MATCHING PATTERN "*.hpp")
+set(MPCUE_CMAKE_INSTALL_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/mpcue)
+install(EXPORT mpcueTargets NAMESPACE mpcue:: DESTINATION ${MPCUE_CMAKE_INSTALL_DIR})
+configure_package_config_file(${CMAKE_CURRENT_SOURCE_DIR}/cmake/mpcueConfig.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/mpcueConfig.cmake
+                              INSTALL_DESTINATION ${MPCUE_CMAKE_INSTALL_DIR})
+# 0.x: a minor version may break the API (semantic versioning), so 0.1.x matches 0.1 only.
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/mpcueConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mpcueConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/mpcueConfigVersion.cmake
+        DESTINATION ${MPCUE_CMAKE_INSTALL_DIR})
+install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
+# ---- end of installing
 
 if(MPCUE_BUILD_TESTS)
   enable_testing()

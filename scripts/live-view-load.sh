@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Does the live view cost the control loop anything? Runs `mpcue serve --http` twice with the same
-# telemetry (examples/udp_client, a slalom at 100 Hz) for SECONDS each: once with no viewer, once
+# telemetry (examples/03_udp_client, a slalom at 100 Hz) for SECONDS each: once with no viewer, once
 # with CLIENTS event streams attached at the page's maximum rate (60 frames/s each, curl as the
 # browser: the server's side of a stream, formatting and writing, is the same). Prints the loop
 # figures of each run's whole-run summary (--status-json): tick compute time and wake-up period
@@ -16,7 +16,7 @@ seconds=${2:-20}
 clients=${3:-10}
 rounds=${4:-1}
 mpcue=$build/mpcue
-client=$build/examples/udp_client
+client=$build/examples/03_udp_client
 for f in "$mpcue" "$client"; do
   [ -x "$f" ] || { echo "live-view-load: $f not built" >&2; exit 2; }
 done

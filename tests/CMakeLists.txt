@@ -62,9 +62,10 @@ if(TARGET test_app)
   # app/'s headers are private (src/app/*.hpp): "app/serve.hpp".
   target_include_directories(test_app PRIVATE ${CMAKE_SOURCE_DIR}/src)
   if(MPCUE_BUILD_EXAMPLES)
-    add_dependencies(test_app udp_client)
+    add_dependencies(test_app 01_simulator_loop 02_hexapod_kinematics 03_udp_client)
     target_compile_definitions(test_app PRIVATE
-      MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/udp_client")
+      MPCUE_EXAMPLES_BIN_DIR="${CMAKE_BINARY_DIR}/examples"
+      MPCUE_UDP_CLIENT_PATH="${CMAKE_BINARY_DIR}/examples/03_udp_client")
   endif()
 endif()
 # The live view's tests are cpp-httplib clients of it.
@@ -95,3 +96,29 @@ endif()
 if(TARGET test_cueing)
   target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_logs)
 endif()
+# The installed library (tests/install/consumer_test.cmake): install into a fresh prefix, build
+# the examples against it with find_package(mpcue), run them. It needs the whole build (ctest
+# after `cmake --build`). Skipped under the sanitizers: their flags are this build's own
+# (add_compile_options), not part of the installed package, so a consumer cannot link them; the
+# Release pass of scripts/test.sh runs it.
+if(MPCUE_SANITIZE OR NOT MPCUE_BUILD_EXAMPLES)
+  add_test(NAME Install.ConsumerBuildsAndRunsTheExamples
+           COMMAND sh -c "echo 'SKIPPED: the install test runs without MPCUE_SANITIZE and with MPCUE_BUILD_EXAMPLES (the Release pass)'; exit 77")
+else()
+  find_program(MPCUE_CCACHE ccache)
+  if(CMAKE_CXX_COMPILER_LAUNCHER)
+    set(MPCUE_CONSUMER_LAUNCHER ${CMAKE_CXX_COMPILER_LAUNCHER})
+  elseif(MPCUE_CCACHE)
+    set(MPCUE_CONSUMER_LAUNCHER ${MPCUE_CCACHE})
+  else()
+    set(MPCUE_CONSUMER_LAUNCHER "")
+  endif()
+  add_test(NAME Install.ConsumerBuildsAndRunsTheExamples
+           COMMAND ${CMAKE_COMMAND} -DBUILD_DIR=${CMAKE_BINARY_DIR} -DSOURCE_DIR=${CMAKE_SOURCE_DIR}
+                   -DWORK_DIR=${CMAKE_BINARY_DIR}/install-test "-DGENERATOR=${CMAKE_GENERATOR}"
+                   -DCXX_COMPILER=${CMAKE_CXX_COMPILER} "-DLAUNCHER=${MPCUE_CONSUMER_LAUNCHER}"
+                   -DNATIVE_ARCH=${MPCUE_NATIVE_ARCH} -DVERSION=${PROJECT_VERSION}
+                   -P ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer_test.cmake)
+endif()
+set_tests_properties(Install.ConsumerBuildsAndRunsTheExamples PROPERTIES
+  SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS install)

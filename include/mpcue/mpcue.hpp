@@ -5,6 +5,7 @@
 // public header).
 
 #include "mpcue/types.hpp"
+#include "mpcue/version.hpp"
 
 // signals: filters, LTI systems, attitude, units
 #include "mpcue/signals/attitude.hpp"

@@ -29,6 +29,7 @@
 #include "mpcue/signals/units.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
+#include "mpcue/version.hpp"
 #include "serve.hpp"
 
 #include <unistd.h>
@@ -317,7 +318,7 @@ int run_cli(int argc, char** argv) {
       "Turns a vehicle's motion into platform motion that feels the same and stays inside the\n"
       "platform's workspace. With no command, runs `mpcue run`.",
       "mpcue"};
-  app.set_version_flag("--version", "mpcue 0.1.0");
+  app.set_version_flag("--version", std::string("mpcue ") + kVersion);
   app.require_subcommand(0, 1);
 
   RunOptions run;

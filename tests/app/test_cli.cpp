@@ -425,6 +425,22 @@ TEST(Cli, UsageErrorsAreOneLineWithExitCodeTwo) {
   EXPECT_EQ(run("--version").exit_code, 0);
 }
 
+TEST(Cli, VersionIsTheProjectsVersion) {
+  // The version is written once, in CMakeLists.txt's project(); --version prints it.
+  std::ifstream cmake(fs::path(MPCUE_SOURCE_DIR) / "CMakeLists.txt");
+  std::stringstream text;
+  text << cmake.rdbuf();
+  const std::string s = text.str();
+  const std::string key = "project(mpcue VERSION ";
+  const std::size_t at = s.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::string version =
+      s.substr(at + key.size(), s.find(' ', at + key.size()) - at - key.size());
+  const Outcome o = run("--version");
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  EXPECT_EQ(o.output, "mpcue " + version + "\n");
+}
+
 TEST(Cli, DegenerateHexapodFilesNameTheProblem) {
   const std::string actuator = R"(
 [hexapod.actuator]

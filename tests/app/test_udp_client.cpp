@@ -1,4 +1,4 @@
-// The example client (examples/udp_client.cpp) against `mpcue serve`: its defaults are the
+// The example client (examples/03_udp_client.cpp) against `mpcue serve`: its defaults are the
 // server's (so the two talk with no option, as docs/protocol.md shows), it explains itself with
 // --help, refuses a bad option in one line, and a round trip over loopback gets output back.
 #include <unistd.h>

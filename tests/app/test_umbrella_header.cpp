@@ -1,6 +1,6 @@
 // The umbrella header (include/mpcue/mpcue.hpp) compiles on its own with every public header
 // together (no clashing names across stages), and names every public header, so a header added
-// later cannot be left out of it.
+// later cannot be left out of it (the generated version.hpp included).
 #include "mpcue/mpcue.hpp"
 
 #include <gtest/gtest.h>
@@ -16,6 +16,8 @@ namespace {
 namespace fs = std::filesystem;
 
 const fs::path kInclude = fs::path(MPCUE_SOURCE_DIR) / "include";
+// Headers CMake generates into the build tree (cmake/*.hpp.in), public and installed too.
+const fs::path kGeneratedInclude = fs::path(MPCUE_CLI_PATH).parent_path() / "include";
 
 TEST(UmbrellaHeader, NamesEveryPublicHeaderAndOnlyExistingOnes) {
   std::set<std::string> headers;
@@ -24,6 +26,8 @@ TEST(UmbrellaHeader, NamesEveryPublicHeaderAndOnlyExistingOnes) {
       headers.insert(fs::relative(entry.path(), kInclude).generic_string());
   }
   headers.erase("mpcue/mpcue.hpp");
+  ASSERT_TRUE(fs::exists(kGeneratedInclude / "mpcue" / "version.hpp")) << kGeneratedInclude;
+  headers.insert("mpcue/version.hpp");
   ASSERT_GT(headers.size(), 40U);  // the tree was found
 
   std::ifstream in(kInclude / "mpcue" / "mpcue.hpp");

@@ -1,13 +1,14 @@
-// A minimal client of mpcue's native protocol (docs/protocol.md): sends input packets (a car in
-// a slalom, synthesised) at a fixed rate to the server and prints the output packets it gets
-// back. mpcue's UdpSocket (include/mpcue/telemetry/udp_socket.hpp), no dependencies besides
-// mpcue_telemetry.
+// Example 3: reading mpcue's output packets. A minimal client of mpcue's native protocol
+// (docs/protocol.md): sends input packets (a car in a slalom, synthesised) at a fixed rate to the
+// server and prints the output packets it gets back. mpcue's UdpSocket
+// (include/mpcue/telemetry/udp_socket.hpp), no dependencies besides mpcue::telemetry.
 //
-//   udp_client [--send 127.0.0.1:5601] [--listen 127.0.0.1:5602] [--rate 100] [--seconds 5]
-//              [--version 2]
+//   03_udp_client [--send 127.0.0.1:5601] [--listen 127.0.0.1:5602] [--rate 100] [--seconds 5]
+//                 [--version 2]
 //
-// The defaults are `mpcue serve`'s own (it listens on 5601 and sends to 5602), so that
-// `build/mpcue serve` and `build/examples/udp_client` talk to each other with no option.
+// The defaults are `mpcue serve`'s own (it listens on 127.0.0.1:5601 for the native format,
+// `--format mpcue`, and sends its output packets to 127.0.0.1:5602), so that `build/mpcue serve`
+// and `build/examples/03_udp_client` talk to each other with no option.
 
 #include <chrono>
 #include <cmath>
@@ -25,8 +26,8 @@
 namespace {
 
 constexpr const char* kUsage =
-    "usage: udp_client [--send HOST:PORT] [--listen HOST:PORT] [--rate HZ] [--seconds S]\n"
-    "                  [--version 1|2]\n"
+    "usage: 03_udp_client [--send HOST:PORT] [--listen HOST:PORT] [--rate HZ] [--seconds S]\n"
+    "                     [--version 1|2]\n"
     "Sends mpcue native input packets (a synthesised 20 m/s slalom) and prints every 50th\n"
     "output packet the server sends back, then the counts by status (docs/protocol.md).\n"
     "  --send HOST:PORT    where the server listens for input (default 127.0.0.1:5601,\n"
@@ -44,8 +45,8 @@ double parse_number(const std::string& key, const std::string& text, double lo, 
   char* end = nullptr;
   const double v = std::strtod(text.c_str(), &end);
   if (text.empty() || *end != '\0' || !(v >= lo && v <= hi)) {
-    std::fprintf(stderr, "udp_client: %s must be a number in [%g, %g], got '%s'\n", key.c_str(), lo,
-                 hi, text.c_str());
+    std::fprintf(stderr, "03_udp_client: %s must be a number in [%g, %g], got '%s'\n", key.c_str(),
+                 lo, hi, text.c_str());
     std::exit(2);
   }
   return v;
@@ -56,7 +57,7 @@ mpcue::UdpEndpoint parse_address(const char* key, const std::string& text) {
   try {
     return mpcue::parse_udp_endpoint(text);
   } catch (const std::invalid_argument& e) {
-    std::fprintf(stderr, "udp_client: %s: %s (want IPv4:PORT)\n", key, e.what());
+    std::fprintf(stderr, "03_udp_client: %s: %s (want IPv4:PORT)\n", key, e.what());
     std::exit(2);
   }
 }
@@ -74,7 +75,8 @@ int main(int argc, char** argv) {
       return 0;
     }
     if (i + 1 >= argc) {
-      std::fprintf(stderr, "udp_client: %s needs a value (--help for the options)\n", key.c_str());
+      std::fprintf(stderr, "03_udp_client: %s needs a value (--help for the options)\n",
+                   key.c_str());
       return 2;
     }
     const std::string value = argv[i + 1];
@@ -88,25 +90,26 @@ int main(int argc, char** argv) {
       seconds = parse_number(key, value, 0.0, 86400.0);
     } else if (key == "--version") {
       if (value != "1" && value != "2") {
-        std::fprintf(stderr, "udp_client: --version must be 1 or 2, got '%s'\n", value.c_str());
+        std::fprintf(stderr, "03_udp_client: --version must be 1 or 2, got '%s'\n", value.c_str());
         return 2;
       }
       version = value == "1" ? 1 : 2;
     } else {
-      std::fprintf(stderr, "udp_client: unknown option %s (--help for the options)\n", key.c_str());
+      std::fprintf(stderr, "03_udp_client: unknown option %s (--help for the options)\n",
+                   key.c_str());
       return 2;
     }
   }
   const mpcue::UdpEndpoint server = parse_address("--send", send_to),
                            local = parse_address("--listen", listen_on);
-  std::printf("udp_client: input to %s, output expected on %s, %g Hz for %g s\n", send_to.c_str(),
-              listen_on.c_str(), rate, seconds);
+  std::printf("03_udp_client: input to %s, output expected on %s, %g Hz for %g s\n",
+              send_to.c_str(), listen_on.c_str(), rate, seconds);
   std::fflush(stdout);
   std::optional<mpcue::UdpSocket> bound;
   try {
     bound.emplace(local);
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "udp_client: %s\n", e.what());
+    std::fprintf(stderr, "03_udp_client: %s\n", e.what());
     return 1;
   }
   const mpcue::UdpSocket& sock = *bound;
