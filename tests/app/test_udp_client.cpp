@@ -32,6 +32,8 @@ TEST(UdpClient, DefaultsAreTheServersAddresses) {
   EXPECT_NE(o.output.find("input to " + server.listen + ","), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("output expected on " + server.send + ","), std::string::npos)
       << o.output;
+  // It sends mpcue's native packets, the format serve reads by default.
+  EXPECT_EQ(server.server.format, "mpcue");
 }
 
 TEST(UdpClient, HelpNamesEveryOptionAndTheServersDefaults) {

@@ -78,7 +78,8 @@ endif()
 if(at EQUAL -1)
   message(FATAL_ERROR "the consumer found another mpcue: ${mpcue_dir}")
 endif()
-run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --parallel 2)
+# One job: ctest runs other tests beside this one, some of them timing a real-time loop.
+run(${CMAKE_COMMAND} --build ${WORK_DIR}/build --parallel 1)
 
 # Eigen's alignment: the consumer's compile has the library's -march (the exported targets
 # carry it).
