@@ -24,6 +24,27 @@ else()
 endif()
 option(MPCUE_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/, clang only)" ${MPCUE_FUZZERS_DEFAULT})
 
+# The Python package (python/, docs/python.md): the extension mpcue._mpcue needs Debian's
+# python3-dev and pybind11-dev, and a shared object cannot hold non-PIC static libraries, so
+# with it every stage is built position independent (-fno-semantic-interposition keeps GCC
+# inlining across the stages' global functions as without PIC). Not in the sanitizer build:
+# an ASan extension would need libasan preloaded into a non-ASan python.
+if(NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 (Debian's: numpy, pytest)")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_Development_FOUND AND pybind11_FOUND AND NOT MPCUE_SANITIZE)
+  set(MPCUE_PYTHON_DEFAULT ON)
+else()
+  set(MPCUE_PYTHON_DEFAULT OFF)
+endif()
+option(MPCUE_BUILD_PYTHON "Build the Python extension mpcue._mpcue (pybind11)" ${MPCUE_PYTHON_DEFAULT})
+if(MPCUE_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -134,6 +155,9 @@ add_library(mpcue::mpcue ALIAS mpcue_all)
 add_executable(mpcue src/app/main.cpp)
 target_link_libraries(mpcue PRIVATE mpcue::mpcue mpcue_warnings CLI11::CLI11 fmt::fmt)
 set_target_properties(mpcue PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# The Python package, staged into <build>/python/mpcue/ and installed (python/CMakeLists.txt).
+add_subdirectory(python)
 
 if(MPCUE_BUILD_TESTS)
   enable_testing()

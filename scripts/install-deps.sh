@@ -23,6 +23,10 @@ packages+=(octave)
 # The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and
 # the browser its test drives (tests/browser/, playwright-core from npm).
 packages+=(libcpp-httplib-dev libjs-three chromium)
+# The Python package (docs/python.md): its extension (pybind11) and its tests (pytest).
+packages+=(python3-dev)
+packages+=(pybind11-dev)
+packages+=(python3-pytest)
 missing_of() {
   local p
   for p in "$@"; do

@@ -95,3 +95,25 @@ endif()
 if(TARGET test_cueing)
   target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_logs)
 endif()
+# The Python package's tests (tests/python/test_*.py, pytest from Debian's python3-pytest): one
+# ctest per file, Python.<file>, on the package staged into <build>/python (python/CMakeLists.txt)
+# with the CLI they compare against. Without pytest they skip, saying so. Files are picked up by
+# glob (re-run cmake after adding one).
+file(GLOB MPCUE_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE MPCUE_NO_PYTEST
+                OUTPUT_QUIET ERROR_QUIET)
+foreach(file IN LISTS MPCUE_PYTHON_TESTS)
+  get_filename_component(name ${file} NAME_WE)
+  if(MPCUE_NO_PYTEST)
+    add_test(NAME Python.${name}
+             COMMAND sh -c "echo 'SKIPPED: no pytest (apt-get install python3-pytest)'; exit 77")
+  else()
+    # -p no:cacheprovider: no .pytest_cache written into the source tree.
+    add_test(NAME Python.${name}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+             WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  endif()
+  set_tests_properties(Python.${name} PROPERTIES
+    SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPCUE_CLI=$<TARGET_FILE:mpcue>;MPCUE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+endforeach()

@@ -117,8 +117,6 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
   return j.dump(2) + "\n";
 }
 
-namespace {
-
 CsvTable trajectory_table(const RunResult& run) {
   std::vector<std::string> names{"t"};
   for (const char* a : kAxisNames) names.push_back(fmt::format("platform_{}", a));
@@ -173,8 +171,6 @@ CsvTable trajectory_table(const RunResult& run) {
   }
   return table;
 }
-
-}  // namespace
 
 void write_run_outputs(const RunResult& run, const RunMetrics& metrics,
                        const std::filesystem::path& dir) {

@@ -8,10 +8,13 @@
 #include <vector>
 
 #include "mpcue/evaluation/run_metrics.hpp"
+#include "mpcue/logs/csv_table.hpp"
 #include "mpcue/run/offline_run.hpp"
 
 namespace mpcue {
 
+/// trajectory.csv's table: one row per tick (docs/outputs.md gives the columns).
+[[nodiscard]] CsvTable trajectory_table(const RunResult& run);
 /// metrics.json text.
 [[nodiscard]] std::string metrics_json(const RunResult& run, const RunMetrics& metrics);
 /// Writes DIR/trajectory.csv, DIR/metrics.json and DIR/*.png (legs.png for a hexapod). Creates DIR.

@@ -1,0 +1,61 @@
+#!/usr/bin/python3
+"""The Python binding's offline run against the CLI's, on the same drive (docs/python.md, target:
+within 10 % of the CLI's time). Median of N wall-clock times each, alternating, on one machine:
+
+    scripts/python-vs-cli.py [--build build] [--runs 5] [--algorithm mpc] [--input LOG]
+
+The CLI: `mpcue run --quiet --algorithm A --input LOG --out TMP` (its process, reading the log,
+the run, writing trajectory.csv and metrics.json, and its plots unless it has --no-plots, which is
+then passed). Python: mpcue.run(input=LOG, algorithm=A) with .metrics and .trajectory (the numpy
+arrays), in this process.
+"""
+
+import argparse
+import os
+import statistics
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+ROOT = Path(__file__).resolve().parents[1]
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("--build", default=str(ROOT / "build"), help="build directory (default build)")
+    p.add_argument("--runs", type=int, default=5)
+    p.add_argument("--algorithm", default="mpc")
+    p.add_argument("--input", default=str(ROOT / "data" / "torcs_forza_berniw_100hz.csv"))
+    a = p.parse_args()
+    build = Path(a.build).resolve()
+    sys.path.insert(0, str(build / "python"))
+    import mpcue  # noqa: PLC0415 (from the build tree)
+
+    cli = [str(build / "mpcue"), "run", "--quiet", "--algorithm", a.algorithm, "--input", a.input]
+    help_text = subprocess.run([str(build / "mpcue"), "run", "--help"], capture_output=True,
+                               text=True, check=True).stdout
+    if "--no-plots" in help_text:
+        cli.append("--no-plots")
+    env = dict(os.environ, MPCUE_PROGRESS="0")
+    cli_s, py_s = [], []
+    with tempfile.TemporaryDirectory() as tmp:
+        for i in range(a.runs):
+            start = time.perf_counter()
+            subprocess.run(cli + ["--out", f"{tmp}/run{i}"], check=True, env=env)
+            cli_s.append(time.perf_counter() - start)
+            start = time.perf_counter()
+            r = mpcue.run(input=a.input, algorithm=a.algorithm)
+            _ = r.metrics, r.trajectory
+            py_s.append(time.perf_counter() - start)
+    c, y = statistics.median(cli_s), statistics.median(py_s)
+    print(f"drive {Path(a.input).name}, {a.algorithm}, {len(r)} ticks, median of {a.runs}:")
+    print(f"  CLI     {c:.3f} s   ({' '.join(f'{s:.3f}' for s in cli_s)})  {' '.join(cli[1:])}")
+    print(f"  Python  {y:.3f} s   ({' '.join(f'{s:.3f}' for s in py_s)})  mpcue.run()")
+    print(f"  Python / CLI = {y / c:.3f} (target <= 1.10)")
+    return 0 if y <= 1.10 * c else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())
