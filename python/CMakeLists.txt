@@ -2,8 +2,9 @@
 # of it, whoever wrote it: picked up by glob) and, with MPCUE_BUILD_PYTHON, the extension
 # mpcue._mpcue (python/bindings/*.cpp). Staged into <build>/python/mpcue/ so that
 # PYTHONPATH=<build>/python imports it; installed into MPCUE_PYTHON_INSTALL_DIR.
-include(GNUInstallDirs)
-set(MPCUE_PYTHON_INSTALL_DIR "${CMAKE_INSTALL_LIBDIR}/python3/dist-packages"
+# Debian's Python searches <prefix>/lib/python3/dist-packages for prefix /usr: lib/, not
+# CMAKE_INSTALL_LIBDIR (lib/x86_64-linux-gnu there), which Python does not search.
+set(MPCUE_PYTHON_INSTALL_DIR "lib/python3/dist-packages"
     CACHE PATH "Where `cmake --install` puts the Python package mpcue (relative: to the prefix)")
 if(IS_ABSOLUTE "${MPCUE_PYTHON_INSTALL_DIR}")
   set(MPCUE_PYTHON_INSTALL_PATH "${MPCUE_PYTHON_INSTALL_DIR}")

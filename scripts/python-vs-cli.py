@@ -1,6 +1,7 @@
 #!/usr/bin/python3
 """The Python binding's offline run against the CLI's, on the same drive (docs/python.md, target:
-within 10 % of the CLI's time). Median of N wall-clock times each, alternating, on one machine:
+within 10 % of the CLI's time). Median of N times each, alternating, on one machine: wall-clock and CPU time (user + system: of
+the CLI's process, of this process for Python), the latter the fair figure on a loaded machine:
 
     scripts/python-vs-cli.py [--build build] [--runs 5] [--algorithm mpc] [--input LOG]
 
@@ -12,6 +13,7 @@ arrays), in this process.
 
 import argparse
 import os
+import resource
 import statistics
 import subprocess
 import sys
@@ -39,22 +41,34 @@ def main() -> int:
     if "--no-plots" in help_text:
         cli.append("--no-plots")
     env = dict(os.environ, MPCUE_PROGRESS="0")
-    cli_s, py_s = [], []
+    def children_cpu():
+        u = resource.getrusage(resource.RUSAGE_CHILDREN)
+        return u.ru_utime + u.ru_stime
+
+    cli_wall, cli_cpu, py_wall, py_cpu = [], [], [], []
     with tempfile.TemporaryDirectory() as tmp:
         for i in range(a.runs):
-            start = time.perf_counter()
+            start, cpu = time.perf_counter(), children_cpu()
             subprocess.run(cli + ["--out", f"{tmp}/run{i}"], check=True, env=env)
-            cli_s.append(time.perf_counter() - start)
-            start = time.perf_counter()
+            cli_wall.append(time.perf_counter() - start)
+            cli_cpu.append(children_cpu() - cpu)
+            start, cpu = time.perf_counter(), time.process_time()
             r = mpcue.run(input=a.input, algorithm=a.algorithm)
             _ = r.metrics, r.trajectory
-            py_s.append(time.perf_counter() - start)
-    c, y = statistics.median(cli_s), statistics.median(py_s)
+            py_wall.append(time.perf_counter() - start)
+            py_cpu.append(time.process_time() - cpu)
+
+    def line(label, wall, cpu, what):
+        w, c = statistics.median(wall), statistics.median(cpu)
+        print(f"  {label:<7} wall {w:6.3f} s  cpu {c:6.3f} s  (cpu: {' '.join(f'{s:.3f}' for s in cpu)})"
+              f"  {what}")
+        return w, c
+
     print(f"drive {Path(a.input).name}, {a.algorithm}, {len(r)} ticks, median of {a.runs}:")
-    print(f"  CLI     {c:.3f} s   ({' '.join(f'{s:.3f}' for s in cli_s)})  {' '.join(cli[1:])}")
-    print(f"  Python  {y:.3f} s   ({' '.join(f'{s:.3f}' for s in py_s)})  mpcue.run()")
-    print(f"  Python / CLI = {y / c:.3f} (target <= 1.10)")
-    return 0 if y <= 1.10 * c else 1
+    cw, cc = line("CLI", cli_wall, cli_cpu, " ".join(cli[1:]))
+    pw, pc = line("Python", py_wall, py_cpu, "mpcue.run() + .metrics + .trajectory")
+    print(f"  Python / CLI: wall {pw / cw:.3f}, cpu {pc / cc:.3f} (target <= 1.10)")
+    return 0 if pc <= 1.10 * cc else 1
 
 
 if __name__ == "__main__":

@@ -117,3 +117,12 @@ foreach(file IN LISTS MPCUE_PYTHON_TESTS)
     SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPCUE_CLI=$<TARGET_FILE:mpcue>;MPCUE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+# The installed package: `cmake --install --component python` into a fresh prefix, imported and
+# run from there (not from the build tree).
+if(NOT MPCUE_NO_PYTEST AND MPCUE_BUILD_PYTHON)
+  set(prefix ${CMAKE_CURRENT_BINARY_DIR}/python-install)
+  add_test(NAME Python.installed_package
+           COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --component python --prefix '${prefix}' >/dev/null && cd / && PYTHONPATH='${prefix}/${MPCUE_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c \"import mpcue, sys; assert mpcue.__file__.startswith('${prefix}/'), mpcue.__file__; r = mpcue.run(algorithm='washout', scenario='braking'); assert r.metrics['limit_violations'] == 0 and len(r['t']) == r.metrics['samples']; print(mpcue.__file__)\"")
+  set_tests_properties(Python.installed_package PROPERTIES TIMEOUT 120 LABELS python
+                       ENVIRONMENT PYTHONDONTWRITEBYTECODE=1)
+endif()

@@ -116,3 +116,24 @@ def test_a_log_file_runs_as_the_cli_does(tmp_path):
     metrics, _ = cli_run(tmp_path, "--algorithm", "washout", "--input", str(short))
     r = mpcue.run(algorithm="washout", input=short)
     assert r.drive == "lap-start" and r.metrics == metrics
+
+
+def test_other_threads_run_while_a_run_runs():
+    # The run releases the GIL: a Python thread polling the clock meanwhile is never held up
+    # for the run's duration (it would be, in one gap, if the GIL were kept).
+    import threading
+    import time
+
+    done = []
+    worker = threading.Thread(target=lambda: done.append(mpcue.run(algorithm="mpc")))
+    start = time.perf_counter()
+    worker.start()
+    last, longest = start, 0.0
+    while worker.is_alive():
+        now = time.perf_counter()
+        longest = max(longest, now - last)
+        last = now
+    worker.join()
+    duration = time.perf_counter() - start
+    assert done and len(done[0]) == 1001
+    assert longest < 0.5 * duration, (longest, duration)
