@@ -27,8 +27,9 @@ option(MPCUE_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/, clang only)" ${M
 # The Python package (python/, docs/python.md): the extension mpcue._mpcue needs Debian's
 # python3-dev and pybind11-dev, and a shared object cannot hold non-PIC static libraries, so
 # with it every stage is built position independent (-fno-semantic-interposition keeps GCC
-# inlining across the stages' global functions as without PIC). Not in the sanitizer build:
-# an ASan extension would need libasan preloaded into a non-ASan python.
+# inlining across the stages' global functions as without PIC; executables get -fPIE, GCC's
+# default on Debian, where the option changes nothing). Not in the sanitizer build: an ASan
+# extension would need libasan preloaded into a non-ASan python.
 if(NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
   set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 (Debian's: numpy, pytest)")
 endif()
