@@ -24,6 +24,28 @@ else()
 endif()
 option(MPCUE_BUILD_FUZZERS "Build the libFuzzer targets (fuzz/, clang only)" ${MPCUE_FUZZERS_DEFAULT})
 
+# The Python package (python/, docs/python.md): the extension mpcue._mpcue needs Debian's
+# python3-dev and pybind11-dev, and a shared object cannot hold non-PIC static libraries, so
+# with it every stage is built position independent (-fno-semantic-interposition keeps GCC
+# inlining across the stages' global functions as without PIC; executables get -fPIE, GCC's
+# default on Debian, where the option changes nothing). Not in the sanitizer build: an ASan
+# extension would need libasan preloaded into a non-ASan python.
+if(NOT DEFINED CACHE{Python3_EXECUTABLE} AND EXISTS /usr/bin/python3)
+  set(Python3_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python 3 (Debian's: numpy, pytest)")
+endif()
+find_package(Python3 COMPONENTS Interpreter Development)
+find_package(pybind11 CONFIG QUIET)
+if(Python3_Development_FOUND AND pybind11_FOUND AND NOT MPCUE_SANITIZE)
+  set(MPCUE_PYTHON_DEFAULT ON)
+else()
+  set(MPCUE_PYTHON_DEFAULT OFF)
+endif()
+option(MPCUE_BUILD_PYTHON "Build the Python extension mpcue._mpcue (pybind11)" ${MPCUE_PYTHON_DEFAULT})
+if(MPCUE_BUILD_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+  add_compile_options(-fno-semantic-interposition)
+endif()
+
 find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
@@ -207,6 +229,8 @@ install(FILES ${CMAKE_CURRENT_BINARY_DIR}/mpcueConfig.cmake
         DESTINATION ${MPCUE_CMAKE_INSTALL_DIR})
 install(FILES LICENSE DESTINATION ${CMAKE_INSTALL_DOCDIR})
 # ---- end of installing
+# The Python package, staged into <build>/python/mpcue/ and installed (python/CMakeLists.txt).
+add_subdirectory(python)
 
 if(MPCUE_BUILD_TESTS)
   enable_testing()
