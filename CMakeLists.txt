@@ -29,7 +29,6 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(PNG REQUIRED)
 # The live view's HTTP server (serve --http, docs/live-view.md): Debian's cpp-httplib, whose
 # pkg-config flags (its OpenSSL, zlib and Brotli switches) must match the library it was built as.
 find_package(PkgConfig REQUIRED)
@@ -67,9 +66,10 @@ endif()
 # direction data flows: a stage includes only the stages before it in MPCUE_STAGES. mpcue::mpcue
 # is all of them.
 #   signals, perception, vehicle, platform, solver, cueing, evaluation: the chain and its check;
-#   telemetry (real time: no libpng, no JSON), logs (files), config (toml), run (the offline
-#   run), report (writers, plots: JSON, libpng), server (the real-time core), app (the CLI:
-#   main, the command definitions, serve; CLI11; its headers are private, src/app/*.hpp).
+#   telemetry (real time: no JSON), logs (files), config (toml), run (the offline run), report
+#   (writers: JSON, the data of the figures python/mpcue/report draws), server (the real-time
+#   core), app (the CLI: main, the command definitions, serve; CLI11; its headers are private,
+#   src/app/*.hpp).
 set(MPCUE_STAGE_DEPS_signals "")
 set(MPCUE_STAGE_DEPS_perception "mpcue_signals")
 set(MPCUE_STAGE_DEPS_vehicle "mpcue_signals")
@@ -103,7 +103,7 @@ endforeach()
 foreach(pair IN ITEMS "logs|fmt::fmt"
                       "config|tomlplusplus::tomlplusplus;fmt::fmt"
                       "run|fmt::fmt"
-                      "report|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
+                      "report|nlohmann_json::nlohmann_json;fmt::fmt"
                       "server|fmt::fmt;PkgConfig::HTTPLIB"
                       "app|fmt::fmt;CLI11::CLI11")
   string(REPLACE "|" ";" parts "${pair}")

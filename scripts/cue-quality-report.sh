@@ -98,7 +98,7 @@ run_job() {
   rm -rf "$dir"
   mkdir -p "$dir"
   t0=$(date +%s.%N)
-  MPCUE_PROGRESS=0 "$mpcue" run "${source[@]}" "${what[@]}" --platform generic-mid --bound \
+  MPCUE_PROGRESS=0 "$mpcue" run --no-plots "${source[@]}" "${what[@]}" --platform generic-mid --bound \
     --out "$dir" >"$dir/mpcue.log" 2>&1 || status=$?
   echo "$drive $kind" >>"$out/.done"
   local n

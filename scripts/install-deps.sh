@@ -13,11 +13,13 @@ for arg in "$@"; do
 done
 packages=(
   build-essential cmake pkg-config
-  libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev libpng-dev zlib1g-dev
+  libeigen3-dev libcli11-dev libtomlplusplus-dev nlohmann-json3-dev libfmt-dev
   googletest libgtest-dev libgmock-dev libbenchmark-dev
   clang-format clang-tidy valgrind
   python3-numpy python3-scipy
 )
+# The figures and HTML reports of `mpcue run` (python/mpcue/report/, docs/outputs.md).
+packages+=(python3-matplotlib)
 # Octave (its exact active-set qp) is the independent oracle of the solver tests.
 packages+=(octave)
 # The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and

@@ -133,7 +133,8 @@ def cached_bound(mpcue, log, work):
 
 
 def run_one(mpcue, log, config, out, exact, algorithm="mpc"):
-    cmd = [mpcue, "run", "--input", log, "--algorithm", algorithm, *COMMON, "--quiet", "--out", out]
+    cmd = [mpcue, "run", "--no-plots", "--input", log, "--algorithm", algorithm, *COMMON,
+           "--quiet", "--out", out]
     if config:
         cmd += ["--config", config]
     if exact:

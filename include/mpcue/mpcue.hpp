@@ -94,9 +94,8 @@
 #include "mpcue/run/run_bound.hpp"
 #include "mpcue/run/run_evaluation.hpp"
 
-// report: output writers, plots, workspace report, results table
+// report: output writers (the figures' data), workspace report, results table
 #include "mpcue/report/bound_report.hpp"
-#include "mpcue/report/plot.hpp"
 #include "mpcue/report/results_table.hpp"
 #include "mpcue/report/run_report.hpp"
 #include "mpcue/report/workspace_report.hpp"

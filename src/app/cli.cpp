@@ -29,6 +29,7 @@
 #include "mpcue/signals/units.hpp"
 #include "mpcue/telemetry/telemetry_adapter.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
+#include "report_python.hpp"
 #include "serve.hpp"
 
 #include <unistd.h>
@@ -52,6 +53,7 @@ struct RunOptions {
   int dump_every = 100;
   bool quiet = false;
   bool bound = false;  // also the achievable bound and the gap closed (docs/bound.md)
+  bool plots = true;   // figures and report.html, drawn by Python (report_python.hpp)
 };
 
 // The progress line of `mpcue run`: on stderr when it is a terminal, never with --quiet;
@@ -239,19 +241,17 @@ int run_command(const RunOptions& o) {
         print_bound_table(std::cout, *metrics.back().bound, true);
     }
   }
-  if (several) {
-    // Figs. 5-7 for each algorithm's runs: the MPC's as out/*.png (the paper's comparison), the
-    // others with the algorithm's name in front.
-    const std::string primary =
-        std::find(algorithms.begin(), algorithms.end(), "mpc") != algorithms.end()
-            ? "mpc"
-            : algorithms.front();
-    for (const std::string& algorithm : algorithms) {
-      std::vector<const RunResult*> pointers;
+  if (o.plots) {
+    // One Python process draws every figure and report.html: each run's, and with several runs
+    // the comparisons in OUT (Figs. 5-7 per algorithm, the MPC's unprefixed; docs/outputs.md).
+    std::vector<std::string> args{"run", out.string()};
+    if (several) {
+      args.push_back("--variants");
       for (const RunResult& r : runs)
-        if (r.settings.algorithm == algorithm) pointers.push_back(&r);
-      write_comparison_plots(pointers, out, algorithm == primary ? "" : algorithm + "-");
+        args.push_back(variant_name(r.settings.algorithm, r.settings.config.preprocessing.mode));
     }
+    if (o.quiet) args.push_back("--quiet");
+    (void)detail::draw_report(args);
   }
   if (!o.quiet) print_results_table(std::cout, runs, metrics);
   for (const RunMetrics& m : metrics)
@@ -323,7 +323,8 @@ int run_cli(int argc, char** argv) {
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand(
       "run",
-      "Cue a drive offline and write trajectory.csv, metrics.json and plots. With no options: the\n"
+      "Cue a drive offline and write trajectory.csv, metrics.json, config.toml, the figures and\n"
+      "report.html (drawn by Python with matplotlib, docs/outputs.md). With no options: the\n"
       "double-s scenario, washout and MPC, each with baseline and side-slip pre-processing, into "
       "./out/.");
   run_cmd->add_option("--scenario", run.scenario,
@@ -359,6 +360,9 @@ int run_cli(int argc, char** argv) {
       ->check(setting_range("--dump-every", {.min = 0.0, .max = 1e9, .unit = "ticks"}))
       ->capture_default_str();
   run_cmd->add_flag("--quiet,-q", run.quiet, "print nothing but errors");
+  run_cmd->add_flag("!--no-plots", run.plots,
+                    "write no figures and no report.html (only the CSV, JSON and TOML files): "
+                    "no Python is started");
   run_cmd->add_flag("--bound", run.bound,
                     "also the achievable bound per channel and the share of its gap each run "
                     "closed (metrics.json \"bound\", docs/bound.md)");
@@ -392,12 +396,16 @@ int run_cli(int argc, char** argv) {
   CLI::App* workspace_cmd = app.add_subcommand(
       "workspace",
       "Print a hexapod's reachable ranges per axis and the boxes reachable in combination, and\n"
-      "plot the reachable set in the surge-pitch and sway-roll planes (PNG) into --out.");
+      "plot the reachable set in the surge-pitch and sway-roll planes (CSV, and PNG and SVG drawn "
+      "by\n"
+      "Python with matplotlib) into --out.");
   workspace_cmd
       ->add_option("--platform", workspace_platform, "hexapod preset or TOML file with [hexapod]")
       ->capture_default_str();
   workspace_cmd->add_option("--out", workspace_out, "output directory")->capture_default_str();
   std::vector<std::string> workspace_combination;
+  bool workspace_plots = true;
+  workspace_cmd->add_flag("!--no-plots", workspace_plots, "write no figures: no Python is started");
   workspace_cmd
       ->add_option("--combination", workspace_combination,
                    "also the box reachable with these axes together, e.g. x,pitch,roll (axes: x, "
@@ -553,6 +561,7 @@ int run_cli(int argc, char** argv) {
     if (*workspace_cmd) {
       std::cout << write_workspace_report(resolve_platform_description(workspace_platform),
                                           workspace_out, workspace_combination);
+      if (workspace_plots) (void)detail::draw_report({"workspace", workspace_out, "--quiet"});
       return 0;
     }
     if (*bound_cmd) return bound_command(bound);

@@ -8,6 +8,8 @@
 #include <nlohmann/json.hpp>
 
 #include "bound_json.hpp"
+#include "mpcue/config/configuration.hpp"
+#include "mpcue/config/platform_file.hpp"
 #include "mpcue/logs/csv_table.hpp"
 #include "mpcue/logs/input_error.hpp"
 
@@ -187,8 +189,15 @@ void write_run_outputs(const RunResult& run, const RunMetrics& metrics,
   std::ofstream json(dir / "metrics.json");
   if (!(json << metrics_json(run, metrics)))
     throw InputError(fmt::format("{}: cannot write", (dir / "metrics.json").string()));
-  write_comparison_plots({&run}, dir);
-  write_leg_plot(run, dir / "legs.png");
+  // The configuration the run used, in the form --config and --platform read, so that the run
+  // can be repeated and its report (report.html) can show it.
+  std::ofstream config(dir / "config.toml");
+  if (!(config << to_toml(run.settings.config)))
+    throw InputError(fmt::format("{}: cannot write", (dir / "config.toml").string()));
+  std::ofstream platform(dir / "platform.toml");
+  if (!(platform << platform_to_toml(
+            PlatformDescription{run.settings.platform, run.settings.hexapod})))
+    throw InputError(fmt::format("{}: cannot write", (dir / "platform.toml").string()));
 }
 
 }  // namespace mpcue

@@ -9,10 +9,10 @@
 #include <numbers>
 #include <stdexcept>
 
+#include "mpcue/logs/csv_table.hpp"
 #include "mpcue/logs/input_error.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
-#include "mpcue/report/plot.hpp"
 #include "mpcue/signals/units.hpp"
 
 namespace mpcue {
@@ -35,35 +35,17 @@ WorkspaceRanges box_of(const PlatformLimits& l) {
   return r;
 }
 
-// The reachable region of (across, along) as its two boundary curves, with the Cartesian box.
-void plot_pair(const HexapodKinematics& h, const PlatformLimits& box, Axis along, Axis across,
-               const std::string& title, const std::filesystem::path& path) {
+// The reachable region of (across, along) as its two boundary curves, in SI units (m, rad):
+// columns ACROSS, ALONG_min, ALONG_max (drawn by mpcue.report with the Cartesian box).
+void write_pair(const HexapodKinematics& h, Axis along, Axis across,
+                const std::filesystem::path& path) {
   const PairBoundary p = pair_boundary(h, along, across, 201);
-  const int a = static_cast<int>(along), b = static_cast<int>(across);
-  PlotSeries top{"reachable max", {}, {}, kPalette[0], false};
-  PlotSeries bottom{"reachable min", {}, {}, kPalette[1], false};
-  for (std::size_t i = 0; i < p.across_values.size(); ++i) {
-    top.x.push_back(shown(b, p.across_values[i]));
-    bottom.x.push_back(shown(b, p.across_values[i]));
-    top.y.push_back(shown(a, p.along_max[i]));
-    bottom.y.push_back(shown(a, p.along_min[i]));
-  }
-  const AxisLimits& la = box.axes[a];
-  const AxisLimits& lb = box.axes[b];
-  PlotSeries rectangle{"Cartesian limits", {}, {}, kPalette[3], true};
-  rectangle.x = {shown(b, lb.min_position), shown(b, lb.max_position), shown(b, lb.max_position),
-                 shown(b, lb.min_position), shown(b, lb.min_position)};
-  rectangle.y = {shown(a, la.min_position), shown(a, la.min_position), shown(a, la.max_position),
-                 shown(a, la.max_position), shown(a, la.min_position)};
-  Figure f;
-  f.title = title;
-  f.width = 1000;
-  f.panel_height = 700;
-  f.panels.push_back({"reachable set, the other axes at neutral",
-                      fmt::format("{} ({})", kAxisNames[b], unit(b)),
-                      fmt::format("{} ({})", kAxisNames[a], unit(a)),
-                      {top, bottom, rectangle}});
-  write_png(f, path);
+  const char* a = kAxisNames[static_cast<std::size_t>(along)];
+  const char* b = kAxisNames[static_cast<std::size_t>(across)];
+  CsvTable table({b, fmt::format("{}_min", a), fmt::format("{}_max", a)});
+  for (std::size_t i = 0; i < p.across_values.size(); ++i)
+    table.add_row({p.across_values[i], p.along_min[i], p.along_max[i]});
+  write_csv(table, path);
 }
 
 }  // namespace
@@ -138,12 +120,13 @@ std::string write_workspace_report(const PlatformDescription& platform,
             fmt::format("      {:<6}{:>+10.4f} {:<3} to {:>+9.4f} {}\n", kAxisNames[k],
                         shown(k, s * single[k].min), unit(k), shown(k, s * single[k].max), unit(k));
   }
-  const std::filesystem::path sp = dir / "workspace_surge_pitch.png";
-  const std::filesystem::path sr = dir / "workspace_sway_roll.png";
-  plot_pair(h, platform.limits, Axis::kSurge, Axis::kPitch,
-            fmt::format("{}: reachable surge against pitch", g.name), sp);
-  plot_pair(h, platform.limits, Axis::kSway, Axis::kRoll,
-            fmt::format("{}: reachable sway against roll", g.name), sr);
+  for (int k = 0; k < kAxes; ++k)
+    j["cartesian_limits"][kAxisNames[k]] = {platform.limits.axes[k].min_position,
+                                            platform.limits.axes[k].max_position};
+  const std::filesystem::path sp = dir / "workspace_surge_pitch.csv";
+  const std::filesystem::path sr = dir / "workspace_sway_roll.csv";
+  write_pair(h, Axis::kSurge, Axis::kPitch, sp);
+  write_pair(h, Axis::kSway, Axis::kRoll, sr);
   std::ofstream json(dir / "workspace.json");
   if (!(json << j.dump(2) << "\n"))
     throw InputError(fmt::format("{}: cannot write", (dir / "workspace.json").string()));

@@ -29,9 +29,9 @@ int lines(const std::string& s) {
 
 TEST(BoundCli, RunWithBoundWritesAndPrintsTheGapClosedOnDoubleS) {
   const fs::path out = fresh_dir("mpcue_bound_cli_", "run");
-  const auto o =
-      run("run --scenario double-s --algorithm mpc --preprocess side-slip --bound --out " +
-          out.string());
+  const auto o = run(
+      "run --no-plots --scenario double-s --algorithm mpc --preprocess side-slip --bound --out " +
+      out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("gap closed"), std::string::npos) << o.output;
   const nlohmann::json j = read_json(out / "metrics.json");

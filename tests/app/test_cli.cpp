@@ -54,8 +54,8 @@ TEST(Cli, RunDoubleSWritesEverythingInsideTheLimits) {
   const Outcome o = run(
       "run --scenario double-s --algorithm washout --preprocess side-slip --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  for (const char* f :
-       {"trajectory.csv", "metrics.json", "lateral.png", "yaw.png", "displacement.png"})
+  for (const char* f : {"trajectory.csv", "metrics.json", "config.toml", "platform.toml",
+                        "lateral.png", "yaw.png", "displacement.png", "lateral.svg", "report.html"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   const auto cols = read_csv(out / "trajectory.csv");
   for (const char* c : {"t", "platform_x", "platform_y", "platform_z", "platform_roll",
@@ -83,7 +83,7 @@ TEST(Cli, SideSlipFeatureFollowsTheDirectLateralAccelerationBetter) {
   // v_y' about equally with both references (0.53 / 0.52 on double-s, docs/washout.md), so only
   // that both runs stay sound is checked for it.
   const fs::path out = fresh_dir("default");
-  const Outcome o = run("run --out " + out.string());
+  const Outcome o = run("run --no-plots --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const nlohmann::json base = read_json(out / "washout-baseline" / "metrics.json");
   const nlohmann::json slip = read_json(out / "washout-side-slip" / "metrics.json");
@@ -99,8 +99,6 @@ TEST(Cli, SideSlipFeatureFollowsTheDirectLateralAccelerationBetter) {
   const double mb = mpc_base["oversteer"]["platform_fy_vs_direct_lateral_correlation"];
   const double ms = mpc_slip["oversteer"]["platform_fy_vs_direct_lateral_correlation"];
   EXPECT_GT(ms, mb + 0.1) << "mpc baseline " << mb << ", side-slip " << ms;
-  for (const char* f : {"lateral.png", "yaw.png", "displacement.png"})
-    EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_NE(o.output.find("washout-side-slip"), std::string::npos);
 }
 
@@ -108,7 +106,7 @@ TEST(Cli, TorcsLogRunsWithoutViolationOrNonFiniteValue) {
   const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
   ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const fs::path out = fresh_dir("torcs");
-  const Outcome o = run("run --input " + log.string() +
+  const Outcome o = run("run --no-plots --input " + log.string() +
                         " --algorithm washout --preprocess side-slip --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const auto cols = read_csv(out / "trajectory.csv");
@@ -129,7 +127,7 @@ TEST(Cli, EveryScenarioRunsInsideTheLimitsWithoutTheLimiter) {
   for (std::string line; std::getline(ss, line);) {
     const std::string name = line.substr(0, line.find(' '));
     const fs::path out = fresh_dir("scenario_" + name);
-    const Outcome o = run("run -q --scenario " + name +
+    const Outcome o = run("run --no-plots -q --scenario " + name +
                           " --algorithm washout --preprocess both --out " + out.string());
     ASSERT_EQ(o.exit_code, 0) << name << ": " << o.output;
     for (const char* v : {"washout-baseline", "washout-side-slip"}) {
@@ -145,7 +143,7 @@ TEST(Cli, EveryScenarioRunsInsideTheLimitsWithoutTheLimiter) {
 // no limit violation, no final-limiter intervention and no braking fallback.
 void expect_mpc_beats_washout(const std::string& drive_args, const std::string& name) {
   const fs::path out = fresh_dir("mpc_" + name);
-  const Outcome o = run("run -q " + drive_args +
+  const Outcome o = run("run --no-plots -q " + drive_args +
                         " --algorithm washout,mpc --preprocess side-slip --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const nlohmann::json w = read_json(out / "washout-side-slip" / "metrics.json");
@@ -182,9 +180,9 @@ TEST(Cli, DumpedMcaQpsAreReSolvedByAnIndependentSolver) {
   // tests' independent oracle script, re-solves them: the objectives agree.
   const fs::path out = fresh_dir("dump");
   const fs::path dumps = fresh_dir("dump_qps");
-  const Outcome o =
-      run("run -q --scenario double-s --algorithm mpc --preprocess side-slip --dump-qp " +
-          dumps.string() + " --dump-every 250 --out " + out.string());
+  const Outcome o = run(
+      "run --no-plots -q --scenario double-s --algorithm mpc --preprocess side-slip --dump-qp " +
+      dumps.string() + " --dump-every 250 --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const fs::path dir = dumps / "mpc-side-slip";
   std::vector<fs::path> files;
@@ -231,25 +229,29 @@ void expect_one_line_error(const std::string& args, const std::string& fragment)
 }
 
 TEST(Cli, BadArgumentsAndFilesGiveAClearErrorAndNonZeroExit) {
-  expect_one_line_error("run --scenario nowhere --out " + fresh_dir("e1").string(), "nowhere");
-  expect_one_line_error("run --algorithm magic --out " + fresh_dir("e2").string(), "magic");
-  expect_one_line_error("run --preprocess sideways", "sideways");
-  expect_one_line_error("run --platform no-such-rig --out " + fresh_dir("e3").string(),
+  expect_one_line_error("run --no-plots --scenario nowhere --out " + fresh_dir("e1").string(),
+                        "nowhere");
+  expect_one_line_error("run --no-plots --algorithm magic --out " + fresh_dir("e2").string(),
+                        "magic");
+  expect_one_line_error("run --no-plots --preprocess sideways", "sideways");
+  expect_one_line_error("run --no-plots --platform no-such-rig --out " + fresh_dir("e3").string(),
                         "no-such-rig");
-  expect_one_line_error("run --input /no/such/file.csv", "/no/such/file.csv");
+  expect_one_line_error("run --no-plots --input /no/such/file.csv", "/no/such/file.csv");
   const fs::path bad = fs::path(testing::TempDir()) / "bad_log.csv";
   std::ofstream(bad) << "t,f_x\n0,1\n";
-  expect_one_line_error("run --input " + bad.string() + " --out " + fresh_dir("e4").string(),
-                        "bad_log.csv");
+  expect_one_line_error(
+      "run --no-plots --input " + bad.string() + " --out " + fresh_dir("e4").string(),
+      "bad_log.csv");
   const fs::path cfg = fs::path(testing::TempDir()) / "bad.toml";
   std::ofstream(cfg) << "[washout]\nfoo = 1\n";
-  expect_one_line_error("run --config " + cfg.string() + " --out " + fresh_dir("e5").string(),
-                        "washout.foo");
+  expect_one_line_error(
+      "run --no-plots --config " + cfg.string() + " --out " + fresh_dir("e5").string(),
+      "washout.foo");
   expect_one_line_error("frobnicate", "frobnicate");
 }
 
 TEST(Cli, HelpDocumentsEveryOption) {
-  const Outcome o = run("run --help");
+  const Outcome o = run("run --no-plots --help");
   EXPECT_EQ(o.exit_code, 0);
   for (const char* opt :
        {"--scenario", "--input", "--algorithm", "--preprocess", "--platform", "--config", "--out"})
@@ -300,8 +302,9 @@ TEST(Cli, SettingsOutsideTheirValidRangeAreRefusedNamingTheKeyAndTheRange) {
   int i = 0;
   for (const auto& [text, key] : cases) {
     const fs::path cfg = write_config("bad" + std::to_string(i++), text);
-    const Outcome o = run("run --scenario step-steer --algorithm washout --quiet --config " +
-                          cfg.string() + " --out " + fresh_dir("range").string());
+    const Outcome o =
+        run("run --no-plots --scenario step-steer --algorithm washout --quiet --config " +
+            cfg.string() + " --out " + fresh_dir("range").string());
     EXPECT_EQ(o.exit_code, 1) << text << o.output;
     EXPECT_NE(o.output.find(key), std::string::npos) << text << " -> " << o.output;
     EXPECT_EQ(lines(o.output), 1u) << o.output;
@@ -311,7 +314,7 @@ TEST(Cli, SettingsOutsideTheirValidRangeAreRefusedNamingTheKeyAndTheRange) {
   }
   // The Nyquist rule is the same for high- and low-pass: 1/(2T) = 50 Hz at 100 Hz.
   const Outcome hp =
-      run("run --quiet --algorithm washout --config " +
+      run("run --no-plots --quiet --algorithm washout --config " +
           write_config("hp", "[preprocessing.yaw_rate]\nhigh_pass_hz = 60.0\n").string());
   EXPECT_NE(hp.output.find("(0, 50) Hz"), std::string::npos) << hp.output;
 }
@@ -343,8 +346,9 @@ TEST(Cli, ServeRefusesTheSameConfigurationsAndBadWatchdogTimes) {
 TEST(Cli, ImplausibleButLegalSettingsRunWithOneWarningLineNamingTheKey) {
   const fs::path cfg = write_config(
       "warn", "[mpc.lateral]\nposition = 1e6\n[preprocessing.yaw_rate]\nhigh_pass_hz = 20.0\n");
-  const Outcome o = run("run --scenario step-steer --algorithm washout --quiet --config " +
-                        cfg.string() + " --out " + fresh_dir("warn").string());
+  const Outcome o =
+      run("run --no-plots --scenario step-steer --algorithm washout --quiet --config " +
+          cfg.string() + " --out " + fresh_dir("warn").string());
   EXPECT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("warning: " + cfg.string() + ": [mpc.lateral] position = 1e+06"),
             std::string::npos)
@@ -359,8 +363,9 @@ TEST(Cli, OversteerThresholdIsReadAndMovesTheOversteerWindows) {
     const fs::path out = fresh_dir("oversteer" + threshold);
     const fs::path cfg =
         write_config("os" + threshold, "[evaluation]\noversteer_threshold = " + threshold + "\n");
-    const Outcome o = run("run --scenario double-s --algorithm washout --quiet --config " +
-                          cfg.string() + " --out " + out.string());
+    const Outcome o =
+        run("run --no-plots --scenario double-s --algorithm washout --quiet --config " +
+            cfg.string() + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 0) << o.output;
     const nlohmann::json m = read_json(out / "metrics.json");
     EXPECT_EQ(m["oversteer"]["threshold_m_s2"].get<double>(), std::stod(threshold));
@@ -381,8 +386,8 @@ TEST(Cli, TheMpcCuesTheSameAtAnyControlRate) {
     const fs::path out = fresh_dir("rate" + sample_time);
     const fs::path cfg =
         write_config("rate" + sample_time, "[run]\nsample_time = " + sample_time + "\n");
-    const Outcome o = run("run --scenario slalom --algorithm mpc --quiet --config " + cfg.string() +
-                          " --out " + out.string());
+    const Outcome o = run("run --no-plots --scenario slalom --algorithm mpc --quiet --config " +
+                          cfg.string() + " --out " + out.string());
     EXPECT_EQ(o.exit_code, 0) << o.output;
     const auto cols = read_csv(out / "trajectory.csv");
     std::array<double, 2> peak{0.0, 0.0};
@@ -401,7 +406,7 @@ TEST(Cli, TheMpcCuesTheSameAtAnyControlRate) {
 TEST(Cli, TheOldTickCountKeysOfTheHorizonSayWhatToUseInstead) {
   for (const char* key : {"horizon = 100", "block = 5"}) {
     const fs::path cfg = write_config("old", std::string("[mpc]\n") + key + "\n");
-    const Outcome o = run("run --quiet --config " + cfg.string());
+    const Outcome o = run("run --no-plots --quiet --config " + cfg.string());
     EXPECT_EQ(o.exit_code, 1) << o.output;
     EXPECT_NE(o.output.find("_time"), std::string::npos) << o.output;
     EXPECT_NE(o.output.find("seconds"), std::string::npos) << o.output;
@@ -411,15 +416,16 @@ TEST(Cli, TheOldTickCountKeysOfTheHorizonSayWhatToUseInstead) {
 
 TEST(Cli, UsageErrorsAreOneLineWithExitCodeTwo) {
   for (const char* args :
-       {"frobnicate", "run --frobnicate", "run --dump-every -1", "run --dump-every x",
-        "run --preprocess sideways", "serve --rate fast", "run --out"}) {
+       {"frobnicate", "run --no-plots --frobnicate", "run --no-plots --dump-every -1",
+        "run --no-plots --dump-every x", "run --no-plots --preprocess sideways",
+        "serve --rate fast", "run --no-plots --out"}) {
     const Outcome o = run(args);
     EXPECT_EQ(o.exit_code, 2) << args << ": " << o.output;
     EXPECT_EQ(o.output.rfind("mpcue: ", 0), 0u) << o.output;
     EXPECT_EQ(lines(o.output), 1u) << args << ": " << o.output;
     EXPECT_LT(o.output.size(), 200u) << o.output;  // no 300-digit range
   }
-  const Outcome dump = run("run --dump-every -1");
+  const Outcome dump = run("run --no-plots --dump-every -1");
   EXPECT_NE(dump.output.find("--dump-every"), std::string::npos) << dump.output;
   EXPECT_EQ(run("--help").exit_code, 0);
   EXPECT_EQ(run("--version").exit_code, 0);
@@ -448,7 +454,7 @@ park = [0, 0, -0.22, 0, 0, 0]
                        "platform_joints = [[-0.6, 0, 0], [-0.3, 0, 0], [-0.1, 0, 0], [0.1, 0, 0], "
                        "[0.3, 0, 0], [0.6, 0, 0]]\n" +
                        actuator);
-  Outcome o = run("run --quiet --platform " + collinear.string());
+  Outcome o = run("run --no-plots --quiet --platform " + collinear.string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("platform joints are collinear"), std::string::npos) << o.output;
   EXPECT_EQ(o.output.find("stroke"), std::string::npos) << o.output;  // not a stroke problem
@@ -456,7 +462,7 @@ park = [0, 0, -0.22, 0, 0, 0]
   const fs::path point = write_config(
       "point", base + "platform_radius = 0.0\nplatform_angles_deg = [0, 60, 120, 180, 240, 300]\n" +
                    actuator);
-  o = run("run --quiet --platform " + point.string());
+  o = run("run --no-plots --quiet --platform " + point.string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   EXPECT_NE(o.output.find("platform joints all coincide"), std::string::npos) << o.output;
   // Joints in a plane, but every leg vertical (each platform joint above its base joint): the
@@ -471,7 +477,7 @@ neutral_leg_length = 1.3
 motion_reference_point = [0.0, 0.0, 0.6]
 park = [0, 0, -0.1, 0, 0, 0]
 )" + actuator);
-  o = run("run --quiet --platform " + vertical.string());
+  o = run("run --no-plots --quiet --platform " + vertical.string());
   EXPECT_EQ(o.exit_code, 1) << o.output;
   const auto at = o.output.find("condition number ");
   ASSERT_NE(at, std::string::npos) << o.output;

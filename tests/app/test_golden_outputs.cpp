@@ -76,7 +76,7 @@ TEST_P(Golden, RunMatchesTheRecordedOutputs) {
   const Case& c = GetParam();
   const fs::path golden = fs::path(MPCUE_TEST_DATA_DIR) / "golden" / c.name;
   const fs::path out = fresh_dir("mpcue_golden_", c.name);
-  const Outcome o = run(std::string("run ") + c.args + " --quiet --out " + out.string());
+  const Outcome o = run(std::string("run --no-plots ") + c.args + " --quiet --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
 
   const Table want = read_table(golden / "trajectory.csv");

@@ -65,12 +65,11 @@ class HexapodRun : public ::testing::TestWithParam<std::string> {};
 TEST_P(HexapodRun, DoubleSWithLegsInsideTheActuatorLimits) {
   const fs::path out = fresh_dir("double_s_" + GetParam());
   const Outcome o =
-      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+      run("run --no-plots --scenario double-s --algorithm washout --preprocess side-slip "
           "--platform " +
           GetParam() + " --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("actuators: legs"), std::string::npos) << o.output;
-  EXPECT_TRUE(fs::exists(out / "legs.png"));
   const auto cols = read_csv(out / "trajectory.csv");
   expect_legs_inside(cols, GetParam());
   // The legs move: the run is not trivially inside.
@@ -89,7 +88,7 @@ TEST_P(HexapodRun, TorcsLogWithLegsInsideTheActuatorLimits) {
   const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
   ASSERT_TRUE(fs::exists(log)) << "the repository's TORCS lap is missing: " << log;
   const fs::path out = fresh_dir("torcs_" + GetParam());
-  const Outcome o = run("run --input " + log.string() +
+  const Outcome o = run("run --no-plots --input " + log.string() +
                         " --algorithm washout --preprocess side-slip --platform " + GetParam() +
                         " --out " + out.string() + " --quiet");
   ASSERT_EQ(o.exit_code, 0) << o.output;
@@ -106,7 +105,7 @@ const fs::path& mpc_on_dim_hexapod() {
   static const fs::path out = [] {
     const fs::path dir = fresh_dir("mpc_dim");
     const Outcome o =
-        run("run --scenario double-s --algorithm mpc --preprocess side-slip --platform "
+        run("run --no-plots --scenario double-s --algorithm mpc --preprocess side-slip --platform "
             "dim-hexapod --quiet --out " +
             dir.string());
     EXPECT_EQ(o.exit_code, 0) << o.output;
@@ -212,7 +211,7 @@ TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {
 TEST(HexapodCli, CartesianPlatformsHaveNoLegColumns) {
   const fs::path out = fresh_dir("cartesian");
   const Outcome o =
-      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+      run("run --no-plots --scenario double-s --algorithm washout --preprocess side-slip "
           "--platform generic-mid --quiet --out " +
           out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
@@ -224,7 +223,9 @@ TEST(HexapodCli, WorkspacePrintsRangesAndWritesPlots) {
   const fs::path out = fresh_dir("workspace");
   const Outcome o = run("workspace --platform dim-hexapod --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
-  for (const char* f : {"workspace.json", "workspace_surge_pitch.png", "workspace_sway_roll.png"})
+  // The data (C++) and the figures drawn from it (Python, mpcue.report).
+  for (const char* f : {"workspace.json", "workspace_surge_pitch.csv", "workspace_sway_roll.csv",
+                        "workspace_surge_pitch.png", "workspace_sway_roll.svg"})
     EXPECT_TRUE(fs::exists(out / f)) << f;
   EXPECT_NE(o.output.find("pitch"), std::string::npos);
   const nlohmann::json w = read_json(out / "workspace.json");
@@ -309,7 +310,7 @@ max_jerk = 400.0
     EXPECT_NEAR(r.limits.axes[k].max_position, derived.axes[k].max_position, 1e-9);
   const fs::path out = dir / "run";
   const Outcome o =
-      run("run --scenario double-s --algorithm washout --preprocess side-slip "
+      run("run --no-plots --scenario double-s --algorithm washout --preprocess side-slip "
           "--quiet --platform " +
           (dir / "rig.toml").string() + " --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
@@ -317,8 +318,9 @@ max_jerk = 400.0
   // Clear errors: neutral outside the stroke, unknown keys, missing actuator table.
   const auto expect_error = [&](const std::string& text, const std::string& fragment) {
     std::ofstream(dir / "bad.toml") << text;
-    const Outcome b = run("run --scenario double-s --algorithm washout --quiet --platform " +
-                          (dir / "bad.toml").string() + " --out " + out.string());
+    const Outcome b =
+        run("run --no-plots --scenario double-s --algorithm washout --quiet --platform " +
+            (dir / "bad.toml").string() + " --out " + out.string());
     EXPECT_EQ(b.exit_code, 1) << text;
     EXPECT_NE(b.output.find(fragment), std::string::npos) << b.output;
   };

@@ -35,7 +35,7 @@ fs::path still_car_log() {
 
 TEST(MetricsJson, AStillCarHasNoDelayAndNoCorrelation) {
   const fs::path out = fresh_dir("mpcue_metrics_json_", "still");
-  const auto o = run("run --input " + still_car_log().string() +
+  const auto o = run("run --no-plots --input " + still_car_log().string() +
                      " --algorithm washout --preprocess baseline --quiet --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const nlohmann::json j = read_json(out / "metrics.json");
@@ -59,7 +59,7 @@ TEST(MetricsJson, AStillCarHasNoDelayAndNoCorrelation) {
 TEST(MetricsJson, TheTorcsLapReportsNoSearchBoundAsADelay) {
   const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
   const fs::path out = fresh_dir("mpcue_metrics_json_", "torcs");
-  const auto o = run("run --input " + log.string() +
+  const auto o = run("run --no-plots --input " + log.string() +
                      " --algorithm washout --preprocess baseline --quiet --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   const nlohmann::json j = read_json(out / "metrics.json");
@@ -106,7 +106,7 @@ void flatten(const nlohmann::json& j, const std::string& path, std::set<std::str
 TEST(OutputsDoc, EveryMetricsKeyIsDocumented) {
   const fs::path out = fresh_dir("mpcue_metrics_json_", "keys");
   const auto o =
-      run("run --scenario step-steer --algorithm mpc --preprocess side-slip --bound "
+      run("run --no-plots --scenario step-steer --algorithm mpc --preprocess side-slip --bound "
           "--platform generic-hexapod --quiet --out " +
           out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;

@@ -16,7 +16,8 @@ std::string run_double_s(const std::string& env, const std::string& extra) {
   const std::string out =
       mpcue::cli_test::fresh_dir("mpcue_progress_", extra.empty() ? "plain" : "quiet").string();
   const Outcome o = run_shell(env + std::string(MPCUE_CLI_PATH) +
-                              " run --scenario double-s --algorithm washout --preprocess side-slip "
+                              " run --no-plots --scenario double-s --algorithm washout "
+                              "--preprocess side-slip "
                               "--out " +
                               out + " " + extra);
   EXPECT_EQ(o.exit_code, 0) << o.output;

@@ -139,8 +139,8 @@ TEST(DriveChannels, TheRunSaysWhichColumnHadHowManyValuesReplaced) {
         << (i == 7 ? "inf" : "0.1") << ",10,0\n";
   }
   const cli_test::Outcome o =
-      cli_test::run("run --input " + log + " --algorithm washout --preprocess baseline --out " +
-                    (dir / "out").string());
+      cli_test::run("run --no-plots --input " + log +
+                    " --algorithm washout --preprocess baseline --out " + (dir / "out").string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("mpcue: warning: " + log +
                           ": column 'f_y' has 20 non-finite values of 200, replaced by the last "

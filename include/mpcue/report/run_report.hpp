@@ -1,7 +1,8 @@
 #pragma once
-// What a run leaves behind: trajectory.csv, metrics.json and plots in the style of the paper's
-// Figs. 5-7 (docs/outputs.md). The metrics themselves: evaluation/run_metrics.hpp, computed for a
-// run by evaluate_run (run/run_evaluation.hpp).
+// What a run leaves behind: trajectory.csv, metrics.json and the configuration it used
+// (docs/outputs.md); its figures and report.html are drawn from these files by the Python
+// package mpcue.report (python/mpcue/report/). The metrics themselves: evaluation/run_metrics.hpp,
+// computed for a run by evaluate_run (run/run_evaluation.hpp).
 
 #include <filesystem>
 #include <string>
@@ -14,14 +15,10 @@ namespace mpcue {
 
 /// metrics.json text.
 [[nodiscard]] std::string metrics_json(const RunResult& run, const RunMetrics& metrics);
-/// Writes DIR/trajectory.csv, DIR/metrics.json and DIR/*.png (legs.png for a hexapod). Creates DIR.
-/// Throws InputError.
+/// Writes DIR/trajectory.csv, DIR/metrics.json, DIR/config.toml (the run's configuration, as
+/// --config reads it) and DIR/platform.toml (as --platform reads it). Creates DIR. Throws
+/// InputError.
 void write_run_outputs(const RunResult& run, const RunMetrics& metrics,
                        const std::filesystem::path& dir);
-/// Hexapod runs: the six leg lengths with the stroke, and the envelope's interventions (PNG).
-void write_leg_plot(const RunResult& run, const std::filesystem::path& path);
-/// Comparison plots of several runs of one drive (Figs. 5-7 with one line per run) into DIR.
-void write_comparison_plots(const std::vector<const RunResult*>& runs,
-                            const std::filesystem::path& dir, const std::string& prefix = "");
 
 }  // namespace mpcue

@@ -1,6 +1,7 @@
 #pragma once
-// `mpcue workspace`: a hexapod's reachable ranges and boxes, printed, as workspace.json, and
-// plotted in the surge-pitch and sway-roll planes (docs/platform.md, "Workspace").
+// `mpcue workspace`: a hexapod's reachable ranges and boxes, printed, as workspace.json, and its
+// reachable set in the surge-pitch and sway-roll planes as CSV (drawn by mpcue.report, Python;
+// docs/platform.md, "Workspace").
 
 #include <filesystem>
 #include <string>
@@ -10,8 +11,9 @@
 
 namespace mpcue {
 
-/// Computes the workspace of `platform` (which must have a hexapod), writes DIR/workspace.json,
-/// DIR/workspace_surge_pitch.png and DIR/workspace_sway_roll.png, and returns the text to print.
+/// Computes the workspace of `platform` (which must have a hexapod), writes DIR/workspace.json
+/// (with the Cartesian limits), DIR/workspace_surge_pitch.csv and DIR/workspace_sway_roll.csv
+/// (the boundary of the reachable set, SI units), and returns the text to print.
 /// `combination` (axis names, kAxisNames) adds the box reachable with those axes together.
 /// Throws std::invalid_argument without a hexapod or for an unknown axis name, InputError if DIR
 /// cannot be written.

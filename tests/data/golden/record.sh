@@ -14,7 +14,7 @@ trap 'rm -rf "$tmp"' EXIT
 record() {  # NAME STEP ARGS...
   local name=$1 step=$2
   shift 2
-  "$mpcue" run "$@" --quiet --out "$tmp/$name"
+  "$mpcue" run --no-plots "$@" --quiet --out "$tmp/$name"
   mkdir -p "$here/$name"
   awk -v step="$step" 'NR == 1 || (NR - 2) % step == 0' "$tmp/$name/trajectory.csv" \
     >"$here/$name/trajectory.csv"
