@@ -561,7 +561,7 @@ int run_cli(int argc, char** argv) {
     if (*workspace_cmd) {
       std::cout << write_workspace_report(resolve_platform_description(workspace_platform),
                                           workspace_out, workspace_combination);
-      if (workspace_plots) (void)detail::draw_report({"workspace", workspace_out, "--quiet"});
+      if (workspace_plots) (void)detail::draw_report({"workspace", workspace_out});
       return 0;
     }
     if (*bound_cmd) return bound_command(bound);

@@ -82,14 +82,21 @@ def write_run(directory, algorithm="mpc", preprocess="side-slip", hexapod=False,
     return cols
 
 
+@pytest.fixture(scope="module")
+def drawn(tmp_path_factory):
+    """A synthetic hexapod run and what report_run wrote for it (drawn once: drawing is slow)."""
+    d = tmp_path_factory.mktemp("run")
+    write_run(d, hexapod=True)
+    return d, report.report_run(d)
+
+
 @pytest.fixture
-def run_dir(tmp_path):
-    write_run(tmp_path / "run", hexapod=True)
-    return tmp_path / "run"
+def run_dir(drawn):
+    return drawn[0]
 
 
-def test_figures_are_valid_png_and_svg(run_dir):
-    written = report.report_run(run_dir)
+def test_figures_are_valid_png_and_svg(drawn):
+    run_dir, written = drawn
     for stem in ("lateral", "yaw", "displacement", "legs"):
         png = (run_dir / f"{stem}.png").read_bytes()
         assert png[:8] == PNG_SIGNATURE
@@ -297,7 +304,6 @@ def expect_every_metric(parser, metrics):
 
 
 def test_run_report_is_self_contained_with_metrics_and_configuration(run_dir):
-    report.report_run(run_dir)
     page = (run_dir / "report.html").read_text()
     parser = check_self_contained(page)
     assert len(parser.images) == 4  # lateral, yaw, displacement, legs
@@ -362,7 +368,7 @@ def test_workspace_figures_from_the_csv(tmp_path):
     box = lines_by_label(ax)["Cartesian limits"]
     assert max(box.get_xdata()) == pytest.approx(np.degrees(0.05))
     assert max(box.get_ydata()) == pytest.approx(0.05)
-    assert ax.get_xlabel() == r"pitch $\theta$ [deg]" and ax.get_ylabel() == "x $x$ [m]"
+    assert ax.get_xlabel() == r"pitch $\theta$ [deg]" and ax.get_ylabel() == "surge $x$ [m]"
 
 
 def test_missing_matplotlib_is_one_note_and_exit_status_3(tmp_path):

@@ -53,6 +53,13 @@ def _finish(ax, title, ylabel, xlabel=TIME_LABEL):
                   fontsize="small", frameon=False)
 
 
+def _time_axis_once(fig):
+    # The panels share t: its label under the lowest only.
+    for ax in fig.axes[:-1]:
+        ax.set_xlabel("")
+    return fig
+
+
 def _deg(x):
     return np.degrees(x)
 
@@ -84,7 +91,7 @@ def lateral_figure(runs):
                label=f"platform, {r.label}")
     _finish(p, r"(c) Perceived $f_y$: platform vs pre-processed reference",
             r"perceived $f_y$ [m/s$^2$]")
-    return fig
+    return _time_axis_once(fig)
 
 
 def yaw_figure(runs):
@@ -107,7 +114,7 @@ def yaw_figure(runs):
     _finish(b, "(b) Platform yaw rate", r"$\omega_z$ [deg/s]")
     s.plot(t, _deg(c["vehicle_side_slip_angle"]), color=RUN_COLOURS[0], label=r"$\beta$")
     _finish(s, "(c) Vehicle side-slip angle", r"$\beta$ [deg]")
-    return fig
+    return _time_axis_once(fig)
 
 
 def displacement_figure(runs):
@@ -124,7 +131,7 @@ def displacement_figure(runs):
     _finish(y, "(a) Platform lateral displacement", r"$y$ [m]")
     _finish(psi, "(b) Platform yaw displacement", r"yaw $\psi$ [deg]")
     _finish(phi, "(c) Platform roll (tilt coordination)", r"roll $\phi$ [deg]")
-    return fig
+    return _time_axis_once(fig)
 
 
 def legs_figure(run):
@@ -144,15 +151,16 @@ def legs_figure(run):
     limited.plot(t, c["actuator_limited"], color=RUN_COLOURS[0], label="actuator limited")
     limited.set_yticks([0, 1])
     _finish(limited, "Envelope interventions (1: some leg altered)", "limited")
-    return fig
+    return _time_axis_once(fig)
 
 
-AXIS_SYMBOLS = {"x": "x", "y": "y", "z": "z", "roll": r"\phi", "pitch": r"\theta",
-                "yaw": r"\psi"}
+AXIS_NAMES = {"x": ("surge", "x"), "y": ("sway", "y"), "z": ("heave", "z"),
+              "roll": ("roll", r"\phi"), "pitch": ("pitch", r"\theta"), "yaw": ("yaw", r"\psi")}
 
 
 def axis_label(axis):
-    return rf"{axis} ${AXIS_SYMBOLS[axis]}$ [{unit(axis)}]"
+    name, symbol = AXIS_NAMES[axis]
+    return rf"{name} ${symbol}$ [{unit(axis)}]"
 
 
 def workspace_figure(platform, along, across, plane, cartesian_limits):
