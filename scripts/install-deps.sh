@@ -18,8 +18,9 @@ packages=(
   clang-format clang-tidy valgrind
   python3-numpy python3-scipy
 )
-# The figures and HTML reports of `mpcue run` (python/mpcue/report/, docs/outputs.md).
-packages+=(python3-matplotlib)
+# The figures and HTML reports of `mpcue run` (python/mpcue/report/, docs/outputs.md), and
+# their tests (tests/python/).
+packages+=(python3-matplotlib python3-pytest)
 # Octave (its exact active-set qp) is the independent oracle of the solver tests.
 packages+=(octave)
 # The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and

@@ -98,10 +98,13 @@ endif()
 # The report package's pytest tests (tests/python/test_report*.py, mpcue.report, matplotlib).
 # PYTHONPATH: the build tree's staged package (<build>/python, with the compiled extension) when
 # there is one, else the source python/ (mpcue is then a namespace package; the report needs no
-# extension). MPCUE_CLI lets one test run the real CLI. Exit 77 (skipped) without pytest.
-add_test(NAME PythonReport.Pytest
-         COMMAND sh -c "if [ -d \"$1/python/mpcue\" ]; then p=\"$1/python\"; else p=\"$2/python\"; fi
-                        \"$4\" -c 'import pytest' 2>/dev/null || { echo 'SKIPPED: no pytest (apt-get install python3-pytest)'; exit 77; }
-                        PYTHONPATH=\"$p\" MPCUE_CLI=\"$3\" exec \"$4\" -m pytest -q -p no:cacheprovider \"$2\"/tests/python/test_report*.py"
-                 sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} $<TARGET_FILE:mpcue> ${Python3_EXECUTABLE})
-set_tests_properties(PythonReport.Pytest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python)
+# extension). MPCUE_CLI lets one test run the real CLI. Exit 77 (skipped) without pytest. Not in
+# the sanitizer build: the Python code does not change with it (ReportCli.* runs there).
+if(NOT MPCUE_SANITIZE)
+  add_test(NAME PythonReport.Pytest
+           COMMAND sh -c "if [ -d \"$1/python/mpcue\" ]; then p=\"$1/python\"; else p=\"$2/python\"; fi
+                          \"$4\" -c 'import pytest' 2>/dev/null || { echo 'SKIPPED: no pytest (apt-get install python3-pytest)'; exit 77; }
+                          PYTHONPATH=\"$p\" MPCUE_CLI=\"$3\" exec \"$4\" -m pytest -q -p no:cacheprovider \"$2\"/tests/python/test_report*.py"
+                   sh ${CMAKE_BINARY_DIR} ${CMAKE_SOURCE_DIR} $<TARGET_FILE:mpcue> ${Python3_EXECUTABLE})
+  set_tests_properties(PythonReport.Pytest PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python)
+endif()
