@@ -251,10 +251,10 @@ TEST(Cli, BadArgumentsAndFilesGiveAClearErrorAndNonZeroExit) {
 }
 
 TEST(Cli, HelpDocumentsEveryOption) {
-  const Outcome o = run("run --no-plots --help");
+  const Outcome o = run("run --help");
   EXPECT_EQ(o.exit_code, 0);
-  for (const char* opt :
-       {"--scenario", "--input", "--algorithm", "--preprocess", "--platform", "--config", "--out"})
+  for (const char* opt : {"--scenario", "--input", "--algorithm", "--preprocess", "--platform",
+                          "--config", "--out", "--no-plots"})
     EXPECT_NE(o.output.find(opt), std::string::npos) << opt;
   EXPECT_EQ(run("--help").exit_code, 0);
   const Outcome cfg = run("config");

@@ -21,7 +21,7 @@ matplotlib = pytest.importorskip("matplotlib")
 from matplotlib import mathtext  # noqa: E402
 
 import mpcue.report as report  # noqa: E402
-from mpcue.report import figures, html  # noqa: E402
+from mpcue.report import figures  # noqa: E402
 from mpcue.report.data import read_run  # noqa: E402
 
 PNG_SIGNATURE = b"\x89PNG\r\n\x1a\n"
