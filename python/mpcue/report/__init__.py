@@ -32,7 +32,7 @@ def report_run(directory):
     report.html, into its directory. Returns the written paths."""
     from . import figures as fg
     from .data import read_run
-    from .html import run_page
+    from .html_page import run_page
 
     run = read_run(directory)
     figures = fg.run_figures([run])
@@ -68,7 +68,7 @@ def report_comparison(out, variants):
     comparison figures per algorithm (one line per pre-processing mode; the primary algorithm's
     unprefixed, the others' as ALGORITHM-lateral.png ...) and one report.html of all runs."""
     from .data import read_run
-    from .html import comparison_page
+    from .html_page import comparison_page
 
     out = Path(out)
     runs = [read_run(out / v) for v in variants]
