@@ -51,7 +51,6 @@ find_package(CLI11 REQUIRED)
 find_package(tomlplusplus REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(fmt REQUIRED)
-find_package(PNG REQUIRED)
 # The live view's HTTP server (serve --http, docs/live-view.md): Debian's cpp-httplib, whose
 # pkg-config flags (its OpenSSL, zlib and Brotli switches) must match the library it was built as.
 find_package(PkgConfig REQUIRED)
@@ -100,9 +99,10 @@ endif()
 # direction data flows: a stage includes only the stages before it in MPCUE_STAGES. mpcue::mpcue
 # is all of them.
 #   signals, perception, vehicle, platform, solver, cueing, evaluation: the chain and its check;
-#   telemetry (real time: no libpng, no JSON), logs (files), config (toml), run (the offline
-#   run), report (writers, plots: JSON, libpng), server (the real-time core), app (the CLI:
-#   main, the command definitions, serve; CLI11; its headers are private, src/app/*.hpp).
+#   telemetry (real time: no JSON), logs (files), config (toml), run (the offline run), report
+#   (writers: JSON, the data of the figures python/mpcue/report draws), server (the real-time
+#   core), app (the CLI: main, the command definitions, serve; CLI11; its headers are private,
+#   src/app/*.hpp).
 set(MPCUE_STAGE_DEPS_signals "")
 set(MPCUE_STAGE_DEPS_perception "mpcue_signals")
 set(MPCUE_STAGE_DEPS_vehicle "mpcue_signals")
@@ -140,7 +140,7 @@ endforeach()
 foreach(pair IN ITEMS "logs|fmt::fmt"
                       "config|tomlplusplus::tomlplusplus;fmt::fmt"
                       "run|fmt::fmt"
-                      "report|nlohmann_json::nlohmann_json;fmt::fmt;PNG::PNG"
+                      "report|nlohmann_json::nlohmann_json;fmt::fmt"
                       "server|fmt::fmt;PkgConfig::HTTPLIB"
                       "app|fmt::fmt;CLI11::CLI11")
   string(REPLACE "|" ";" parts "${pair}")
@@ -191,8 +191,7 @@ set(MPCUE_PACKAGE_DEPENDENCIES
     "Eigen3 3.4 NO_MODULE"
     "fmt"
     "tomlplusplus"
-    "nlohmann_json 3.10"
-    "PNG")
+    "nlohmann_json 3.10")
 # pkg-config modules, each as "PREFIX module": the config remakes PkgConfig::PREFIX.
 set(MPCUE_PACKAGE_PKGCONFIG_DEPENDENCIES "HTTPLIB cpp-httplib")
 # The version, written once (project() above): the CLI's --version and the installed header.

@@ -125,8 +125,13 @@ set_tests_properties(Install.ConsumerBuildsAndRunsTheExamples PROPERTIES
 # The Python package's tests (tests/python/test_*.py, pytest from Debian's python3-pytest): one
 # ctest per file, Python.<file>, on the package staged into <build>/python (python/CMakeLists.txt)
 # with the CLI they compare against. Without pytest they skip, saying so. Files are picked up by
-# glob (re-run cmake after adding one).
-file(GLOB MPCUE_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+# glob (re-run cmake after adding one). Not in the sanitizer build: it has no extension, and the
+# C++ these tests drive runs under the sanitizers in its own tests (ReportCli.*, Cli.*).
+if(MPCUE_SANITIZE)
+  set(MPCUE_PYTHON_TESTS "")
+else()
+  file(GLOB MPCUE_PYTHON_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_*.py)
+endif()
 execute_process(COMMAND ${Python3_EXECUTABLE} -c "import pytest" RESULT_VARIABLE MPCUE_NO_PYTEST
                 OUTPUT_QUIET ERROR_QUIET)
 foreach(file IN LISTS MPCUE_PYTHON_TESTS)
@@ -136,17 +141,24 @@ foreach(file IN LISTS MPCUE_PYTHON_TESTS)
              COMMAND sh -c "echo 'SKIPPED: no pytest (apt-get install python3-pytest)'; exit 77")
   else()
     # -p no:cacheprovider: no .pytest_cache written into the source tree.
+    # -rs: a skipped case says why in the ctest log.
     add_test(NAME Python.${name}
-             COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${file}
+             COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
   set_tests_properties(Python.${name} PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPCUE_CLI=$<TARGET_FILE:mpcue>;MPCUE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPCUE_CLI=$<TARGET_FILE:mpcue>;MPCUE_EXE=$<TARGET_FILE:mpcue>;MPCUE_BUILD_DIR=${CMAKE_BINARY_DIR};MPCUE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
 endforeach()
+# The Slurm recipe's test runs it by hand everywhere, and on Slurm where one answers: without
+# Slurm it shows as skipped, saying what is missing.
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm_recipe.py AND MPCUE_PYTHON_TESTS)
+  set_tests_properties(Python.test_slurm_recipe PROPERTIES
+                       SKIP_REGULAR_EXPRESSION "SKIPPED \\[.*Slurm")
+endif()
 # The installed package: `cmake --install --component python` into a fresh prefix, imported and
 # run from there (not from the build tree).
-if(NOT MPCUE_NO_PYTEST AND MPCUE_BUILD_PYTHON)
+if(NOT MPCUE_NO_PYTEST AND MPCUE_BUILD_PYTHON AND NOT MPCUE_SANITIZE)
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/python-install)
   add_test(NAME Python.installed_package
            COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --component python --prefix '${prefix}' >/dev/null && cd / && PYTHONPATH='${prefix}/${MPCUE_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c \"import mpcue, sys; assert mpcue.__file__.startswith('${prefix}/'), mpcue.__file__; r = mpcue.run(algorithm='washout', scenario='braking'); assert r.metrics['limit_violations'] == 0 and len(r['t']) == r.metrics['samples']; print(mpcue.__file__)\"")
