@@ -23,6 +23,9 @@ packages+=(octave)
 # The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and
 # the browser its test drives (tests/browser/, playwright-core from npm).
 packages+=(libcpp-httplib-dev libjs-three chromium)
+# Sweeps and tuning over many drives (python/mpcue/sweep.py, tune.py): Dask distributed, Optuna.
+packages+=(python3-distributed)
+packages+=(python3-optuna)
 missing_of() {
   local p
   for p in "$@"; do

@@ -95,3 +95,18 @@ endif()
 if(TARGET test_cueing)
   target_link_libraries(test_cueing PRIVATE mpcue_evaluation mpcue_logs)
 endif()
+# Sweeps and tuning on Dask (python/mpcue/sweep.py, tune.py; docs/scale-out.md, docs/tuning.md):
+# pytest against a real `dask scheduler` and two `dask worker` processes on loopback, a tiny
+# Optuna tuning, and the Slurm array recipe (skips, saying what is missing, without Slurm). The
+# package is imported from <build>/python when staged there with these modules, else python/.
+foreach(pytest_case IN ITEMS "PythonSweep.Dask:test_sweep_dask.py" "PythonTune.Tiny:test_tune.py"
+                             "PythonSweep.SlurmRecipe:test_slurm_recipe.py")
+  string(REPLACE ":" ";" pytest_case "${pytest_case}")
+  list(GET pytest_case 0 pytest_name)
+  list(GET pytest_case 1 pytest_file)
+  add_test(NAME ${pytest_name}
+           COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider
+                   ${CMAKE_CURRENT_SOURCE_DIR}/python/${pytest_file})
+  set_tests_properties(${pytest_name} PROPERTIES TIMEOUT 300 SKIP_REGULAR_EXPRESSION "SKIPPED \\[.*Slurm"
+    ENVIRONMENT "MPCUE_EXE=$<TARGET_FILE:mpcue>;MPCUE_BUILD_DIR=${CMAKE_BINARY_DIR}")
+endforeach()

@@ -336,7 +336,7 @@ def make_client(scheduler=None, workers=2):
     if scheduler:
         return Client(scheduler)
     cluster = LocalCluster(n_workers=workers, threads_per_worker=1, processes=True,
-                           dashboard_address=None)
+                           dashboard_address=":0")
     return Client(cluster)
 
 
@@ -404,6 +404,19 @@ def run_tasks(client, tasks, writer=None, progress=True, label="runs"):
         yield row
 
 
+def collect(directory):
+    """Rows of every metrics.json under directory (e.g. a Slurm array's outputs), sorted by path:
+    run = the directory relative to it, drive and algorithm as metrics.json says."""
+    rows = []
+    for root, _, files in sorted(os.walk(directory)):
+        if "metrics.json" in files:
+            with open(os.path.join(root, "metrics.json")) as f:
+                m = json.load(f)
+            rows.append({"run": os.path.relpath(root, directory), "drive": m.get("drive"),
+                         "algorithm": m.get("algorithm"), "error": "", **summarise(m)})
+    return rows
+
+
 # ----------------------------------------------------------------------------- the command
 
 
@@ -431,7 +444,17 @@ def main(argv=None):
     p.add_argument("--scheduler", default=None, metavar="tcp://HOST:PORT", help="use this Dask scheduler")
     p.add_argument("--out", default="out/sweep", help="output directory (results.csv)")
     p.add_argument("--quiet", action="store_true", help="no progress lines")
+    p.add_argument("--collect", metavar="DIR",
+                   help="run nothing: every DIR/**/metrics.json as a row of DIR/results.csv "
+                        "(the Slurm recipe's outputs, docs/scale-out.md)")
     a = p.parse_args(argv)
+    if a.collect:
+        rows = collect(a.collect)
+        write_csv(os.path.join(a.collect, "results.csv"), rows)
+        if not a.quiet:
+            print(f"mpcue.sweep: {len(rows)} runs -> {os.path.join(a.collect, 'results.csv')}",
+                  file=sys.stderr)
+        return 0 if rows else 1
 
     grid, base, drives_spec, algorithms = {}, {}, None, None
     if a.sweep:

@@ -24,7 +24,8 @@ import tomllib
 from mpcue import sweep
 
 CHANNELS = sweep.SUMMARY_CHANNELS
-INFEASIBLE = -10.0
+# Ranks below any feasible trial (TPE uses only the ranking).
+INFEASIBLE = -1e6
 
 # Default search space: key -> (low, high, log). Around the shipped defaults (docs/washout.md,
 # docs/mpc.md). One weight per MPC subsystem stays fixed as the scale (a QP's solution does not
@@ -168,7 +169,8 @@ class Tuner:
         import optuna
         optuna.logging.set_verbosity(optuna.logging.WARNING)
         study = optuna.create_study(direction="maximize",
-                                    sampler=optuna.samplers.TPESampler(seed=self.a.seed))
+                                    sampler=optuna.samplers.TPESampler(
+                                        seed=self.a.seed, n_startup_trials=self.a.startup_trials))
         dist = {k: optuna.distributions.FloatDistribution(lo, hi, log=log)
                 for k, (lo, hi, log) in space.items()}
         current = {k: min(max(float(lookup(self.base, k, lookup(self.defaults, k))), lo), hi)
@@ -375,6 +377,8 @@ def main(argv=None):
     p.add_argument("--trials", type=int, default=40, help="trials per algorithm (the first: the current values)")
     p.add_argument("--parallel-trials", type=int, default=2, help="trials evaluated at once")
     p.add_argument("--seed", type=int, default=1)
+    p.add_argument("--startup-trials", type=int, default=5,
+                   help="random trials before TPE models the objective (the first is the current values)")
     p.add_argument("--config", metavar="FILE.toml", help="base configuration (default: mpcue's defaults)")
     p.add_argument("--train", default="corpus:train", help="training drives (mpcue.sweep --drives syntax)")
     p.add_argument("--validation", default="corpus:validation", help="validation drives")
