@@ -178,8 +178,9 @@ class Tuner:
         study.enqueue_trial(current)  # trial 0: the current configuration
         done, t0 = 0, time.monotonic()
         best = None
-        while done < self.a.trials:
-            batch = [study.ask(dist) for _ in range(min(self.a.parallel_trials, self.a.trials - done))]
+        n_trials = self.a.trials[algorithm]
+        while done < n_trials:
+            batch = [study.ask(dist) for _ in range(min(self.a.parallel_trials, n_trials - done))]
             tasks = []
             for trial in batch:
                 tasks += self.tasks(drives, algorithm, dict(trial.params),
@@ -197,7 +198,7 @@ class Tuner:
                 if best is None or value > best["value"]:
                     best = rec
                 if not self.a.quiet:
-                    print(f"mpcue.tune: {algorithm} trial {trial.number + 1}/{self.a.trials} "
+                    print(f"mpcue.tune: {algorithm} trial {trial.number + 1}/{n_trials} "
                           f"score {value:+.4f} (tracking gap {parts.get('tracking_gap', float('nan')):.3f})"
                           f"{'' if parts['feasible'] else ' infeasible'}; best {best['value']:+.4f}; "
                           f"{time.monotonic() - t0:.0f} s", file=sys.stderr, flush=True)
@@ -353,6 +354,20 @@ def write_report(path, a, eval_rows, trials, best, spaces, defaults, best_text):
                              f"<td>{fmt(r.get('workspace_use'))}</td><td>{fmt(r.get('limit_hits'))}</td>"
                              f"<td>{fmt(r.get('limit_violations'))}</td><td>{fmt(r.get('error'))}</td></tr>")
             h.append("</table></details>")
+        ts = [t for t in trials if t["algorithm"] == alg]
+        if ts:
+            best_t = max(ts, key=lambda t: t["value"])
+            h.append("<h3>training drives: the objective (mean over the training drives; tracking gap "
+                     "from the runs' reference_rmse against each drive's bound, computed once)</h3>"
+                     "<table><tr><th>trial</th><th>objective</th><th>tracking gap closed</th>"
+                     "<th>false-cue share</th><th>workspace use above the free share</th>"
+                     "<th>final-limiter share</th><th>feasible</th></tr>")
+            for label, t in (("current defaults (trial 0)", ts[0]), (f"best (trial {best_t['trial']})", best_t)):
+                h.append(f"<tr><td>{label}</td><td><b>{fmt(t['value'])}</b></td>"
+                         f"<td>{fmt(t.get('tracking_gap'))}</td><td>{fmt(t.get('false_cue_share'))}</td>"
+                         f"<td>{fmt(t.get('workspace_excess'))}</td><td>{fmt(t.get('limiter_share'), 4)}</td>"
+                         f"<td>{'yes' if t['feasible'] else 'no'}</td></tr>")
+            h.append(f"</table><p>{len(ts)} trials, {sum(1 for t in ts if not t['feasible'])} infeasible.</p>")
         h.append("<h3>parameters</h3><table><tr><th>key</th><th>range</th><th>current</th><th>best</th></tr>")
         for k, (lo, hi, log) in spaces.get(alg, {}).items():
             h.append(f"<tr><td>{k}</td><td>[{lo:g}, {hi:g}]{' log' if log else ''}</td>"
@@ -374,7 +389,8 @@ def main(argv=None):
     p.add_argument("--space", action="append", default=[], metavar="KEY=LOW:HIGH[:log]",
                    help="a parameter and its range (repeatable; replaces the default space of "
                         "its algorithm)")
-    p.add_argument("--trials", type=int, default=40, help="trials per algorithm (the first: the current values)")
+    p.add_argument("--trials", default="40", metavar="N|ALG=N,...",
+                   help="trials per algorithm, e.g. 40 or washout=30,mpc=20 (the first: the current values)")
     p.add_argument("--parallel-trials", type=int, default=2, help="trials evaluated at once")
     p.add_argument("--seed", type=int, default=1)
     p.add_argument("--startup-trials", type=int, default=5,
@@ -404,6 +420,14 @@ def main(argv=None):
         if alg not in DEFAULT_SPACE:
             raise SystemExit(f"mpcue.tune: error: --algorithm {alg}: washout or mpc")
     spaces = {alg: dict(DEFAULT_SPACE[alg]) for alg in algorithms}
+    try:
+        if "=" in a.trials:
+            given = {k.strip(): int(v) for k, v in (x.split("=") for x in a.trials.split(","))}
+            a.trials = {alg: given.get(alg, 40) for alg in algorithms}
+        else:
+            a.trials = {alg: int(a.trials) for alg in algorithms}
+    except ValueError:
+        raise SystemExit(f"mpcue.tune: error: --trials {a.trials!r}: N or ALG=N,...")
     for alg, keys in parse_space(a.space).items():
         if alg in spaces:
             spaces[alg] = keys
