@@ -362,6 +362,17 @@ class ResultsWriter:
         write_csv(self.csv_path, self.rows)
         self.last = time.monotonic()
 
+    def close(self):
+        """The final CSV, and results.parquet where pandas and pyarrow are installed (Debian 12
+        does not package pyarrow: then the CSV only)."""
+        self.flush()
+        try:
+            import pandas
+            import pyarrow  # noqa: F401
+        except ImportError:
+            return
+        pandas.read_csv(self.csv_path).to_parquet(self.csv_path[:-4] + ".parquet")
+
 
 def write_csv(path, rows):
     columns = []
@@ -492,7 +503,7 @@ def main(argv=None):
                   f"({a.scheduler or 'local cluster'})", file=sys.stderr, flush=True)
         rows = list(run_tasks(client, tasks, writer, progress=not a.quiet))
     finally:
-        writer.flush()
+        writer.close()
         client.close()
     wall = time.monotonic() - t0
     failed = sum(1 for r in rows if r.get("error"))

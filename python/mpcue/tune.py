@@ -11,6 +11,7 @@ OUT/report.html.
 """
 import argparse
 import base64
+import hashlib
 import html
 import io
 import json
@@ -154,15 +155,31 @@ class Tuner:
                  "platform": self.a.platform, "tags": tags} for d in drives]
 
     def bounds(self, drives):
+        """Each drive's bound, computed once and kept in OUT/bounds/ (keyed by the drive, the
+        configuration, the pre-processing and the platform), so a second tuning reuses it."""
         text = self.text({})
-        futures = [self.client.submit(sweep.bound_of_drive, self.mpcue, d, text, self.a.preprocess,
-                                      self.a.platform, pure=False) for d in drives]
-        out = {}
-        for d, f in zip(drives, futures):
+        cache = os.path.join(self.a.out, "bounds")
+        os.makedirs(cache, exist_ok=True)
+        out, futures = {}, {}
+        for d in drives:
+            key = hashlib.sha1(json.dumps([d, text, self.a.preprocess, self.a.platform,
+                                           os.path.getmtime(d["input"]) if "input" in d else 0],
+                                          sort_keys=True).encode()).hexdigest()[:16]
+            path = os.path.join(cache, f"{d['name']}-{key}.json")
+            if os.path.exists(path):
+                with open(path) as f:
+                    out[d["name"]] = json.load(f)
+            else:
+                futures[d["name"]] = (path, self.client.submit(
+                    sweep.bound_of_drive, self.mpcue, d, text, self.a.preprocess, self.a.platform,
+                    pure=False))
+        for name, (path, f) in futures.items():
             try:
-                out[d["name"]] = f.result()
+                out[name] = f.result()
             except Exception as e:  # noqa: BLE001
-                raise SystemExit(f"mpcue.tune: error: the bound of {d['name']}: {e}")
+                raise SystemExit(f"mpcue.tune: error: the bound of {name}: {e}")
+            with open(path, "w") as g:
+                json.dump(out[name], g)
         return out
 
     def study(self, algorithm, space, drives, bounds):
@@ -406,7 +423,8 @@ def main(argv=None):
     p.add_argument("--workspace-weight", type=float, default=2.0)
     p.add_argument("--workspace-free", type=float, default=0.98,
                    help="share of each axis's range usable without penalty")
-    p.add_argument("--limiter-weight", type=float, default=1.0)
+    p.add_argument("--limiter-weight", type=float, default=20.0,
+                   help="per unit share of ticks the final limiter altered (1 %% of ticks: 0.2)")
     p.add_argument("--no-train-eval", action="store_true",
                    help="skip the exact (--bound) evaluation of defaults and best on the training drives")
     p.add_argument("--mpcue", default=None, help="mpcue executable (env MPCUE_EXE, default the build tree's)")
@@ -477,6 +495,7 @@ def main(argv=None):
         summary = {}
         for alg, splits in summary_tables(eval_rows).items():
             summary[alg] = {split: split_means(t) for split, t in splits.items()}
+        tuner.writer.close()
         summary["wall_s"] = time.monotonic() - t0
         with open(os.path.join(a.out, "summary.json"), "w") as f:
             json.dump(summary, f, indent=1)
