@@ -18,9 +18,8 @@ packages=(
   clang-format clang-tidy valgrind
   python3-numpy python3-scipy
 )
-# The figures and HTML reports of `mpcue run` (python/mpcue/report/, docs/outputs.md), and
-# their tests (tests/python/).
-packages+=(python3-matplotlib python3-pytest)
+# The figures and HTML reports of `mpcue run` (python/mpcue/report/, docs/outputs.md).
+packages+=(python3-matplotlib)
 # Octave (its exact active-set qp) is the independent oracle of the solver tests.
 packages+=(octave)
 # The live view (serve --http, docs/live-view.md): its HTTP library, three.js for its 3D view, and
@@ -30,6 +29,9 @@ packages+=(libcpp-httplib-dev libjs-three chromium)
 packages+=(python3-dev)
 packages+=(pybind11-dev)
 packages+=(python3-pytest)
+# Sweeps and tuning over many drives (python/mpcue/sweep.py, tune.py): Dask distributed, Optuna.
+packages+=(python3-distributed)
+packages+=(python3-optuna)
 missing_of() {
   local p
   for p in "$@"; do
