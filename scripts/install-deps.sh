@@ -32,6 +32,8 @@ packages+=(python3-pytest)
 # Sweeps and tuning over many drives (python/mpcue/sweep.py, tune.py): Dask distributed, Optuna.
 packages+=(python3-distributed)
 packages+=(python3-optuna)
+# The Slurm array recipe's test runs on a private one-node Slurm (scripts/slurm-one-node.sh).
+packages+=(slurmctld slurmd slurm-client munge)
 missing_of() {
   local p
   for p in "$@"; do

@@ -42,8 +42,24 @@ def default_mpcue():
     return os.path.join(REPO, "build", "mpcue")
 
 
+def _staged_source_dir():
+    """The source tree of the build the package is staged in (<build>/CMakeCache.txt), or ""."""
+    try:
+        with open(os.path.join(REPO, "CMakeCache.txt"), encoding="utf-8") as f:
+            for line in f:
+                if line.startswith("mpcue_SOURCE_DIR:"):
+                    return line.split("=", 1)[1].strip()
+    except OSError:
+        pass
+    return ""
+
+
 def data_dir():
-    for d in (os.path.join(REPO, "data"), os.environ.get("MPCUE_DATA_DIR", "")):
+    """The project's data/ (the shared lap, the corpus manifest): env MPCUE_DATA_DIR, else the
+    source tree's, found from the source checkout or from the build the package is staged in."""
+    source = _staged_source_dir()
+    for d in (os.environ.get("MPCUE_DATA_DIR", ""), os.path.join(REPO, "data"),
+              os.path.join(source, "data") if source else ""):
         if d and os.path.isfile(os.path.join(d, SHARED_LAP)):
             return d
     return os.path.join(REPO, "data")

@@ -2,7 +2,7 @@
 `mpcue run` writes, checked on a synthetic run whose columns are known closed forms: the curves
 are the CSV's columns (or the paper's identities of them), labels are mathtext with units in
 brackets, legends never cover the plotting area, PNG/SVG files are valid, and report.html is
-self-contained and shows every metric. Run by ctest (PythonReport) with PYTHONPATH set."""
+self-contained and shows every metric. Run by ctest (Python.test_report) with PYTHONPATH set."""
 
 import base64
 import json

@@ -1,6 +1,8 @@
 """The Slurm array recipe (scripts/slurm-array.sbatch, docs/scale-out.md) on a one-node Slurm:
 one drive per array task, collected by `mpcue.sweep --collect`, equal to the CLI's own runs.
-Skips, saying what is missing, where no Slurm controller answers."""
+Where no Slurm controller answers, the test starts a private one-node cluster of its own
+(scripts/slurm-one-node.sh: Debian's slurmctld, slurmd and munge); it skips, saying what is
+missing, only where those are not installed or will not start."""
 import csv
 import json
 import os
@@ -16,12 +18,16 @@ MPCUE = support.mpcue_exe()
 SCRIPT = os.path.join(support.SOURCE, "scripts", "slurm-array.sbatch")
 
 
-def slurm_missing():
+ONE_NODE = os.path.join(support.SOURCE, "scripts", "slurm-one-node.sh")
+
+
+def slurm_missing(env=None):
     for tool in ("sbatch", "sinfo"):
         if shutil.which(tool) is None:
-            return (f"no {tool}: Slurm is not installed (apt-get install slurmctld slurmd munge, "
-                    "then a one-node slurm.conf and munge key; docs/scale-out.md)")
-    r = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=20)
+            return (f"no {tool}: Slurm is not installed (apt-get install slurmctld slurmd "
+                    "slurm-client munge; docs/scale-out.md)")
+    r = subprocess.run(["sinfo", "-h", "-o", "%T"], capture_output=True, text=True, timeout=20,
+                       env=env)
     if r.returncode != 0:
         return "sinfo failed: no Slurm controller answers (" + (r.stderr.strip() or "no output") + ")"
     if not any(s.startswith(("idle", "mix", "alloc")) for s in r.stdout.split()):
@@ -60,15 +66,33 @@ def test_the_array_tasks_run_by_hand_are_collected_as_the_clis_runs(tmp_path):
     check_collected(tmp_path, out)
 
 
+@pytest.fixture
+def slurm(tmp_path_factory):
+    """The environment sbatch needs: the cluster that answers, else a private one-node cluster."""
+    if slurm_missing() is None:
+        yield dict(os.environ)
+        return
+    if shutil.which("sbatch") is None:
+        pytest.skip(slurm_missing())
+    d = tmp_path_factory.mktemp("slurm")
+    r = subprocess.run(["bash", ONE_NODE, "start", str(d)], capture_output=True, text=True,
+                       timeout=60)
+    if r.returncode != 0:
+        pytest.skip("a one-node Slurm would not start: " + (r.stderr.strip() or r.stdout.strip()))
+    try:
+        env = {**os.environ, "SLURM_CONF": str(d / "slurm.conf")}
+        assert slurm_missing(env) is None
+        yield env
+    finally:
+        subprocess.run(["bash", ONE_NODE, "stop", str(d)], timeout=60)
+
+
 @pytest.mark.skipif(MPCUE is None, reason="no mpcue executable (build it, or set MPCUE_EXE)")
-def test_one_drive_per_array_task_on_a_one_node_slurm(tmp_path):
-    missing = slurm_missing()
-    if missing:
-        pytest.skip(missing)
+def test_one_drive_per_array_task_on_a_one_node_slurm(tmp_path, slurm):
     drives = tmp_path / "drives.txt"
     drives.write_text("scenario:double-s\nscenario:lane-change\n")
     out = tmp_path / "out"
     subprocess.run(["sbatch", "--wait", "--array=1-2", f"--chdir={tmp_path}", SCRIPT, str(drives),
                     str(out), "-", "--algorithm", "mpc"], check=True, timeout=600,
-                   env={**os.environ, "MPCUE_EXE": MPCUE})
+                   env={**slurm, "MPCUE_EXE": MPCUE})
     check_collected(tmp_path, out)

@@ -114,3 +114,11 @@ def test_the_grid_is_the_product_of_its_keys():
     configs = sweep.grid_configs(sweep.parse_grid(["a.x=1,2,3", "b.y=fast,slow"]), {"c.z": 1})
     assert len(configs) == 6
     assert {"c.z": 1, "a.x": 3, "b.y": "slow"} in configs
+
+
+def test_the_shared_lap_and_the_corpus_manifest_are_found_where_the_package_is_imported_from():
+    # Staged into <build>/python the package is not beside data/: it finds the source tree the
+    # build was configured from (a `lap` drive once pointed into <build>/data and every run failed).
+    drives = sweep.parse_drives(["lap"])
+    assert os.path.isfile(drives[0]["input"]), drives[0]["input"]
+    assert os.path.isfile(os.path.join(sweep.data_dir(), "corpus", "corpus.csv"))
