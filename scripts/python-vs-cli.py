@@ -6,8 +6,7 @@ the CLI's process, of this process for Python), the latter the fair figure on a 
     scripts/python-vs-cli.py [--build build] [--runs 5] [--algorithm mpc] [--input LOG]
 
 The CLI: `mpcue run --quiet --algorithm A --input LOG --out TMP` (its process, reading the log,
-the run, writing trajectory.csv and metrics.json, and its plots unless it has --no-plots, which is
-then passed). Python: mpcue.run(input=LOG, algorithm=A) with .metrics and .trajectory (the numpy
+the run, writing trajectory.csv and metrics.json; --no-plots, since Python draws none either). Python: mpcue.run(input=LOG, algorithm=A) with .metrics and .trajectory (the numpy
 arrays), in this process.
 """
 
@@ -35,11 +34,8 @@ def main() -> int:
     sys.path.insert(0, str(build / "python"))
     import mpcue  # noqa: PLC0415 (from the build tree)
 
-    cli = [str(build / "mpcue"), "run", "--quiet", "--algorithm", a.algorithm, "--input", a.input]
-    help_text = subprocess.run([str(build / "mpcue"), "run", "--help"], capture_output=True,
-                               text=True, check=True).stdout
-    if "--no-plots" in help_text:
-        cli.append("--no-plots")
+    cli = [str(build / "mpcue"), "run", "--quiet", "--no-plots", "--algorithm", a.algorithm,
+           "--input", a.input]
     env = dict(os.environ, MPCUE_PROGRESS="0")
     def children_cpu():
         u = resource.getrusage(resource.RUSAGE_CHILDREN)

@@ -29,9 +29,8 @@ case $drive in
   scenario:*) name=${drive#scenario:}; source_args=(--scenario "$name") ;;
   *) name=$(basename "$drive" .csv); source_args=(--input "$drive") ;;
 esac
-args=(run "${source_args[@]}" --quiet --out "$out/$name" "$@")
+# No figures: --collect reads only the metrics.
+args=(run "${source_args[@]}" --quiet --no-plots --out "$out/$name" "$@")
 [ "$config" != "-" ] && args+=(--config "$config")
-# The fast path without figures, where this mpcue has it.
-if "$mpcue" run --help | grep -q -- --no-plots; then args+=(--no-plots); fi
 mkdir -p "$out"
 exec "$mpcue" "${args[@]}"

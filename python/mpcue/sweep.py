@@ -19,6 +19,8 @@ import tempfile
 import time
 import tomllib
 
+from mpcue._nested import flatten
+
 # python/mpcue/sweep.py in the source tree, <build>/python/mpcue/sweep.py when staged.
 _PACKAGE_DIR = os.path.dirname(os.path.abspath(__file__))
 _PYTHON_DIR = os.path.dirname(_PACKAGE_DIR)
@@ -137,17 +139,6 @@ def parse_grid(items):
     return grid
 
 
-def flatten(table, prefix=""):
-    out = {}
-    for k, v in table.items():
-        full = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.update(flatten(v, full + "."))
-        else:
-            out[full] = v
-    return out
-
-
 def read_sweep_file(path):
     """A sweep file (TOML): [grid] key = [values], optional [base] fixed keys, optional
     top-level `drives = [...]` and `algorithms = [...]`."""
@@ -212,20 +203,6 @@ def parse_drives(specs, corpus_dir=None, manifest=None):
 # ----------------------------------------------------------------------------- the runner
 
 
-_HAS_NO_PLOTS = {}
-
-
-def _has_no_plots(mpcue):
-    """Whether this mpcue's `run` takes --no-plots (it skips the figures: the fast path)."""
-    if mpcue not in _HAS_NO_PLOTS:
-        try:
-            h = subprocess.run([mpcue, "run", "--help"], capture_output=True, text=True, timeout=60)
-            _HAS_NO_PLOTS[mpcue] = "--no-plots" in h.stdout
-        except (OSError, subprocess.SubprocessError):
-            _HAS_NO_PLOTS[mpcue] = False
-    return _HAS_NO_PLOTS[mpcue]
-
-
 def summarise(metrics):
     """One flat row of a metrics.json: every number under channels, workspace_use, solver,
     bound (tracking and fidelity), the counts, and the summary columns."""
@@ -259,33 +236,37 @@ def summarise(metrics):
     return row
 
 
+def _cli(mpcue, command, drive, out, work, options, config_text, preprocess, platform, timeout):
+    """`mpcue COMMAND` (run or bound) on one drive into OUT, quietly; a configuration's text is
+    written into WORK first. Raises RuntimeError with the CLI's last (error) line."""
+    cmd = [mpcue, command]
+    cmd += ["--scenario", drive["scenario"]] if "scenario" in drive else ["--input", drive["input"]]
+    cmd += ["--quiet", "--out", out, *options]
+    if config_text is not None:
+        path = os.path.join(work, "config.toml")
+        with open(path, "w") as f:
+            f.write(config_text)
+        cmd += ["--config", path]
+    if preprocess:
+        cmd += ["--preprocess", preprocess]
+    if platform:
+        cmd += ["--platform", platform]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
+    if r.returncode != 0:
+        msg = (r.stderr.strip() or r.stdout.strip() or f"exit status {r.returncode}")
+        raise RuntimeError(msg.splitlines()[-1])
+
+
 def run_drive(mpcue, drive, algorithm, config_text=None, bound=False, preprocess=None,
               platform=None, keep_dir=None, timeout=3600):
     """Runs one (configuration, drive, algorithm) with the CLI and returns its metrics.json as a
-    dict. The one place that knows how a run is made: the binding can replace it."""
+    dict. The one place that knows how a run is made: the binding can replace it. No figures
+    (--no-plots): a sweep reads only the metrics."""
     work = tempfile.mkdtemp(prefix="mpcue-run-")
     try:
         out = os.path.join(work, "out")
-        cmd = [mpcue, "run"]
-        cmd += ["--scenario", drive["scenario"]] if "scenario" in drive else ["--input", drive["input"]]
-        cmd += ["--algorithm", algorithm, "--quiet", "--out", out]
-        if config_text is not None:
-            path = os.path.join(work, "config.toml")
-            with open(path, "w") as f:
-                f.write(config_text)
-            cmd += ["--config", path]
-        if bound:
-            cmd.append("--bound")
-        if preprocess:
-            cmd += ["--preprocess", preprocess]
-        if platform:
-            cmd += ["--platform", platform]
-        if _has_no_plots(mpcue):
-            cmd.append("--no-plots")
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-        if r.returncode != 0:
-            msg = (r.stderr.strip() or r.stdout.strip() or f"exit status {r.returncode}")
-            raise RuntimeError(msg.splitlines()[-1])
+        options = ["--algorithm", algorithm, "--no-plots"] + (["--bound"] if bound else [])
+        _cli(mpcue, "run", drive, out, work, options, config_text, preprocess, platform, timeout)
         with open(os.path.join(out, "metrics.json")) as f:
             metrics = json.load(f)
         if keep_dir:
@@ -301,21 +282,7 @@ def bound_of_drive(mpcue, drive, config_text=None, preprocess=None, platform=Non
     on the washout's or the MPC's weights: a tuning computes it once per drive."""
     work = tempfile.mkdtemp(prefix="mpcue-bound-")
     try:
-        cmd = [mpcue, "bound"]
-        cmd += ["--scenario", drive["scenario"]] if "scenario" in drive else ["--input", drive["input"]]
-        cmd += ["--quiet", "--out", work]
-        if config_text is not None:
-            path = os.path.join(work, "config.toml")
-            with open(path, "w") as f:
-                f.write(config_text)
-            cmd += ["--config", path]
-        if preprocess:
-            cmd += ["--preprocess", preprocess]
-        if platform:
-            cmd += ["--platform", platform]
-        r = subprocess.run(cmd, capture_output=True, text=True, timeout=timeout)
-        if r.returncode != 0:
-            raise RuntimeError((r.stderr.strip() or f"exit status {r.returncode}").splitlines()[-1])
+        _cli(mpcue, "bound", drive, work, work, [], config_text, preprocess, platform, timeout)
         with open(os.path.join(work, "bound.json")) as f:
             return json.load(f)
     finally:

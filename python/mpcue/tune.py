@@ -127,10 +127,6 @@ def mpcue_defaults(mpcue):
     return r.stdout
 
 
-def lookup(flat, key, default=None):
-    return flat.get(key, default)
-
-
 class Tuner:
     def __init__(self, a, client, mpcue):
         self.a, self.client, self.mpcue = a, client, mpcue
@@ -144,6 +140,10 @@ class Tuner:
                         "workspace_free": a.workspace_free, "limiter": a.limiter_weight}
         self.writer = sweep.ResultsWriter(a.out)
         self.trials = []  # one dict per trial: algorithm, number, value, params, parts
+
+    def current(self, key):
+        """The value a key has before tuning: the base configuration's, else mpcue's default."""
+        return self.base.get(key, self.defaults.get(key))
 
     def text(self, params):
         return sweep.config_toml({**self.base, **params}, self.defaults_text)
@@ -190,7 +190,7 @@ class Tuner:
                                         seed=self.a.seed, n_startup_trials=self.a.startup_trials))
         dist = {k: optuna.distributions.FloatDistribution(lo, hi, log=log)
                 for k, (lo, hi, log) in space.items()}
-        current = {k: min(max(float(lookup(self.base, k, lookup(self.defaults, k))), lo), hi)
+        current = {k: min(max(float(self.current(k)), lo), hi)
                    for k, (lo, hi, _) in space.items()}
         study.enqueue_trial(current)  # trial 0: the current configuration
         done, t0 = 0, time.monotonic()
@@ -489,7 +489,7 @@ def main(argv=None):
         best_path = os.path.join(a.out, "best.toml")
         with open(best_path, "w") as f:
             f.write(best_text)
-        defaults = {k: lookup(tuner.base, k, lookup(tuner.defaults, k)) for k in all_best}
+        defaults = {k: tuner.current(k) for k in all_best}
         write_report(os.path.join(a.out, "report.html"), a, eval_rows, tuner.trials, best, spaces,
                      defaults, best_text)
         summary = {}

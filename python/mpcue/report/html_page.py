@@ -7,6 +7,8 @@ import html
 import math
 from pathlib import Path
 
+from mpcue._nested import flatten
+
 STYLE = """
 body { font-family: sans-serif; margin: 2em; color: #222; max-width: 1400px; }
 h1 { font-size: 1.5em; } h2 { font-size: 1.2em; margin-top: 1.6em; }
@@ -32,18 +34,6 @@ def number(v):
     if isinstance(v, list):
         return ", ".join(number(x) for x in v)
     return str(v)
-
-
-def flatten(d, prefix=""):
-    """[(dotted key, scalar or list)] of a nested dict."""
-    out = []
-    for k, v in d.items():
-        key = f"{prefix}{k}"
-        if isinstance(v, dict):
-            out.extend(flatten(v, key + "."))
-        else:
-            out.append((key, v))
-    return out
 
 
 def table(header, rows):
@@ -85,7 +75,7 @@ def metrics_tables(m):
     for section, value in m.items():
         if section in shown:
             continue
-        rows = flatten(value) if isinstance(value, dict) else [(section, value)]
+        rows = list(flatten(value).items()) if isinstance(value, dict) else [(section, value)]
         parts += [f"<h3>{html.escape(section)}</h3>", table(("metric", "value"), rows)]
     return "".join(parts)
 
@@ -120,7 +110,7 @@ def comparison_page(runs, pngs):
     first = runs[0].metrics
     title = f"mpcue comparison: {first.get('drive', '?')}, platform {first.get('platform', '?')}"
     body = ["<h2>Figures</h2>\n"] + [f"<h3>{html.escape(c)}</h3>" + image(p, c) for c, p in pngs]
-    flat = [dict(flatten(r.metrics)) for r in runs]
+    flat = [flatten(r.metrics) for r in runs]
     keys = []
     for f in flat:
         keys += [k for k in f if k not in keys]
