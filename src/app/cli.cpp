@@ -397,9 +397,8 @@ int run_cli(int argc, char** argv) {
   CLI::App* workspace_cmd = app.add_subcommand(
       "workspace",
       "Print a hexapod's reachable ranges per axis and the boxes reachable in combination, and\n"
-      "plot the reachable set in the surge-pitch and sway-roll planes (CSV, and PNG and SVG drawn "
-      "by\n"
-      "Python with matplotlib) into --out.");
+      "plot the reachable set in the surge-pitch and sway-roll planes into --out (CSV; PNG and\n"
+      "SVG drawn by Python with matplotlib).");
   workspace_cmd
       ->add_option("--platform", workspace_platform, "hexapod preset or TOML file with [hexapod]")
       ->capture_default_str();

@@ -4,13 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 
 #include "bound_json.hpp"
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
 #include "mpcue/logs/csv_table.hpp"
+#include "mpcue/logs/file_io.hpp"
 #include "mpcue/logs/input_error.hpp"
 
 namespace mpcue {
@@ -182,18 +182,12 @@ void write_run_outputs(const RunResult& run, const RunMetrics& metrics,
     throw InputError(
         fmt::format("{}: cannot create the output directory: {}", dir.string(), ec.message()));
   write_csv(trajectory_table(run), dir / "trajectory.csv");
-  std::ofstream json(dir / "metrics.json");
-  if (!(json << metrics_json(run, metrics)))
-    throw InputError(fmt::format("{}: cannot write", (dir / "metrics.json").string()));
+  detail::write_file(dir / "metrics.json", metrics_json(run, metrics));
   // The configuration the run used, in the form --config and --platform read, so that the run
   // can be repeated and its report (report.html) can show it.
-  std::ofstream config(dir / "config.toml");
-  if (!(config << to_toml(run.settings.config)))
-    throw InputError(fmt::format("{}: cannot write", (dir / "config.toml").string()));
-  std::ofstream platform(dir / "platform.toml");
-  if (!(platform << platform_to_toml(
-            PlatformDescription{run.settings.platform, run.settings.hexapod})))
-    throw InputError(fmt::format("{}: cannot write", (dir / "platform.toml").string()));
+  detail::write_file(dir / "config.toml", to_toml(run.settings.config));
+  detail::write_file(dir / "platform.toml", platform_to_toml(PlatformDescription{
+                                                run.settings.platform, run.settings.hexapod}));
 }
 
 }  // namespace mpcue

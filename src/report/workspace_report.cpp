@@ -4,12 +4,12 @@
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <stdexcept>
 
 #include "mpcue/logs/csv_table.hpp"
+#include "mpcue/logs/file_io.hpp"
 #include "mpcue/logs/input_error.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
@@ -127,9 +127,7 @@ std::string write_workspace_report(const PlatformDescription& platform,
   const std::filesystem::path sr = dir / "workspace_sway_roll.csv";
   write_pair(h, Axis::kSurge, Axis::kPitch, sp);
   write_pair(h, Axis::kSway, Axis::kRoll, sr);
-  std::ofstream json(dir / "workspace.json");
-  if (!(json << j.dump(2) << "\n"))
-    throw InputError(fmt::format("{}: cannot write", (dir / "workspace.json").string()));
+  detail::write_file(dir / "workspace.json", j.dump(2) + "\n");
   out += fmt::format("\nwrote {}, {}, {}\n", (dir / "workspace.json").string(), sp.string(),
                      sr.string());
   return out;
