@@ -22,4 +22,16 @@ const char* to_string(Status status) {
   return "unknown";
 }
 
+const char* to_string(Method method) {
+  switch (method) {
+    case Method::kAuto:
+      return "auto";
+    case Method::kDualActiveSet:
+      return "dual_active_set";
+    case Method::kInteriorPoint:
+      return "interior_point";
+  }
+  return "unknown";
+}
+
 }  // namespace mpcue::solver

@@ -1,12 +1,14 @@
 #pragma once
-// Private interface between RiccatiQpSolver and its size-specialised interior-point cores
-// (src/solver/riccati_core_data.hpp and its parts). The core is chosen once at set-up from (nx,
-// nu): the shapes the MCA uses get compile-time block sizes (Eigen unrolls and vectorises the small
-// products), every other shape the generic run-time-size core with fixed capacities.
+// Private interface between QpSolver and its size-specialised cores: the interior point
+// (src/solver/riccati_core_data.hpp and its parts) and the dual active set
+// (src/solver/dual_active_set_core.hpp). The method is chosen once at set-up (Settings::method),
+// the core from (nx, nu): the shapes the MCA uses get compile-time block sizes (Eigen unrolls and
+// vectorises the small products), every other shape the generic run-time-size core with fixed
+// capacities.
 
 #include <memory>
 
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 
 namespace mpcue::solver::detail {
 
@@ -21,7 +23,10 @@ class CoreBase {
 };
 
 // Set-up (allocates, throws std::invalid_argument on a Riccati breakdown of the nominal problem).
-std::unique_ptr<CoreBase> make_core(const LqProblemData& data, int horizon);
+std::unique_ptr<CoreBase> make_core(const LqProblemData& data, int horizon, Method method);
+std::unique_ptr<CoreBase> make_dual_active_set_core_generic(const LqProblemData& data, int horizon);
+std::unique_ptr<CoreBase> make_dual_active_set_core_8x2(const LqProblemData& data, int horizon);
+std::unique_ptr<CoreBase> make_dual_active_set_core_4x1(const LqProblemData& data, int horizon);
 std::unique_ptr<CoreBase> make_core_generic(const LqProblemData& data, int horizon);
 std::unique_ptr<CoreBase> make_core_8x2(const LqProblemData& data, int horizon);
 std::unique_ptr<CoreBase> make_core_4x1(const LqProblemData& data, int horizon);

@@ -19,26 +19,9 @@
 #include <vector>
 
 #include "riccati_core.hpp"
+#include "small_blocks.hpp"
 
 namespace mpcue::solver::detail {
-
-constexpr double kInfinity = std::numeric_limits<double>::infinity();
-
-// Storage order Eigen requires for a (max) shape: 1 x n must be row-major, n x 1 column-major.
-constexpr int storage(int max_rows, int max_cols) {
-  return (max_rows == 1 && max_cols != 1) ? Eigen::RowMajor : Eigen::ColMajor;
-}
-template <int R, int C, int MR, int MC>
-using Mat = Eigen::Matrix<double, R, C, storage(MR, MC), MR, MC>;
-
-// Scalar loop on purpose: GCC 12 -Warray-bounds misreads Eigen's packet reductions on
-// fixed-capacity vectors as out-of-bounds reads.
-template <typename V>
-double inf_norm(const V& v) {
-  double r = 0.0;
-  for (Eigen::Index i = 0; i < v.size(); ++i) r = std::max(r, std::abs(v(i)));
-  return r;
-}
 
 template <int NX, int NU>
 class Core final : public CoreBase {

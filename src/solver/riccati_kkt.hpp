@@ -25,36 +25,6 @@
 
 namespace mpcue::solver::detail {
 
-// Cholesky of a small SPD matrix, returning L^{-1} (lower triangular); false if not SPD.
-template <typename MU_t>
-bool cholesky_inverse(const MU_t& M, MU_t& Linv) {
-  const Eigen::Index n = M.rows();
-  MU_t L = MU_t::Zero(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    double d = M(j, j);
-    for (Eigen::Index k = 0; k < j; ++k) d -= L(j, k) * L(j, k);
-    if (!(d > 0.0)) return false;
-    const double ljj = std::sqrt(d);
-    L(j, j) = ljj;
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = M(i, j);
-      for (Eigen::Index k = 0; k < j; ++k) v -= L(i, k) * L(j, k);
-      L(i, j) = v / ljj;
-    }
-  }
-  // Forward substitution for the inverse of L, column by column.
-  Linv.setZero(n, n);
-  for (Eigen::Index j = 0; j < n; ++j) {
-    Linv(j, j) = 1.0 / L(j, j);
-    for (Eigen::Index i = j + 1; i < n; ++i) {
-      double v = 0.0;
-      for (Eigen::Index k = j; k < i; ++k) v -= L(i, k) * Linv(k, j);
-      Linv(i, j) = v / L(i, i);
-    }
-  }
-  return true;
-}
-
 template <int NX, int NU>
 bool Core<NX, NU>::factorise(const Eigen::VectorXd* weights, Factorisation& f) {
   // Terminal: P_N = P + diag(w_lx + w_ux) on the bounded components.

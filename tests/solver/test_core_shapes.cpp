@@ -2,14 +2,15 @@
 // the generic run-time-size core: each random MCA QP of those shapes is embedded in a larger
 // problem with one extra, decoupled, stable state (x_extra+ = 0.5 x_extra, x_extra,0 = 0, unit
 // weight), which therefore stays 0 and leaves the solution unchanged, but has a shape the solver
-// runs on the generic core. Both must agree, and both must satisfy the KKT conditions.
+// runs on the generic core. Both must agree, and both must satisfy the KKT conditions; for each
+// method.
 
 #include <gtest/gtest.h>
 
 #include <random>
 
 #include "kkt_check.hpp"
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 #include "random_qp.hpp"
 
 namespace mpcue::solver {
@@ -49,7 +50,7 @@ QpDump with_extra_state(const QpDump& qp) {
   return big;
 }
 
-TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) {
+void fixed_match_generic(Method method) {
   std::mt19937 rng(31);
   const BoundMix mixes[] = {BoundMix::kNone, BoundMix::kInputs, BoundMix::kStates, BoundMix::kMixed,
                             BoundMix::kGeneral};
@@ -58,13 +59,14 @@ TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) {
   s.tol_comp = 1e-11;
   s.acceptable_factor = 1e3;
   s.max_iterations = 60;
+  s.method = method;
   for (int trial = 0; trial < 30; ++trial) {
     const bool tilt = trial % 2 == 0;
     RandomQpShape shape{tilt ? 8 : 4, tilt ? 2 : 1, 20 + static_cast<int>(rng() % 81),
                         mixes[trial % 5]};
     const QpDump qp = make_random_qp(rng, shape);
     const QpDump big = with_extra_state(qp);
-    RiccatiQpSolver fixed(qp.data, qp.horizon, s), generic(big.data, big.horizon, s);
+    QpSolver fixed(qp.data, qp.horizon, s), generic(big.data, big.horizon, s);
     Solution a = make_solution(qp.data, qp.horizon), b = make_solution(big.data, big.horizon);
     ASSERT_EQ(fixed.solve(qp.x0, qp.stage, a), Status::kSolved) << qp.name;
     ASSERT_EQ(generic.solve(big.x0, big.stage, b), Status::kSolved) << qp.name;
@@ -85,6 +87,12 @@ TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) {
     EXPECT_LT(dx, 1e-6) << qp.name;
     EXPECT_NEAR(a.objective, b.objective, 1e-9 * std::max(1.0, std::abs(a.objective))) << qp.name;
   }
+}
+
+TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) { fixed_match_generic(Method::kInteriorPoint); }
+
+TEST(DualActiveSetCores, FixedSizeCoresMatchGenericCore) {
+  fixed_match_generic(Method::kDualActiveSet);
 }
 
 }  // namespace

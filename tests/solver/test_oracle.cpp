@@ -1,6 +1,7 @@
 // Correctness against an independent solver: random MCA-shaped QPs are written in the dump
-// format, solved here and by GNU Octave's exact active-set `qp` on a condensed formulation
-// (tests/solver/oracle_qp.py, run through /usr/bin/python3), and compared.
+// format, solved here by each method (one Octave run serves both) and by GNU Octave's exact
+// active-set `qp` on a condensed formulation (tests/solver/oracle_qp.py, run through
+// /usr/bin/python3), and compared.
 
 #include <gtest/gtest.h>
 
@@ -11,7 +12,7 @@
 
 #include "kkt_check.hpp"
 #include "mpcue/solver/qp_dump.hpp"
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 #include "random_qp.hpp"
 #include "support/octave_oracle.hpp"
 
@@ -34,7 +35,7 @@ double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::
   return diff / scale;
 }
 
-TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
+TEST(SolverOracle, BothMethodsMatchOctaveActiveSet) {
   const fs::path dir =
       fs::temp_directory_path() / ("mpcue_solver_oracle_" + std::to_string(::getpid()));
   fs::create_directories(dir);
@@ -44,6 +45,11 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
                             BoundMix::kMixed,   BoundMix::kNone};
   constexpr int kCount = 120;
   std::vector<QpDump> qps;
+  std::vector<Solution> active_set;  // the dual active set's (the dumps hold the interior point's)
+  Settings exact;
+  exact.method = Method::kDualActiveSet;
+  exact.tol_primal = 1e-9;
+  exact.warm_start = false;
   Settings s;
   s.tol_primal = 1e-9;
   s.tol_dual = 1e-9;
@@ -54,11 +60,12 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
   s.acceptable_factor = 1e3;
   s.max_iterations = 60;
   s.warm_start = false;
+  s.method = Method::kInteriorPoint;
   for (int i = 0; i < kCount; ++i) {
     testing::RandomQpShape shape{3 + static_cast<int>(rng() % 6), 1 + static_cast<int>(rng() % 2),
                                  20 + static_cast<int>(rng() % 81), mixes[i % 8]};
     QpDump qp = testing::make_random_qp(rng, shape);
-    RiccatiQpSolver solver(qp.data, qp.horizon, s);
+    QpSolver solver(qp.data, qp.horizon, s);
     Solution sol = make_solution(qp.data, qp.horizon);
     const Status st = solver.solve(qp.x0, qp.stage, sol);
     ASSERT_EQ(st, Status::kSolved) << qp.name << ": " << to_string(st);
@@ -68,6 +75,10 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
     EXPECT_LT(kkt.complementarity, 1e-7) << qp.name;
     EXPECT_GE(kkt.min_multiplier, 0.0) << qp.name;
     qp.solution = sol;
+    QpSolver das(qp.data, qp.horizon, exact);
+    Solution exact_sol = make_solution(qp.data, qp.horizon);
+    ASSERT_EQ(das.solve(qp.x0, qp.stage, exact_sol), Status::kSolved) << qp.name;
+    active_set.push_back(std::move(exact_sol));
     char name[32];
     std::snprintf(name, sizeof name, "qp%03d.qp", i);
     write_qp_dump_file((dir / name).string(), qp);
@@ -80,7 +91,7 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
                  << oracle.log;
   }
   ASSERT_EQ(oracle.outcome, OracleRun::Outcome::kSolved) << "oracle failed: " << oracle.log;
-  double max_obj = 0.0, max_u = 0.0, max_x = 0.0;
+  double max_obj = 0.0, max_u = 0.0, max_x = 0.0, max_u_exact = 0.0, max_x_exact = 0.0;
   int compared = 0;
   for (int i = 0; i < kCount; ++i) {
     const QpDump& qp = qps[i];
@@ -99,10 +110,18 @@ TEST(SolverOracle, RandomMcaQpsMatchOctaveActiveSet) {
     max_obj = std::max(max_obj, dobj);
     max_u = std::max(max_u, du);
     max_x = std::max(max_x, dx);
+    // The active set's answer is exact: to Octave's accuracy, far inside the 1e-6 of the issue.
+    const double du_exact = rel_diff(active_set[static_cast<std::size_t>(i)].u, o.u);
+    const double dx_exact = rel_diff(active_set[static_cast<std::size_t>(i)].x, o.x);
+    EXPECT_LT(du_exact, 1e-8) << qp.name << " (dual active set)";
+    EXPECT_LT(dx_exact, 1e-8) << qp.name << " (dual active set)";
+    max_u_exact = std::max(max_u_exact, du_exact);
+    max_x_exact = std::max(max_x_exact, dx_exact);
     ++compared;
   }
-  std::printf("oracle: %d QPs compared; max relative difference objective %.2e, u %.2e, x %.2e\n",
-              compared, max_obj, max_u, max_x);
+  std::printf("oracle: %d QPs compared; max relative difference: interior point objective %.2e, "
+              "u %.2e, x %.2e; dual active set u %.2e, x %.2e\n",
+              compared, max_obj, max_u, max_x, max_u_exact, max_x_exact);
   fs::remove_all(dir);
 }
 

@@ -6,16 +6,20 @@
 //   status           cause                                          Solution holds    next start
 //   kSolved          all residuals within tolerance, or the best    the optimum       warm
 //                    iterate within acceptable_factor of them
-//   kMaxIterations   max_iterations Newton steps, not converged     the last iterate  cold
-//   kInfeasible      lb > ub (found before iterating), or           lb > ub: nothing  cold
-//                    multipliers / states beyond                    written; else the
-//                    divergence_threshold                           last iterate
+//   kMaxIterations   interior point: max_iterations Newton steps;   the last iterate  cold
+//                    dual active set: max_working_set_changes
+//   kInfeasible      lb > ub (found before iterating); interior     lb > ub: nothing  cold
+//                    point: multipliers / states beyond             written; else the
+//                    divergence_threshold; dual active set: a       last iterate
+//                    violated row no multiplier step can satisfy
 //   kTimeLimit       time_limit_s exceeded (checked between         the last iterate  cold
-//                    iterations)
+//                    iterations / working-set changes)
 //   kInvalidInput    wrong sizes, NaN, infinite linear term or x0   nothing written   cold
-//   kNumericalError  Riccati breakdown or residuals growing at      the best iterate  cold
-//                    the accuracy limit, best iterate not within    (the last one if
-//                    acceptable_factor of the tolerances            none was finite)
+//   kNumericalError  interior point: Riccati breakdown or           the best iterate  cold
+//                    residuals growing at the accuracy limit,       (the last one if
+//                    best iterate not within acceptable_factor      none was finite)
+//                    of the tolerances; dual active set: a final
+//                    violation above acceptable_factor tol_primal
 //
 // The MPC layer uses a solution only on kSolved; anything else is a fallback (docs/mpc.md).
 
@@ -32,8 +36,29 @@ enum class Status {
 
 const char* to_string(Status status);
 
+/// The method a QpSolver uses (docs/solver.md, "Choosing the method"). Both solve the same QP
+/// with the same statuses; kAuto is the dual active set unless its constraint Gram matrix would
+/// exceed kAutoMaxGramRows rows (memory: 8 rows^2 bytes), then the interior point.
+enum class Method {
+  kAuto,
+  kDualActiveSet,  ///< Goldfarb-Idnani on the condensed QP, exact; iterations = working-set changes
+  kInteriorPoint,  ///< Mehrotra predictor-corrector on the Riccati recursion; iterations = Newton steps
+};
+inline constexpr long long kAutoMaxGramRows = 2048;  // 32 MiB of Gram matrix per QP
+
+const char* to_string(Method method);
+
 /// OSQP-like settings. Tolerances are absolute, in the problem's own units (see docs/solver.md).
+/// The dual active set uses method, max_working_set_changes, tol_primal (a row violated by more
+/// joins the working set), acceptable_factor, time_limit_s and warm_start; the rest is the
+/// interior point's.
 struct Settings {
+  Method method = Method::kAuto;
+  /// Dual active set: cap on working-set changes (additions and removals) per solve; at the cap
+  /// the status is kMaxIterations. 0: 10 N nu + 100 (N nu: the number of decision variables; a
+  /// cold start far from feasible needs several changes per variable, a warm one a few in all).
+  int max_working_set_changes = 0;
+  /// Interior point: cap on Newton steps.
   int max_iterations = 30;
   double tol_primal = 1e-8;  ///< inf-norm of bound and dynamics residuals
   /// inf-norm of the Lagrangian gradient, relative to max(1, |q_k|, |r_k|, |p|, |lam|) (inf-norms)

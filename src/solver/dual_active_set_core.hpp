@@ -1,0 +1,120 @@
+#pragma once
+// The dual active-set core (docs/solver.md, "Dual active set"): Goldfarb and Idnani's dual
+// method on the condensed QP, worked entirely in the space of the constraint multipliers.
+//
+// Condensed, the QP is min 1/2 U'HU + g'U s.t. lb <= A U + e <= ub in the inputs U (the states
+// eliminated by the dynamics). H and A are fixed at set-up; g and e change with x0 and the
+// linear terms. Never forming H or A:
+//   * the unconstrained optimum U0 = -H^{-1} g and its row values v0 = A U0 + e come from one
+//     Riccati pass of the unconstrained LQ problem (factorised once at set-up), O(N nx^2);
+//   * with signed multipliers mu (mu_i > 0: lower bound active, < 0: upper bound active) the
+//     minimiser of J - sum mu_i (row_i) has row values v = v0 + G mu, G = A H^{-1} A' (the
+//     constraint Gram matrix, constant: one Riccati pass per row at set-up);
+//   * the dual method keeps mu optimal on a working set W (G_WW mu_W = b_W - v0_W, b the active
+//     bounds, mu dual feasible) and adds the most violated row, stepping partially and dropping
+//     a row whose multiplier would change sign; each change costs O(q^2) in the Cholesky factor
+//     of G_WW (working_set.hpp) and O(m q) to update v;
+//   * the primal solution is one more Riccati pass with the multipliers folded into the linear
+//     terms: exact to round-off once the working set is right.
+// A warm start factorises the previous working set (shifted by a stage) and drops rows whose
+// multiplier comes out of sign, so a receding-horizon solve typically needs 0-2 changes.
+//
+// Constraint rows, stage k = 0..N-1 occupies [k nr, (k+1) nr), nr = nu + ng + nbx:
+//   u_k(i) (i < nu),  Cg x_k + Dg u_k (ng rows),  x_{k+1}(idxbx(i)) (nbx rows).
+
+#include <chrono>
+#include <stdexcept>
+#include <vector>
+
+#include "qp_input_check.hpp"
+#include "riccati_core.hpp"
+#include "small_blocks.hpp"
+#include "working_set.hpp"
+
+namespace mpcue::solver::detail {
+
+template <int NX, int NU>
+class DualActiveSetCore final : public CoreBase {
+ public:
+  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
+  static constexpr int MX = NX == Eigen::Dynamic ? kMaxStates : NX;
+  static constexpr int MU = NU == Eigen::Dynamic ? kMaxInputs : NU;
+  static constexpr int NZ = kFixed ? NX + NU : Eigen::Dynamic;
+  static constexpr int MZ = MX + MU;
+  static constexpr int MG = kMaxGeneralConstraints;
+  using VecX = Mat<NX, 1, MX, 1>;
+  using VecU = Mat<NU, 1, MU, 1>;
+  using VecG = Mat<Eigen::Dynamic, 1, MG, 1>;
+  using MatXX = Mat<NX, NX, MX, MX>;
+  using MatXU = Mat<NX, NU, MX, MU>;
+  using MatUX = Mat<NU, NX, MU, MX>;
+  using MatUU = Mat<NU, NU, MU, MU>;
+  using MatXZ = Mat<NX, NZ, MX, MZ>;
+  using MatZZ = Mat<NZ, NZ, MZ, MZ>;
+  using MatZX = Mat<NZ, NX, MZ, MX>;
+  using MatGX = Mat<Eigen::Dynamic, NX, MG, MX>;
+  using MatGU = Mat<Eigen::Dynamic, NU, MG, MU>;
+
+  DualActiveSetCore(const LqProblemData& d, int horizon);
+  Status solve(const Eigen::VectorXd& x0, const StageData& st, Solution& out, const Settings& cfg,
+               Info& info) noexcept override;
+  void shift_warm_start() noexcept override;
+
+  /// Rows of the constraint Gram matrix (for the set-up's memory estimate).
+  static long long rows(const LqProblemData& d, int horizon) {
+    return static_cast<long long>(horizon) * (d.nu() + d.ng() + d.nbx());
+  }
+
+ private:
+  struct StageModel {
+    MatXX A, At, Q;
+    MatXU B, S;
+    MatUX Bt;
+    MatUU R;
+    MatXZ BA;   // [B A]
+    MatZX BAt;  // [B A]'
+    MatZZ Hcost;  // [R S'; S Q]
+  };
+  int N, nx, nu, nbx, ng, nr, m, n;
+  std::vector<StageModel> models;
+  std::vector<int> model_of;
+  [[nodiscard]] const StageModel& at(int k) const {
+    return models[static_cast<std::size_t>(model_of[static_cast<std::size_t>(k)])];
+  }
+  MatXX P;
+  VecX c, zero_x;
+  MatGX Cg;
+  MatGU Dg;
+  std::vector<int> idxbx;
+
+  // Unconstrained Riccati factorisation (value function 1/2 x'P_k x + s_k'x).
+  std::vector<MatXX> Pk;
+  std::vector<MatUX> K;
+  std::vector<MatUU> Linv;
+
+  Eigen::MatrixXd gram;  // m x m, column j: the row values' response to a unit multiplier on j
+  WorkingSet ws;
+
+  // Work space.
+  std::vector<VecX> gq, s, x, pi;
+  std::vector<VecU> gr, kff, u;
+  Eigen::VectorXd lo, hi, v0, v, mu, l, dir, rhs;
+  // Warm start: the working set of the last solved QP (rows, sides).
+  std::vector<int> warm_row, warm_side;
+  int warm_size = 0;
+
+  void factorise();
+  void pass(const VecX& x0, bool affine);
+  void row_values(Eigen::VectorXd& out) const;
+  void set_bounds(const StageData& st, Info& info);
+  void fold_multipliers(const StageData& st);
+  double bound_of(int p) const;
+  bool solve_working_set();
+  int most_violated(double tol) const;
+  Status add(int j, const Settings& cfg, int& changes, int cap,
+             std::chrono::steady_clock::time_point start);
+  double objective(const StageData& st) const;
+  void write_solution(Solution& out) const;
+};
+
+}  // namespace mpcue::solver::detail

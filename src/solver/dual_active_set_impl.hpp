@@ -1,0 +1,492 @@
+#pragma once
+// Member functions of the dual active-set core (dual_active_set_core.hpp): set-up (Riccati
+// factorisation, constraint Gram matrix), the Riccati pass, the dual iterations and the solution.
+// Included only by the instantiations dual_active_set_{8x2,4x1,generic}.cpp.
+
+#include <algorithm>
+#include <cmath>
+
+#include "dual_active_set_core.hpp"
+
+namespace mpcue::solver::detail {
+
+template <int NX, int NU>
+DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon) {
+  N = horizon;
+  nx = d.nx();
+  nu = d.nu();
+  if ((NX != Eigen::Dynamic && nx != NX) || (NU != Eigen::Dynamic && nu != NU)) {
+    throw std::invalid_argument("QpSolver: core size mismatch");
+  }
+  nbx = d.nbx();
+  ng = d.ng();
+  nr = nu + ng + nbx;
+  m = N * nr;
+  n = N * nu;
+  P = d.P;
+  c = d.c;
+  zero_x = VecX::Zero(nx);
+  const auto stage_model = [this](const LqStageModel& sm) {
+    StageModel e;
+    e.A = sm.A;
+    e.At = sm.A.transpose();
+    e.Q = sm.Q;
+    e.B = sm.B;
+    e.S = sm.S;
+    e.Bt = sm.B.transpose();
+    e.R = sm.R;
+    e.BA.resize(nx, nu + nx);
+    e.BA.leftCols(nu) = sm.B;
+    e.BA.rightCols(nx) = sm.A;
+    e.BAt = e.BA.transpose();
+    e.Hcost.resize(nu + nx, nu + nx);
+    e.Hcost.topLeftCorner(nu, nu) = sm.R;
+    e.Hcost.topRightCorner(nu, nx) = sm.S.transpose();
+    e.Hcost.bottomLeftCorner(nx, nu) = sm.S;
+    e.Hcost.bottomRightCorner(nx, nx) = sm.Q;
+    return e;
+  };
+  if (d.time_varying()) {
+    for (const LqStageModel& sm : d.stage_models) models.push_back(stage_model(sm));
+    model_of = d.stage_model;
+  } else {
+    models.push_back(stage_model({d.A, d.B, d.Q, d.S, d.R}));
+    model_of.assign(static_cast<std::size_t>(N), 0);
+  }
+  Cg.resize(ng, nx);
+  Dg.resize(ng, nu);
+  if (ng > 0) {
+    Cg = d.Cg;
+    Dg = d.Dg;
+  }
+  idxbx = d.idxbx;
+
+  const auto sized = [](auto& v, int count, int size) {
+    v.resize(static_cast<std::size_t>(count));
+    for (auto& e : v) e.setZero(size);
+  };
+  Pk.assign(static_cast<std::size_t>(N) + 1, MatXX::Zero(nx, nx));
+  K.assign(static_cast<std::size_t>(N), MatUX::Zero(nu, nx));
+  Linv.assign(static_cast<std::size_t>(N), MatUU::Identity(nu, nu));
+  sized(gq, N + 1, nx);
+  sized(s, N + 1, nx);
+  sized(x, N + 1, nx);
+  sized(pi, N + 1, nx);
+  sized(gr, N, nu);
+  sized(kff, N, nu);
+  sized(u, N, nu);
+  for (Eigen::VectorXd* e : {&lo, &hi, &v0, &v, &mu}) e->setZero(m);
+  for (Eigen::VectorXd* e : {&l, &dir, &rhs}) e->setZero(std::max(n, 1));
+  ws = WorkingSet(m, n);
+  warm_row.assign(static_cast<std::size_t>(n), 0);
+  warm_side.assign(static_cast<std::size_t>(n), 0);
+  factorise();
+
+  // The Gram matrix, column by column: the LQ response (x0 = 0, no affine term) to the row's
+  // normal as the gradient is -H^{-1} a_j; its row values are -G(:, j).
+  gram.resize(m, m);
+  for (int j = 0; j < m; ++j) {
+    const int k = j / nr, i = j % nr;
+    if (i < nu) {
+      gr[static_cast<std::size_t>(k)](i) = 1.0;
+    } else if (i < nu + ng) {
+      gq[static_cast<std::size_t>(k)] = Cg.row(i - nu).transpose();
+      gr[static_cast<std::size_t>(k)] = Dg.row(i - nu).transpose();
+    } else {
+      gq[static_cast<std::size_t>(k) + 1](idxbx[static_cast<std::size_t>(i - nu - ng)]) = 1.0;
+    }
+    pass(zero_x, false);
+    row_values(v);
+    gram.col(j) = -v;
+    for (auto& e : gq) e.setZero();
+    for (auto& e : gr) e.setZero();
+  }
+  gram = (0.5 * (gram + gram.transpose())).eval();
+}
+
+// P_N = P; for k = N-1..0: [Ruu Sux; Sux' Qxx] = [R S'; S Q] + [B A]' P_{k+1} [B A],
+// Ruu = L L', K_k = -Ruu^{-1} Sux, P_k = Qxx - Sux' Ruu^{-1} Sux.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::factorise() {
+  Pk[static_cast<std::size_t>(N)] = P;
+  MatXZ M(nx, nu + nx);
+  MatZZ H(nu + nx, nu + nx);
+  MatUU Ruu(nu, nu);
+  MatUX Y(nu, nx);
+  MatXX Pn(nx, nx);
+  for (int k = N - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const StageModel& sm = at(k);
+    M.noalias() = Pk[ku + 1].lazyProduct(sm.BA);
+    H = sm.Hcost;
+    H.noalias() += sm.BAt.lazyProduct(M);
+    Ruu = H.topLeftCorner(nu, nu);
+    if (!cholesky_inverse(Ruu, Linv[ku])) {
+      throw std::invalid_argument("QpSolver: unconstrained Riccati recursion broke down");
+    }
+    Y.noalias() = Linv[ku].lazyProduct(H.topRightCorner(nu, nx));
+    K[ku].noalias() = -Linv[ku].transpose().lazyProduct(Y);
+    Pn = H.bottomRightCorner(nx, nx);
+    Pn.noalias() -= Y.transpose().lazyProduct(Y);
+    Pk[ku] = 0.5 * (Pn + Pn.transpose());
+  }
+}
+
+// One Riccati pass for the gradient (gq, gr): backward s_N = gq_N, w = s_{k+1} + P_{k+1} b,
+// ru = gr_k + B'w, kff_k = -Ruu^{-1} ru, s_k = gq_k + A'w + K_k' ru; forward u_k = K_k x_k +
+// kff_k, x_{k+1} = A x_k + B u_k + b, pi_{k+1} = s_{k+1} + P_{k+1} x_{k+1}. b = c if `affine`.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine) {
+  const auto uN = static_cast<std::size_t>(N);
+  s[uN] = gq[uN];
+  VecX w(nx);
+  VecU ru(nu), y(nu);
+  for (int k = N - 1; k >= 0; --k) {
+    const auto ku = static_cast<std::size_t>(k);
+    w = s[ku + 1];
+    if (affine) w.noalias() += Pk[ku + 1].lazyProduct(c);
+    const StageModel& sm = at(k);
+    ru = gr[ku];
+    ru.noalias() += sm.Bt.lazyProduct(w);
+    y.noalias() = Linv[ku].lazyProduct(ru);
+    kff[ku].noalias() = -Linv[ku].transpose().lazyProduct(y);
+    if (k == 0) break;
+    s[ku] = gq[ku];
+    s[ku].noalias() += sm.At.lazyProduct(w);
+    s[ku].noalias() += K[ku].transpose().lazyProduct(ru);
+  }
+  x[0] = x0;
+  pi[0].setZero();
+  for (int k = 0; k < N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const StageModel& sm = at(k);
+    u[ku] = kff[ku];
+    u[ku].noalias() += K[ku].lazyProduct(x[ku]);
+    if (affine) {
+      x[ku + 1] = c;
+    } else {
+      x[ku + 1].setZero();
+    }
+    x[ku + 1].noalias() += sm.A.lazyProduct(x[ku]);
+    x[ku + 1].noalias() += sm.B.lazyProduct(u[ku]);
+    pi[ku + 1] = s[ku + 1];
+    pi[ku + 1].noalias() += Pk[ku + 1].lazyProduct(x[ku + 1]);
+  }
+}
+
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::row_values(Eigen::VectorXd& out) const {
+  VecG g(ng);
+  for (int k = 0; k < N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    double* o = out.data() + static_cast<Eigen::Index>(k) * nr;
+    for (int i = 0; i < nu; ++i) o[i] = u[ku](i);
+    if (ng > 0) {
+      g.noalias() = Cg.lazyProduct(x[ku]);
+      g.noalias() += Dg.lazyProduct(u[ku]);
+      for (int i = 0; i < ng; ++i) o[nu + i] = g(i);
+    }
+    for (int i = 0; i < nbx; ++i) o[nu + ng + i] = x[ku + 1](idxbx[static_cast<std::size_t>(i)]);
+  }
+}
+
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::set_bounds(const StageData& st, Info& info) {
+  int finite = 0;
+  for (int k = 0; k < N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const Eigen::Index o = static_cast<Eigen::Index>(k) * nr;
+    for (int i = 0; i < nu; ++i) lo(o + i) = st.lbu[ku](i), hi(o + i) = st.ubu[ku](i);
+    for (int i = 0; i < ng; ++i) lo(o + nu + i) = st.lg[ku](i), hi(o + nu + i) = st.ug[ku](i);
+    for (int i = 0; i < nbx; ++i) {
+      lo(o + nu + ng + i) = st.lbx[ku + 1](i);
+      hi(o + nu + ng + i) = st.ubx[ku + 1](i);
+    }
+  }
+  for (int r = 0; r < m; ++r) finite += (std::isfinite(lo(r)) ? 1 : 0) + (std::isfinite(hi(r)) ? 1 : 0);
+  info.n_constraints = finite;
+}
+
+// The linear terms of the problem minus sum_i mu_i (row i's normal): its unconstrained optimum
+// is the QP's optimum for the multipliers mu (stationarity of the Lagrangian).
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::fold_multipliers(const StageData& st) {
+  VecG mg(ng);
+  for (int k = 0; k < N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    gq[ku] = st.q[ku];
+    gr[ku] = st.r[ku];
+  }
+  gq[static_cast<std::size_t>(N)] = st.p;
+  for (int p = 0; p < ws.size(); ++p) {
+    const int r = ws.row(p), k = r / nr, i = r % nr;
+    const double mr = mu(r);
+    const auto ku = static_cast<std::size_t>(k);
+    if (i < nu) {
+      gr[ku](i) -= mr;
+    } else if (i < nu + ng) {
+      gq[ku].noalias() -= mr * Cg.row(i - nu).transpose();
+      gr[ku].noalias() -= mr * Dg.row(i - nu).transpose();
+    } else {
+      gq[ku + 1](idxbx[static_cast<std::size_t>(i - nu - ng)]) -= mr;
+    }
+  }
+}
+
+// The bound a working-set row is held at.
+template <int NX, int NU>
+double DualActiveSetCore<NX, NU>::bound_of(int p) const {
+  const int r = ws.row(p);
+  return ws.side(p) > 0 ? lo(r) : hi(r);
+}
+
+// mu_W = G_WW^{-1} (b_W - v0_W); while a multiplier has the wrong sign, drop the most wrong row
+// and solve again. Leaves mu on W (zero elsewhere) and v = v0 + G mu. Returns false if rows had
+// to be dropped (informational).
+template <int NX, int NU>
+bool DualActiveSetCore<NX, NU>::solve_working_set() {
+  bool kept_all = true;
+  for (;;) {
+    const int q = ws.size();
+    for (int p = 0; p < q; ++p) rhs(p) = bound_of(p) - v0(ws.row(p));
+    ws.forward_substitute(rhs.data(), l.data());
+    ws.back_substitute(l.data(), dir.data());
+    int worst = -1;
+    double worst_value = 0.0;
+    for (int p = 0; p < q; ++p) {
+      const double signed_mu = ws.side(p) * dir(p);
+      if (signed_mu < worst_value) worst_value = signed_mu, worst = p;
+    }
+    if (worst < 0) break;
+    ws.remove(worst);
+    kept_all = false;
+  }
+  mu.setZero();
+  v = v0;
+  for (int p = 0; p < ws.size(); ++p) {
+    mu(ws.row(p)) = dir(p);
+    v.noalias() += dir(p) * gram.col(ws.row(p));
+  }
+  return kept_all;
+}
+
+// The row outside the working set that violates its bounds most (by more than tol), or -1.
+template <int NX, int NU>
+int DualActiveSetCore<NX, NU>::most_violated(double tol) const {
+  int best = -1;
+  double worst = tol;
+  for (int r = 0; r < m; ++r) {
+    const double e = std::max(lo(r) - v(r), v(r) - hi(r));
+    if (e > worst && ws.position(r) < 0) worst = e, best = r;
+  }
+  return best;
+}
+
+// Brings row j into the working set (Goldfarb-Idnani step): its multiplier grows in the
+// direction that reduces the violation while the working-set rows stay at their bounds; a row
+// whose multiplier reaches zero first is dropped (partial step) and the step repeated.
+template <int NX, int NU>
+Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, int cap,
+                                      std::chrono::steady_clock::time_point start) {
+  const int sj = v(j) < lo(j) ? 1 : -1;
+  const double target = sj > 0 ? lo(j) : hi(j);
+  const double* gj = gram.col(j).data();
+  const double dependent = 1e-12 * std::max(gram(j, j), 1e-300);
+  for (;;) {
+    if (changes >= cap) return Status::kMaxIterations;
+    if (cfg.time_limit_s > 0.0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
+            cfg.time_limit_s) {
+      return Status::kTimeLimit;
+    }
+    const int q = ws.size();
+    const double z = ws.project(gj, j, l.data());
+    ws.back_substitute(l.data(), dir.data());  // G_WW^{-1} G_Wj
+    // Per unit step t: mu_j += sj, mu_W -= sj dir; v_j moves by sj z towards the bound.
+    const double gap = std::abs(target - v(j));
+    const double t_full = z > dependent ? gap / z : kInfinity;
+    double t_dual = kInfinity;
+    int block = -1;
+    for (int p = 0; p < q; ++p) {
+      const double rate = -ws.side(p) * sj * dir(p);  // d(side_p mu_p)/dt
+      if (rate < 0.0) {
+        const double t = ws.side(p) * mu(ws.row(p)) / -rate;
+        if (t < t_dual) t_dual = t, block = p;
+      }
+    }
+    if (block < 0 && t_full == kInfinity) return Status::kInfeasible;
+    const double t = std::min(t_full, std::max(t_dual, 0.0));
+    if (t > 0.0) {
+      mu(j) += sj * t;
+      v.noalias() += (sj * t) * gram.col(j);
+      for (int p = 0; p < q; ++p) {
+        const int r = ws.row(p);
+        mu(r) -= sj * t * dir(p);
+        v.noalias() -= (sj * t * dir(p)) * gram.col(r);
+      }
+    }
+    ++changes;
+    if (block >= 0 && t_dual < t_full) {
+      mu(ws.row(block)) = 0.0;
+      ws.remove(block);
+      continue;
+    }
+    if (ws.full()) return Status::kNumericalError;
+    ws.append(j, sj, l.data(), z);
+    v(j) = target;
+    return Status::kSolved;
+  }
+}
+
+template <int NX, int NU>
+Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageData& st,
+                                        Solution& out, const Settings& cfg, Info& info) noexcept {
+  const auto start = std::chrono::steady_clock::now();
+  info = Info{};
+  const auto finish = [&](Status status) {
+    info.status = status;
+    info.solve_time_s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    return status;
+  };
+  Status status = check_qp_input({N, nx, nu, nbx, ng}, x0, st, out);
+  if (status != Status::kSolved) {
+    have_warm = false;
+    return finish(status);
+  }
+  set_bounds(st, info);
+
+  // Unconstrained optimum and its row values.
+  ws.clear();
+  fold_multipliers(st);  // with no working set: the problem's own linear terms
+  const VecX x0v = x0;
+  pass(x0v, true);
+  row_values(v0);
+
+  // Start: the previous working set, where its bounds are still finite and its rows still
+  // independent; multipliers of the wrong sign dropped.
+  if (cfg.warm_start && have_warm) {
+    for (int p = 0; p < warm_size; ++p) {
+      const int r = warm_row[static_cast<std::size_t>(p)];
+      const int side = warm_side[static_cast<std::size_t>(p)];
+      if (!std::isfinite(side > 0 ? lo(r) : hi(r)) || ws.full()) continue;
+      const double z = ws.project(gram.col(r).data(), r, l.data());
+      if (z > 1e-12 * gram(r, r)) ws.append(r, side, l.data(), z);
+    }
+  }
+  solve_working_set();
+
+  const int cap = cfg.max_working_set_changes > 0 ? cfg.max_working_set_changes : 10 * n + 100;
+  const double tol = cfg.tol_primal;
+  int changes = 0;
+  status = Status::kSolved;
+  for (int refinement = 0;; ++refinement) {
+    for (int j = most_violated(tol); j >= 0 && status == Status::kSolved; j = most_violated(tol)) {
+      status = add(j, cfg, changes, cap, start);
+    }
+    if (status != Status::kSolved || refinement == 2) break;
+    // Against drift in the incremental updates: the multipliers and values afresh from the
+    // factor; done when nothing is violated any more.
+    const int q_before = ws.size();
+    solve_working_set();
+    if (ws.size() == q_before && most_violated(tol) < 0) break;
+  }
+  info.iterations = changes;
+
+  // The primal solution for these multipliers.
+  fold_multipliers(st);
+  pass(x0v, true);
+  row_values(v);
+  double violation = 0.0;
+  for (int r = 0; r < m; ++r) violation = std::max({violation, lo(r) - v(r), v(r) - hi(r)});
+  info.res_primal = violation;
+  info.res_dual = 0.0;
+  info.res_comp = 0.0;
+  if (status == Status::kSolved && violation > cfg.acceptable_factor * tol) {
+    status = Status::kNumericalError;
+  }
+  write_solution(out);
+  out.objective = objective(st);
+  info.objective = out.objective;
+  if (status == Status::kSolved) {
+    warm_size = ws.size();
+    for (int p = 0; p < warm_size; ++p) {
+      warm_row[static_cast<std::size_t>(p)] = ws.row(p);
+      warm_side[static_cast<std::size_t>(p)] = ws.side(p);
+    }
+    have_warm = true;
+  } else {
+    have_warm = false;
+  }
+  return finish(status);
+}
+
+// Receding horizon: row r of stage k becomes row r - nr of stage k - 1; stage 0's rows leave.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
+  if (!have_warm) return;
+  int kept = 0;
+  for (int p = 0; p < warm_size; ++p) {
+    const int r = warm_row[static_cast<std::size_t>(p)];
+    if (r < nr) continue;
+    warm_row[static_cast<std::size_t>(kept)] = r - nr;
+    warm_side[static_cast<std::size_t>(kept)] = warm_side[static_cast<std::size_t>(p)];
+    ++kept;
+  }
+  warm_size = kept;
+}
+
+template <int NX, int NU>
+double DualActiveSetCore<NX, NU>::objective(const StageData& st) const {
+  // Scalar loops for the linear terms: see riccati_start.hpp (address-independent sums).
+  auto dot = [](const Eigen::VectorXd& a, const auto& b) {
+    double r = 0.0;
+    for (Eigen::Index i = 0; i < a.size(); ++i) r += a(i) * b(i);
+    return r;
+  };
+  double J = 0.0;
+  for (int k = 0; k < N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const StageModel& sm = at(k);
+    J += 0.5 * x[ku].dot(sm.Q.lazyProduct(x[ku])) + x[ku].dot(sm.S.lazyProduct(u[ku])) +
+         0.5 * u[ku].dot(sm.R.lazyProduct(u[ku])) + dot(st.q[ku], x[ku]) + dot(st.r[ku], u[ku]);
+  }
+  const auto uN = static_cast<std::size_t>(N);
+  J += 0.5 * x[uN].dot(P.lazyProduct(x[uN])) + dot(st.p, x[uN]);
+  return J;
+}
+
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::write_solution(Solution& out) const {
+  for (int k = 0; k <= N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    out.x[ku] = x[ku];
+    out.pi[ku] = pi[ku];
+    out.lam_lbx[ku].setZero();
+    out.lam_ubx[ku].setZero();
+    if (k < N) {
+      out.u[ku] = u[ku];
+      out.lam_lbu[ku].setZero();
+      out.lam_ubu[ku].setZero();
+      out.lam_lg[ku].setZero();
+      out.lam_ug[ku].setZero();
+    }
+  }
+  for (int p = 0; p < ws.size(); ++p) {
+    const int r = ws.row(p), k = r / nr, i = r % nr;
+    const auto ku = static_cast<std::size_t>(k);
+    const double lower = std::max(mu(r), 0.0), upper = std::max(-mu(r), 0.0);
+    if (i < nu) {
+      out.lam_lbu[ku](i) = lower;
+      out.lam_ubu[ku](i) = upper;
+    } else if (i < nu + ng) {
+      out.lam_lg[ku](i - nu) = lower;
+      out.lam_ug[ku](i - nu) = upper;
+    } else {
+      out.lam_lbx[ku + 1](i - nu - ng) = lower;
+      out.lam_ubx[ku + 1](i - nu - ng) = upper;
+    }
+  }
+}
+
+}  // namespace mpcue::solver::detail

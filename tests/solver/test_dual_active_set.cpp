@@ -1,0 +1,282 @@
+// Tests of the dual active-set method against independent truth: the KKT conditions of its
+// solutions (exact complementarity), the interior point at tight tolerances on the same QPs, a
+// dense Cholesky of the working set's Gram block, status codes, allocation freedom and the warm
+// start on a receding-horizon sequence. (The comparison with Octave's exact active-set `qp` is in
+// test_oracle.cpp, the fixed-size against the generic core in test_core_shapes.cpp.)
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <random>
+
+#include "../../src/solver/working_set.hpp"
+#include "kkt_check.hpp"
+#include "mpcue/solver/qp_solver.hpp"
+#include "mpcue/solver/riccati_qp.hpp"
+#include "random_qp.hpp"
+#include "support/allocation_counter.hpp"
+
+namespace mpcue::solver {
+namespace {
+
+using testing::BoundMix;
+using testing::make_random_qp;
+using testing::RandomQpShape;
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
+  double diff = 0.0, scale = 1.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, b[k].cwiseAbs().maxCoeff());
+  }
+  return diff / scale;
+}
+
+Settings active_set() {
+  Settings s;
+  s.method = Method::kDualActiveSet;
+  s.tol_primal = 1e-9;
+  s.warm_start = false;
+  return s;
+}
+
+Settings tight_interior_point() {
+  Settings s;
+  s.tol_primal = s.tol_dual = 1e-10;
+  s.tol_comp = 1e-12;
+  s.acceptable_factor = 1e3;
+  s.max_iterations = 80;
+  s.warm_start = false;
+  return s;
+}
+
+TEST(DualActiveSet, SolutionsSatisfyKktExactlyAndMatchTheInteriorPoint) {
+  std::mt19937 rng(41);
+  const BoundMix mixes[] = {BoundMix::kNone,  BoundMix::kWide,    BoundMix::kInputs,
+                            BoundMix::kStates, BoundMix::kMixed, BoundMix::kGeneral};
+  for (int trial = 0; trial < 60; ++trial) {
+    const RandomQpShape shape{3 + static_cast<int>(rng() % 6), 1 + static_cast<int>(rng() % 2),
+                              10 + static_cast<int>(rng() % 91), mixes[trial % 6]};
+    const QpDump qp = make_random_qp(rng, shape);
+    QpSolver das(qp.data, qp.horizon, active_set());
+    RiccatiQpSolver ipm(qp.data, qp.horizon, tight_interior_point());
+    EXPECT_EQ(das.method(), Method::kDualActiveSet);
+    EXPECT_EQ(ipm.method(), Method::kInteriorPoint);
+    Solution a = make_solution(qp.data, qp.horizon), b = a;
+    ASSERT_EQ(das.solve(qp.x0, qp.stage, a), Status::kSolved) << qp.name;
+    ASSERT_EQ(ipm.solve(qp.x0, qp.stage, b), Status::kSolved) << qp.name;
+    const auto kkt = testing::check_kkt(qp, a);
+    EXPECT_LT(kkt.stationarity, 1e-9 * kkt.gradient_scale) << qp.name;
+    EXPECT_LT(kkt.dynamics, 1e-10) << qp.name;
+    EXPECT_LT(kkt.bound_violation, 1e-8) << qp.name;
+    // An active set's multipliers sit on rows held exactly at their bounds.
+    EXPECT_LT(kkt.complementarity, 1e-9) << qp.name;
+    EXPECT_GE(kkt.min_multiplier, 0.0) << qp.name;
+    EXPECT_LT(rel_diff(a.u, b.u), 1e-6) << qp.name << " " << testing::to_string(shape.mix);
+    EXPECT_LE(a.objective, b.objective + 1e-9 * std::max(1.0, std::abs(b.objective))) << qp.name;
+    if (shape.mix == BoundMix::kNone) {
+      EXPECT_EQ(das.info().iterations, 0) << "no working-set change without active rows";
+    }
+  }
+}
+
+TEST(DualActiveSet, StageModelsSolveAsTheSharedOnes) {
+  std::mt19937 rng(42);
+  const QpDump qp = make_random_qp(rng, {8, 2, 40, BoundMix::kMixed});
+  QpDump staged = qp;
+  staged.data.stage_models = {qp.data.at(0), qp.data.at(0)};
+  staged.data.stage_model.assign(40, 0);
+  for (int k = 20; k < 40; ++k) staged.data.stage_model[static_cast<std::size_t>(k)] = 1;
+  QpSolver a(qp.data, qp.horizon, active_set()), b(staged.data, staged.horizon, active_set());
+  Solution sa = make_solution(qp.data, qp.horizon), sb = sa;
+  ASSERT_EQ(a.solve(qp.x0, qp.stage, sa), Status::kSolved);
+  ASSERT_EQ(b.solve(staged.x0, staged.stage, sb), Status::kSolved);
+  EXPECT_LT(rel_diff(sa.u, sb.u), 1e-12);
+}
+
+// One long problem, a window of N stages sliding by one per tick; the plant is the model.
+TEST(DualActiveSet, WarmStartIsExactAndNeedsFewerChanges) {
+  std::mt19937 rng(43);
+  const int N = 40, ticks = 120;
+  const QpDump longqp = make_random_qp(rng, {8, 2, N + ticks + 1, BoundMix::kStates});
+  StageData window = make_stage_data(longqp.data, N);
+  const auto fill = [&](int tick) {
+    for (int k = 0; k < N; ++k) {
+      window.q[k] = longqp.stage.q[tick + k];
+      window.r[k] = longqp.stage.r[tick + k];
+      window.lbu[k].setConstant(-2.0);
+      window.ubu[k].setConstant(2.0);
+    }
+    for (int k = 1; k <= N; ++k) {
+      for (int i = 0; i < longqp.data.nbx(); ++i) {
+        window.lbx[k](i) = i == 0 ? -0.3 : -1.0;
+        window.ubx[k](i) = i == 0 ? 0.3 : 1.0;
+      }
+    }
+    window.p = longqp.stage.q[tick + N] * 5.0;
+  };
+  Settings s = active_set();
+  QpSolver cold(longqp.data, N, s);
+  s.warm_start = true;
+  QpSolver warm(longqp.data, N, s);
+  Solution sc = make_solution(longqp.data, N), sw = sc;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(longqp.data.nx());
+  long changes_cold = 0, changes_warm = 0;
+  int active = 0;
+  for (int tick = 0; tick < ticks; ++tick) {
+    fill(tick);
+    warm.shift_warm_start();
+    ASSERT_EQ(cold.solve(x0, window, sc), Status::kSolved) << "tick " << tick;
+    ASSERT_EQ(warm.solve(x0, window, sw), Status::kSolved) << "tick " << tick;
+    EXPECT_LT(rel_diff(sw.u, sc.u), 1e-9) << "tick " << tick;
+    changes_cold += cold.info().iterations;
+    changes_warm += warm.info().iterations;
+    active += cold.info().iterations > 0 ? 1 : 0;
+    x0 = sc.x[1];
+  }
+  std::printf("receding horizon: mean working-set changes cold %.2f, warm %.2f (%d of %d active)\n",
+              static_cast<double>(changes_cold) / ticks, static_cast<double>(changes_warm) / ticks,
+              active, ticks);
+  EXPECT_GT(active, ticks / 4) << "the sequence must exercise the constraints";
+  EXPECT_LT(changes_warm * 2, changes_cold);
+}
+
+TEST(DualActiveSet, SolveDoesNotAllocate) {
+  std::mt19937 rng(44);
+  for (BoundMix mix : {BoundMix::kNone, BoundMix::kMixed, BoundMix::kGeneral}) {
+    const QpDump qp = make_random_qp(rng, {8, 2, 60, mix});
+    Settings s = active_set();
+    s.warm_start = true;
+    s.time_limit_s = 10.0;  // the clock path too
+    QpSolver solver(qp.data, qp.horizon, s);
+    Solution sol = make_solution(qp.data, qp.horizon);
+    const long before = mpcue::test_support::allocations();
+    const Status cold = solver.solve(qp.x0, qp.stage, sol);
+    solver.shift_warm_start();
+    const Status warm = solver.solve(qp.x0, qp.stage, sol);
+    const long after = mpcue::test_support::allocations();
+    EXPECT_EQ(cold, Status::kSolved);
+    EXPECT_EQ(warm, Status::kSolved);
+    EXPECT_EQ(after - before, 0) << "allocations in solve() for mix " << testing::to_string(mix);
+  }
+}
+
+TEST(DualActiveSet, CapOnWorkingSetChangesIsReportedAndLeavesNoWarmStart) {
+  std::mt19937 rng(45);
+  const QpDump qp = make_random_qp(rng, {6, 1, 50, BoundMix::kStates});
+  Settings s = active_set();
+  QpSolver free_run(qp.data, qp.horizon, s);
+  Solution sol = make_solution(qp.data, qp.horizon);
+  ASSERT_EQ(free_run.solve(qp.x0, qp.stage, sol), Status::kSolved);
+  const int needed = free_run.info().iterations;
+  ASSERT_GE(needed, 2) << "the test needs a QP with several active rows";
+  s.max_working_set_changes = needed - 1;
+  s.warm_start = true;
+  QpSolver capped(qp.data, qp.horizon, s);
+  EXPECT_EQ(capped.solve(qp.x0, qp.stage, sol), Status::kMaxIterations);
+  EXPECT_EQ(capped.info().iterations, needed - 1);
+  for (const auto& xk : sol.x) EXPECT_TRUE(xk.allFinite());
+  // Unsolved: the next solve starts cold and, uncapped, takes the full count again.
+  capped.settings().max_working_set_changes = 0;
+  EXPECT_EQ(capped.solve(qp.x0, qp.stage, sol), Status::kSolved);
+  EXPECT_EQ(capped.info().iterations, needed);
+}
+
+TEST(DualActiveSet, TimeBudgetIsReported) {
+  std::mt19937 rng(46);
+  const QpDump qp = make_random_qp(rng, {8, 2, 100, BoundMix::kStates});
+  Settings s = active_set();
+  s.time_limit_s = 1e-12;
+  QpSolver solver(qp.data, qp.horizon, s);
+  Solution sol = make_solution(qp.data, qp.horizon);
+  EXPECT_EQ(solver.solve(qp.x0, qp.stage, sol), Status::kTimeLimit);
+}
+
+TEST(DualActiveSet, BadInputsAndContradictoryBounds) {
+  std::mt19937 rng(47);
+  const QpDump qp = make_random_qp(rng, {4, 1, 20, BoundMix::kStates});
+  QpSolver solver(qp.data, qp.horizon, active_set());
+  Solution sol = make_solution(qp.data, qp.horizon);
+  Eigen::VectorXd bad_x0 = qp.x0;
+  bad_x0(0) = std::nan("");
+  EXPECT_EQ(solver.solve(bad_x0, qp.stage, sol), Status::kInvalidInput);
+  StageData crossed = qp.stage;
+  crossed.lbu[3](0) = 1.0;
+  crossed.ubu[3](0) = -1.0;
+  EXPECT_EQ(solver.solve(qp.x0, crossed, sol), Status::kInfeasible);
+  // Reachable only by violating another bound: position pinned above what the input allows.
+  StageData unreachable = make_stage_data(qp.data, qp.horizon);
+  for (auto& b : unreachable.lbu) b.setConstant(-1e-3);
+  for (auto& b : unreachable.ubu) b.setConstant(1e-3);
+  unreachable.lbx[1](0) = 10.0;
+  EXPECT_EQ(solver.solve(Eigen::VectorXd::Zero(qp.data.nx()), unreachable, sol),
+            Status::kInfeasible);
+}
+
+TEST(DualActiveSet, EqualBoundsFixTheInput) {
+  std::mt19937 rng(48);
+  QpDump qp = make_random_qp(rng, {6, 1, 30, BoundMix::kNone});
+  for (int k = 10; k < 20; ++k) qp.stage.lbu[k](0) = qp.stage.ubu[k](0) = 0.0;
+  QpSolver solver(qp.data, qp.horizon, active_set());
+  Solution sol = make_solution(qp.data, qp.horizon);
+  ASSERT_EQ(solver.solve(qp.x0, qp.stage, sol), Status::kSolved);
+  for (int k = 10; k < 20; ++k) EXPECT_NEAR(sol.u[k](0), 0.0, 1e-12);
+  EXPECT_LT(testing::check_kkt(qp, sol).stationarity, 1e-9 * 1e3);
+}
+
+TEST(QpSolver, AutoChoosesTheDualActiveSetUnlessTheGramMatrixIsTooLarge) {
+  std::mt19937 rng(49);
+  const QpDump qp = make_random_qp(rng, {8, 2, 20, BoundMix::kStates});
+  EXPECT_EQ(resolve_method(qp.data, 20, Method::kAuto), Method::kDualActiveSet);
+  const int rows_per_stage = qp.data.nu() + qp.data.ng() + qp.data.nbx();
+  const int too_long = static_cast<int>(kAutoMaxGramRows / rows_per_stage) + 1;
+  EXPECT_EQ(resolve_method(qp.data, too_long, Method::kAuto), Method::kInteriorPoint);
+  EXPECT_EQ(resolve_method(qp.data, too_long, Method::kDualActiveSet), Method::kDualActiveSet);
+  EXPECT_STREQ(to_string(Method::kDualActiveSet), "dual_active_set");
+}
+
+// The working set's factor against a dense Cholesky of the same Gram block, through a random
+// sequence of appends and removals.
+TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
+  std::mt19937 rng(50);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int rows = 30, dim = 12;
+  Eigen::MatrixXd A(rows, dim);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < dim; ++j) A(i, j) = g(rng);
+  const Eigen::MatrixXd G = A * A.transpose();
+  detail::WorkingSet ws(rows, dim);
+  std::vector<double> l(dim), y(dim), b(dim);
+  for (int step = 0; step < 200; ++step) {
+    const bool remove = ws.size() > 0 && (ws.full() || rng() % 3 == 0);
+    if (remove) {
+      ws.remove(static_cast<int>(rng() % static_cast<unsigned>(ws.size())));
+    } else {
+      int j = static_cast<int>(rng() % rows);
+      while (ws.position(j) >= 0) j = (j + 1) % rows;
+      const double z = ws.project(G.col(j).data(), j, l.data());
+      ws.append(j, 1, l.data(), z);
+    }
+    // Solve G_WW y = b through the factor and compare with a dense solve.
+    const int q = ws.size();
+    Eigen::MatrixXd Gw(q, q);
+    Eigen::VectorXd bw(q);
+    for (int p = 0; p < q; ++p) {
+      EXPECT_EQ(ws.position(ws.row(p)), p);
+      bw(p) = b[static_cast<std::size_t>(p)] = g(rng);
+      for (int r = 0; r < q; ++r) Gw(p, r) = G(ws.row(p), ws.row(r));
+    }
+    ws.forward_substitute(b.data(), l.data());
+    ws.back_substitute(l.data(), y.data());
+    const Eigen::VectorXd truth = Gw.llt().solve(bw);
+    for (int p = 0; p < q; ++p) {
+      EXPECT_NEAR(y[static_cast<std::size_t>(p)], truth(p), 1e-8 * (1.0 + truth.norm()))
+          << "step " << step;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace mpcue::solver
