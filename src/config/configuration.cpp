@@ -310,7 +310,14 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                  .warn_max = 0.2,
                  .warn_why = "gives away much of the workspace",
                  .unit = ""}});
-  b.push_back({"mpc", "max_iterations", &m.max_iterations, "QP iteration cap",
+  b.push_back({"mpc", "solver", &m.solver,
+               "QP method: \"auto\" (the dual active set unless its Gram matrix is too large), "
+               "\"dual_active_set\" or \"interior_point\""});
+  b.push_back({"mpc", "max_working_set_changes", &m.max_working_set_changes,
+               "dual active set: working-set changes per QP before it counts as unsolved (0 = "
+               "10 x the QP's inputs + 100)",
+               R{.min = 0.0, .max = 1e6, .unit = ""}});
+  b.push_back({"mpc", "max_iterations", &m.max_iterations, "interior point: Newton steps per QP",
                R{.min = 1.0,
                  .max = 1000.0,
                  .warn_min = 5.0,

@@ -40,6 +40,15 @@ ReferencePrediction reference_prediction_from_string(std::string_view name) {
 }
 
 namespace {
+solver::Method qp_method_from_string(std::string_view name) {
+  if (name == "auto") return solver::Method::kAuto;
+  if (name == "dual_active_set") return solver::Method::kDualActiveSet;
+  if (name == "interior_point") return solver::Method::kInteriorPoint;
+  throw std::invalid_argument("mpc: solver must be \"auto\", \"dual_active_set\" or "
+                              "\"interior_point\" (got \"" +
+                              std::string(name) + "\")");
+}
+
 // A number as a person writes it (std::to_string gives six decimals).
 std::string number(double v) {
   char buf[32];
@@ -193,7 +202,7 @@ struct MpcCueing::Subsystem {
   MpcSubsystemModel model;
   MpcWeights weights;
   solver::LqProblemData data;
-  std::optional<solver::RiccatiQpSolver> qp;
+  std::optional<solver::QpSolver> qp;
   solver::StageData stage;
   solver::Solution solution;
   Eigen::VectorXd x, x_next, u, x0;  // x0: the initial state of the last QP
@@ -258,6 +267,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     throw std::invalid_argument("mpc: limit_margin must be in [0, 0.5)");
   if (!(p.max_tilt_rate > 0.0)) throw std::invalid_argument("mpc: max_tilt_rate must be positive");
   if (p.max_iterations < 1) throw std::invalid_argument("mpc: max_iterations must be >= 1");
+  if (p.max_working_set_changes < 0)
+    throw std::invalid_argument("mpc: max_working_set_changes must be >= 0");
   if (p.correctors < 0 || p.correctors > 10)
     throw std::invalid_argument("mpc: correctors must be in [0, 10]");
   if (p.warm_restart_iterations < 0)
@@ -314,6 +325,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   }
 
   solver::Settings settings;
+  settings.method = qp_method_from_string(p.solver);
+  settings.max_working_set_changes = p.max_working_set_changes;
   settings.max_iterations = p.max_iterations;
   settings.tol_primal = p.tolerance;
   settings.tol_dual = p.tolerance;

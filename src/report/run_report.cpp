@@ -113,7 +113,8 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
         {"dumped_qps", sr.dumped_qps},
         {"horizon", mpc_stage_layout(run.settings.config.mpc, run.settings.config.sample_time)
                         .horizon_periods},
-        {"prediction", std::string(to_string(run.settings.config.mpc.prediction))}};
+        {"prediction", std::string(to_string(run.settings.config.mpc.prediction))},
+        {"method", run.settings.config.mpc.solver}};
   }
   if (m.bound) j["bound"] = detail::bound_object(*m.bound, true);
   return j.dump(2) + "\n";

@@ -91,6 +91,8 @@ class DualActiveSetCore final : public CoreBase {
   std::vector<MatXX> Pk;
   std::vector<MatUX> K;
   std::vector<MatUU> Linv;
+  std::vector<VecX> Pc;  // P_k c, the affine term's share of the backward pass
+  bool has_affine = false;
 
   Eigen::MatrixXd gram;  // m x m, column j: the row values' response to a unit multiplier on j
   WorkingSet ws;
@@ -104,7 +106,7 @@ class DualActiveSetCore final : public CoreBase {
   int warm_size = 0;
 
   void factorise();
-  void pass(const VecX& x0, bool affine);
+  void pass(const VecX& x0, bool affine, bool costates);
   void row_values(Eigen::VectorXd& out) const;
   void set_bounds(const StageData& st, Info& info);
   void fold_multipliers(const StageData& st);

@@ -81,6 +81,9 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   warm_row.assign(static_cast<std::size_t>(n), 0);
   warm_side.assign(static_cast<std::size_t>(n), 0);
   factorise();
+  has_affine = !c.isZero(0.0);
+  Pc.assign(static_cast<std::size_t>(N) + 1, VecX::Zero(nx));
+  for (int k = 0; k <= N; ++k) Pc[static_cast<std::size_t>(k)] = Pk[static_cast<std::size_t>(k)] * c;
 
   // The Gram matrix, column by column: the LQ response (x0 = 0, no affine term) to the row's
   // normal as the gradient is -H^{-1} a_j; its row values are -G(:, j).
@@ -95,7 +98,7 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
     } else {
       gq[static_cast<std::size_t>(k) + 1](idxbx[static_cast<std::size_t>(i - nu - ng)]) = 1.0;
     }
-    pass(zero_x, false);
+    pass(zero_x, false, false);
     row_values(v);
     gram.col(j) = -v;
     for (auto& e : gq) e.setZero();
@@ -136,7 +139,8 @@ void DualActiveSetCore<NX, NU>::factorise() {
 // ru = gr_k + B'w, kff_k = -Ruu^{-1} ru, s_k = gq_k + A'w + K_k' ru; forward u_k = K_k x_k +
 // kff_k, x_{k+1} = A x_k + B u_k + b, pi_{k+1} = s_{k+1} + P_{k+1} x_{k+1}. b = c if `affine`.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine) {
+void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates) {
+  affine = affine && has_affine;
   const auto uN = static_cast<std::size_t>(N);
   s[uN] = gq[uN];
   VecX w(nx);
@@ -144,7 +148,7 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine) {
   for (int k = N - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
     w = s[ku + 1];
-    if (affine) w.noalias() += Pk[ku + 1].lazyProduct(c);
+    if (affine) w += Pc[ku + 1];
     const StageModel& sm = at(k);
     ru = gr[ku];
     ru.noalias() += sm.Bt.lazyProduct(w);
@@ -169,8 +173,10 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine) {
     }
     x[ku + 1].noalias() += sm.A.lazyProduct(x[ku]);
     x[ku + 1].noalias() += sm.B.lazyProduct(u[ku]);
-    pi[ku + 1] = s[ku + 1];
-    pi[ku + 1].noalias() += Pk[ku + 1].lazyProduct(x[ku + 1]);
+    if (costates) {
+      pi[ku + 1] = s[ku + 1];
+      pi[ku + 1].noalias() += Pk[ku + 1].lazyProduct(x[ku + 1]);
+    }
   }
 }
 
@@ -360,7 +366,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   ws.clear();
   fold_multipliers(st);  // with no working set: the problem's own linear terms
   const VecX x0v = x0;
-  pass(x0v, true);
+  pass(x0v, true, false);
   row_values(v0);
 
   // Start: the previous working set, where its bounds are still finite and its rows still
@@ -393,10 +399,20 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   }
   info.iterations = changes;
 
-  // The primal solution for these multipliers.
-  fold_multipliers(st);
-  pass(x0v, true);
-  row_values(v);
+  // The primal solution for these multipliers (with no row in the working set: the first pass's,
+  // but for the costates).
+  if (ws.size() > 0) {
+    fold_multipliers(st);
+    pass(x0v, true, true);
+    row_values(v);
+  } else {
+    for (int k = 1; k <= N; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      pi[ku] = s[ku];
+      pi[ku].noalias() += Pk[ku].lazyProduct(x[ku]);
+    }
+    v = v0;
+  }
   double violation = 0.0;
   for (int r = 0; r < m; ++r) violation = std::max({violation, lo(r) - v(r), v(r) - hi(r)});
   info.res_primal = violation;

@@ -17,7 +17,7 @@
 #include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/cueing/track_preview.hpp"
 #include "mpcue/platform/limits.hpp"
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 
 namespace mpcue {
 
@@ -112,9 +112,15 @@ struct MpcParameters {
   /// The constraints use the platform limits shrunk by this share (room for rounding, so the
   /// final limiter never has to act on a solved plan).
   double limit_margin = 0.02;
+  /// Interior point: Newton steps per QP.
   /// 50, not 30: with 2 correctors a QP of a corpus training drive still needed 32 (docs/mpc.md,
   /// "Tuned on the corpus"); the worst tick stays ~50 x 4 QPs x 10 us, far inside 10 ms.
   int max_iterations = 50;
+  /// The QPs' method: "auto" (the dual active set unless its Gram matrix is too large),
+  /// "dual_active_set" or "interior_point" (docs/solver.md, "Choosing the method").
+  std::string solver = "auto";
+  /// Dual active set: cap on working-set changes per QP (0: 10 x the QP's inputs + 100).
+  int max_working_set_changes = 0;
   double tolerance = 1e-6;     ///< primal and dual residual tolerance of the QPs
   double time_budget_s = 0.0;  ///< per QP, 0 = none
   /// Gondzio correctors per interior-point iteration. 2: with 0 (plain Mehrotra, 11 % fewer

@@ -9,7 +9,7 @@
 #include <cstdint>
 
 #include "mpcue/cueing/mpc_model.hpp"
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 
 namespace mpcue {
 
