@@ -41,11 +41,12 @@
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/platform/workspace.hpp"
 
-// solver: the structure-exploiting QP solver (Riccati interior point)
+// solver: the structure-exploiting QP solver (dual active set and Riccati interior point)
 #include "mpcue/solver/qp_dump.hpp"
 #include "mpcue/solver/qp_problem.hpp"
 #include "mpcue/solver/qp_settings.hpp"
 #include "mpcue/solver/qp_solution.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 
 // cueing: input validation, pre-processing (eqs. 12-14), classical washout, the MPC, the chain

@@ -147,7 +147,8 @@ TEST(MpcCueing, CommandsStayInsideTheLimitsForRandomAndSpikyReferences) {
 TEST(MpcCueing, UnsolvedQpsFallBackToTheShiftedPlanAndAreCounted) {
   MpcParameters p = short_horizon();
   MpcCueing good(p, platform_preset("generic-mid"), kDt);
-  p.max_iterations = 1;  // cannot converge on a constrained problem
+  p.max_iterations = 1;           // interior point: cannot converge on a constrained problem
+  p.max_working_set_changes = 1;  // dual active set: cannot reach the active set either
   MpcCueing capped(p, platform_preset("generic-mid"), kDt);
   CueingReference ref;
   ref.specific_force = {3.0, -3.0, 0.0};
