@@ -383,7 +383,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   solve_working_set();
 
   const int cap = cfg.max_working_set_changes > 0 ? cfg.max_working_set_changes : 10 * n + 100;
-  const double tol = cfg.tol_primal;
+  const double tol = cfg.tol_violation;
   int changes = 0;
   status = Status::kSolved;
   for (int refinement = 0;; ++refinement) {

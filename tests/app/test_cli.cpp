@@ -16,6 +16,7 @@
 #include "mpcue/solver/qp_dump.hpp"
 
 #include "cli_runner.hpp"
+#include "../solver/kkt_check.hpp"
 #include "support/octave_oracle.hpp"
 
 namespace {
@@ -175,50 +176,111 @@ TEST(Cli, MpcTracksBetterThanTheFairWashoutOnTheTorcsLap) {
   expect_mpc_beats_washout("--input " + log.string(), "torcs");
 }
 
-TEST(Cli, DumpedMcaQpsAreReSolvedByAnIndependentSolver) {
-  // --dump-qp writes the QPs the MPC solved; Octave's exact active-set qp, through the solver
-  // tests' independent oracle script, re-solves them: the objectives agree.
-  const fs::path out = fresh_dir("dump");
-  const fs::path dumps = fresh_dir("dump_qps");
-  const Outcome o = run(
-      "run --no-plots -q --scenario double-s --algorithm mpc --preprocess side-slip --dump-qp " +
-      dumps.string() + " --dump-every 250 --out " + out.string());
-  ASSERT_EQ(o.exit_code, 0) << o.output;
-  const fs::path dir = dumps / "mpc-side-slip";
-  std::vector<fs::path> files;
-  for (const auto& e : fs::directory_iterator(dir))
-    if (e.path().extension() == ".qp") files.push_back(e.path());
-  ASSERT_GE(files.size(), 4u * 5u);  // ticks 0, 250, 500, 750, 1000 and the slowest
-  const mpcue::test_support::OracleRun oracle = mpcue::test_support::run_octave_oracle(dir);
-  if (oracle.outcome == mpcue::test_support::OracleRun::Outcome::kUnavailable)
-    GTEST_SKIP() << "oracle unavailable (python3 numpy/scipy + octave): " << oracle.log;
-  ASSERT_EQ(oracle.outcome, mpcue::test_support::OracleRun::Outcome::kSolved) << oracle.log;
-  int compared = 0;
-  for (const fs::path& f : files) {
-    const mpcue::solver::QpDump d = mpcue::solver::read_qp_dump_file(f.string());
-    ASSERT_TRUE(d.solution.has_value()) << f;
-    std::ifstream oracle(f.string() + ".oracle");
-    std::string key;
-    int status = -1, iterations = 0;
-    double objective = 0.0;
-    oracle >> key >> status >> key >> iterations >> key >> objective;
-    ASSERT_TRUE(oracle) << f;
-    EXPECT_EQ(status, 0) << f;
-    // Only QPs our solver reported as solved must match to the issue's 1e-6; a QP that hit the
-    // iteration cap (its status is in the dump's name) is handled by the tick's fallbacks and
-    // its iterate is only close. Which tick is the slowest depends on the machine's timing.
-    std::ifstream head(f);
-    std::string line;
-    bool solved = false;
-    for (int i = 0; i < 5 && std::getline(head, line); ++i)
-      if (line.rfind("# name:", 0) == 0) solved = line.find(" status solved ") != std::string::npos;
-    if (!solved) continue;
-    EXPECT_LT(std::abs(d.solution->objective - objective) / std::max(1.0, std::abs(objective)),
-              1e-6)
-        << f << ": ours " << d.solution->objective << ", oracle " << objective;
-    ++compared;
+// Largest |u - u_oracle| over the horizon, relative to each input's range (ubu - lbu).
+double input_error(const mpcue::solver::QpDump& d, const std::vector<Eigen::VectorXd>& oracle_u) {
+  double worst = 0.0;
+  for (int j = 0; j < d.data.nu(); ++j) {
+    double range = 0.0;
+    for (int k = 0; k < d.horizon; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const double r = d.stage.ubu[ku](j) - d.stage.lbu[ku](j);
+      range = std::max(range, std::isfinite(r) ? r : 1.0);
+    }
+    for (int k = 0; k < d.horizon; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      worst = std::max(worst, std::abs(d.solution->u[ku](j) - oracle_u[ku](j)) / range);
+    }
   }
-  EXPECT_GE(compared, 4 * 4) << "most dumped QPs are solved";
+  return worst;
+}
+
+// Issue 13's exactness: every QP the MPC solves on double-s (all 1001 ticks) and on the first 1000
+// ticks of the TORCS lap (its first 1101 rows: the reader drops the standing start), dumped by --dump-qp, re-solved by Octave's exact active-set qp through
+// the solver tests' independent oracle script: every input sequence within 1e-6 of the input's
+// range, none at the working-set cap. Where Octave's own answer is the less exact one (ours
+// feasible, and Octave's objective higher or lower only by violating a bound: its qp stops at its
+// own tolerances, ~1e-8), that is counted and must stay rare.
+TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
+  const fs::path lap_dir = fresh_dir("exact_lap");
+  fs::create_directories(lap_dir);
+  const fs::path lap = lap_dir / "lap.csv";
+  {
+    std::ifstream in(fs::path(MPCUE_SOURCE_DIR) / "data" / "torcs_forza_berniw_100hz.csv");
+    std::ofstream out(lap);
+    std::string line;
+    for (int row = 0; row <= 1101 && std::getline(in, line); ++row) out << line << "\n";
+  }
+  struct Drive {
+    std::string name, input;
+  };
+  const Drive drives[] = {{"double-s", "--scenario double-s"}, {"torcs", "--input " + lap.string()}};
+  for (const Drive& drive : drives) {
+    const fs::path out = fresh_dir("exact_out_" + drive.name);
+    const fs::path dumps = fresh_dir("exact_qps_" + drive.name);
+    const Outcome o = run("run --no-plots -q " + drive.input +
+                          " --algorithm mpc --preprocess side-slip --dump-qp " + dumps.string() +
+                          " --dump-every 1 --out " + out.string());
+    ASSERT_EQ(o.exit_code, 0) << o.output;
+    const fs::path dir = dumps / "mpc-side-slip";
+    std::vector<fs::path> files;
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".qp" && e.path().filename().string().rfind("tick", 0) == 0)
+        files.push_back(e.path());
+    ASSERT_GE(files.size(), 4u * 1000u) << drive.name;
+    const mpcue::test_support::OracleRun oracle = mpcue::test_support::run_octave_oracle(dir);
+    if (oracle.outcome == mpcue::test_support::OracleRun::Outcome::kUnavailable)
+      GTEST_SKIP() << "oracle unavailable (python3 numpy/scipy + octave): " << oracle.log;
+    ASSERT_EQ(oracle.outcome, mpcue::test_support::OracleRun::Outcome::kSolved) << oracle.log;
+    double worst = 0.0, worst_octave = 0.0;
+    int unsolved = 0, octave_less_exact = 0;
+    for (const fs::path& f : files) {
+      const mpcue::solver::QpDump d = mpcue::solver::read_qp_dump_file(f.string());
+      ASSERT_TRUE(d.solution.has_value()) << f;
+      // The status is in the dump's name comment (the reader keeps the file name instead).
+      std::ifstream head(f);
+      std::string line;
+      bool solved = false;
+      for (int i = 0; i < 5 && std::getline(head, line); ++i)
+        if (line.rfind("# name:", 0) == 0) solved = line.find(" status solved ") != std::string::npos;
+      unsolved += solved ? 0 : 1;
+      const mpcue::test_support::OracleResult r = mpcue::test_support::read_oracle(
+          f.string() + ".oracle", d.data.nx(), d.data.nu(), d.horizon);
+      ASSERT_EQ(r.status, 0) << f << ": Octave qp status " << r.status;
+      const double e = input_error(d, r.u);
+      if (e > 1e-6) {
+        // Octave's qp stops at its own tolerances too: where the inputs differ by more, ours
+        // must be feasible (independent check) with an objective no higher than Octave's.
+        const auto kkt = mpcue::solver::testing::check_kkt(d, *d.solution);
+        EXPECT_LT(kkt.bound_violation, 1e-8) << f;
+        EXPECT_LT(kkt.dynamics, 1e-9) << f;
+        // Octave's lower objective, where it has one, is bought with a bound violation.
+        double octave_violation = 0.0;
+        for (int k = 1; k <= d.horizon; ++k) {
+          const auto ku = static_cast<std::size_t>(k);
+          for (int i = 0; i < d.data.nbx(); ++i) {
+            const double xi = r.x[ku](d.data.idxbx[static_cast<std::size_t>(i)]);
+            octave_violation = std::max(
+                {octave_violation, d.stage.lbx[ku](i) - xi, xi - d.stage.ubx[ku](i)});
+          }
+        }
+        const bool ours_lower =
+            d.solution->objective <= r.objective + 1e-12 * std::max(1.0, std::abs(r.objective));
+        EXPECT_TRUE(ours_lower || octave_violation > 1e-9)
+            << f << ": |du|/range " << e << ", objective ours " << d.solution->objective
+            << " Octave " << r.objective << ", Octave's bound violation " << octave_violation;
+        ++octave_less_exact;
+        worst_octave = std::max(worst_octave, e);
+      } else {
+        worst = std::max(worst, e);
+      }
+    }
+    EXPECT_EQ(unsolved, 0) << drive.name << ": QPs at the cap or otherwise unsolved";
+    std::printf("%s: %zu QPs, largest |u - u_octave| / input range %.2e; on %d more up to %.2e, "
+                "ours feasible, Octave's objective higher or bought by a bound violation\n",
+                drive.name.c_str(), files.size(), worst, octave_less_exact, worst_octave);
+    EXPECT_LE(octave_less_exact, static_cast<int>(files.size()) / 100) << drive.name;
+    fs::remove_all(dumps);
+  }
 }
 
 void expect_one_line_error(const std::string& args, const std::string& fragment) {

@@ -37,7 +37,7 @@ double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::
 Settings active_set() {
   Settings s;
   s.method = Method::kDualActiveSet;
-  s.tol_primal = 1e-9;
+  s.tol_violation = 1e-9;
   s.warm_start = false;
   return s;
 }

@@ -48,7 +48,7 @@ TEST(SolverOracle, BothMethodsMatchOctaveActiveSet) {
   std::vector<Solution> active_set;  // the dual active set's (the dumps hold the interior point's)
   Settings exact;
   exact.method = Method::kDualActiveSet;
-  exact.tol_primal = 1e-9;
+  exact.tol_violation = 1e-9;
   exact.warm_start = false;
   Settings s;
   s.tol_primal = 1e-9;

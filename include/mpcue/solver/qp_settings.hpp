@@ -19,7 +19,7 @@
 //                    residuals growing at the accuracy limit,       (the last one if
 //                    best iterate not within acceptable_factor      none was finite)
 //                    of the tolerances; dual active set: a final
-//                    violation above acceptable_factor tol_primal
+//                    violation above acceptable_factor tol_violation
 //
 // The MPC layer uses a solution only on kSolved; anything else is a fallback (docs/mpc.md).
 
@@ -58,6 +58,10 @@ struct Settings {
   /// the status is kMaxIterations. 0: 10 N nu + 100 (N nu: the number of decision variables; a
   /// cold start far from feasible needs several changes per variable, a warm one a few in all).
   int max_working_set_changes = 0;
+  /// Dual active set: a row violated by more than this (absolute, the row's units) joins the
+  /// working set. Far below the interior point's tolerances: a position bound's violation
+  /// enters the inputs divided by a stage's squared length (1e-6 m at 50 ms stages: 8e-4 m/s^2).
+  double tol_violation = 1e-9;
   /// Interior point: cap on Newton steps.
   int max_iterations = 30;
   double tol_primal = 1e-8;  ///< inf-norm of bound and dynamics residuals
