@@ -135,8 +135,8 @@ int main(int argc, char** argv) {
       const std::vector<double>& t = best[m][name];
       if (tick_sum.size() < t.size()) tick_sum.resize(t.size(), 0.0);
       for (std::size_t i = 0; i < t.size(); ++i) tick_sum[i] += t[i];
-      (seq.qp.front().data.nu() > 1 ? big : small).insert(
-          (seq.qp.front().data.nu() > 1 ? big : small).end(), t.begin(), t.end());
+      (seq.qp.front().data.nu() > 1 ? big : small)
+          .insert((seq.qp.front().data.nu() > 1 ? big : small).end(), t.begin(), t.end());
       // Agreement with the dual active set, relative to each input's range over the horizon.
       double worst = 0.0;
       const auto& ref = answers[static_cast<int>(Method::kDualActiveSet)][name];

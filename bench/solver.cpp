@@ -13,8 +13,9 @@
 //   yaw (nx = 4, nu = 1): x = [psi, r, c1, c2], u = [yaw acc.]; bounds on psi, r, input.
 // Cost: perceived signals track the vehicle's, washout on the platform states, effort.
 //
-// BM_RiccatiQpAxis/shape/N/warm: one subsystem; BM_RiccatiQpTick/N: all four per tick (the
-// product's control tick, warm).
+// BM_RiccatiQpAxis/shape/N/warm/method: one subsystem; BM_RiccatiQpTick/N/method: all four per
+// tick (the product's control tick, warm). method: 1 dual active set, 2 interior point
+// (solver::Method).
 
 #include <benchmark/benchmark.h>
 
@@ -24,7 +25,7 @@
 #include <numbers>
 #include <vector>
 
-#include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/qp_solver.hpp"
 
 namespace {
 
@@ -202,17 +203,17 @@ struct Run {
   int N;
   StageData stage;
   Solution sol;
-  RiccatiQpSolver solver;
+  QpSolver solver;
   Eigen::VectorXd x0;
   int tick = 0;
 
-  Run(int shp, int horizon, bool warm)
+  Run(int shp, int horizon, bool warm, Method method = Method::kInteriorPoint)
       : shape(shp),
         axis(make_axis(shp)),
         N(horizon),
         stage(make_stage_data(axis.data, horizon)),
         sol(make_solution(axis.data, horizon)),
-        solver(axis.data, horizon, settings(warm)),
+        solver(axis.data, horizon, settings(warm, method)),
         x0(Eigen::VectorXd::Zero(axis.data.nx())) {
     for (int k = 0; k < N; ++k) {
       stage.lbu[k] = axis.lbu;
@@ -223,8 +224,9 @@ struct Run {
       stage.ubx[k] = axis.ubx;
     }
   }
-  static Settings settings(bool warm) {
+  static Settings settings(bool warm, Method method) {
     Settings s;
+    s.method = method;
     s.warm_start = warm;
     s.tol_primal = 1e-6;
     s.tol_dual = 1e-6;
@@ -267,7 +269,8 @@ void BM_RiccatiQpAxis(benchmark::State& state) {
   const int shape = static_cast<int>(state.range(0));
   const int N = static_cast<int>(state.range(1));
   const bool warm = state.range(2) != 0;
-  Run run(shape, N, warm);
+  const auto method = static_cast<Method>(state.range(3));
+  Run run(shape, N, warm, method);
   state.SetLabel(shape_name(shape));
   for (int i = 0; i < 50; ++i) run.step();  // get into the run
   long iterations = 0, solves = 0, failures = 0, active = 0, max_it = 0;
@@ -291,15 +294,20 @@ void BM_RiccatiQpAxis(benchmark::State& state) {
 }
 
 BENCHMARK(BM_RiccatiQpAxis)
-    ->ArgNames({"shape", "N", "warm"})
-    ->ArgsProduct({{kLongitudinal, kLateral, kVertical, kYaw}, {50, 100, 200}, {0, 1}})
+    ->ArgNames({"shape", "N", "warm", "method"})
+    ->ArgsProduct({{kLongitudinal, kLateral, kVertical, kYaw},
+                   {50, 100, 200},
+                   {0, 1},
+                   {static_cast<long>(Method::kDualActiveSet),
+                    static_cast<long>(Method::kInteriorPoint)}})
     ->Unit(benchmark::kMicrosecond);
 
 // One full control tick: the four subsystem QPs, warm. Also reports the worst tick seen.
 void BM_RiccatiQpTick(benchmark::State& state) {
   const int N = static_cast<int>(state.range(0));
+  const auto method = static_cast<Method>(state.range(1));
   std::vector<Run*> runs;
-  for (int s = 0; s < 4; ++s) runs.push_back(new Run(s, N, true));
+  for (int s = 0; s < 4; ++s) runs.push_back(new Run(s, N, true, method));
   for (int i = 0; i < 50; ++i) {
     for (Run* r : runs) r->step();
   }
@@ -319,21 +327,23 @@ void BM_RiccatiQpTick(benchmark::State& state) {
 }
 
 BENCHMARK(BM_RiccatiQpTick)
-    ->ArgName("N")
-    ->Arg(50)
-    ->Arg(100)
-    ->Arg(200)
+    ->ArgNames({"N", "method"})
+    ->ArgsProduct({{20, 50, 100, 200},
+                   {static_cast<long>(Method::kDualActiveSet),
+                    static_cast<long>(Method::kInteriorPoint)}})
     ->Unit(benchmark::kMicrosecond);
 
 }  // namespace
 
 // Profiling mode for callgrind (repeatable instruction counts): MPCUE_SOLVER_PROFILE="shape N warm
-// ticks" runs that many ticks of one subsystem from the start of the reference and exits.
+// ticks [method]" runs that many ticks of one subsystem from the start of the reference and exits
+// (method as in the benchmarks' argument; default the interior point).
 int main(int argc, char** argv) {
   if (const char* spec = std::getenv("MPCUE_SOLVER_PROFILE")) {
-    int shape = 0, N = 100, warm = 1, ticks = 400;
-    if (std::sscanf(spec, "%d %d %d %d", &shape, &N, &warm, &ticks) != 4) return 2;
-    Run run(shape, N, warm != 0);
+    int shape = 0, N = 100, warm = 1, ticks = 400,
+        method = static_cast<int>(Method::kInteriorPoint);
+    if (std::sscanf(spec, "%d %d %d %d %d", &shape, &N, &warm, &ticks, &method) < 4) return 2;
+    Run run(shape, N, warm != 0, static_cast<Method>(method));
     long iterations = 0, failures = 0;
     for (int i = 0; i < ticks; ++i) {
       const Status st = run.step();

@@ -34,6 +34,9 @@ foreach(stage IN LISTS MPCUE_STAGES)
     # the tests' use of std::regex only (the library does not use it).
     if(MPCUE_SANITIZE)
       target_compile_options(test_${stage} PRIVATE -Wno-maybe-uninitialized)
+      # Numerical checks that take minutes and find nothing memory-related skip here (the
+      # Release pass runs them).
+      target_compile_definitions(test_${stage} PRIVATE MPCUE_SANITIZED=1)
     endif()
     target_compile_definitions(test_${stage} PRIVATE
       MPCUE_TEST_DATA_DIR="${CMAKE_CURRENT_SOURCE_DIR}/data"

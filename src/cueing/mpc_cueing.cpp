@@ -44,9 +44,10 @@ solver::Method qp_method_from_string(std::string_view name) {
   if (name == "auto") return solver::Method::kAuto;
   if (name == "dual_active_set") return solver::Method::kDualActiveSet;
   if (name == "interior_point") return solver::Method::kInteriorPoint;
-  throw std::invalid_argument("mpc: solver must be \"auto\", \"dual_active_set\" or "
-                              "\"interior_point\" (got \"" +
-                              std::string(name) + "\")");
+  throw std::invalid_argument(
+      "mpc: solver must be \"auto\", \"dual_active_set\" or "
+      "\"interior_point\" (got \"" +
+      std::string(name) + "\")");
 }
 
 // A number as a person writes it (std::to_string gives six decimals).

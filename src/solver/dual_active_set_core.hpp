@@ -71,8 +71,8 @@ class DualActiveSetCore final : public CoreBase {
     MatXU B, S;
     MatUX Bt;
     MatUU R;
-    MatXZ BA;   // [B A]
-    MatZX BAt;  // [B A]'
+    MatXZ BA;     // [B A]
+    MatZX BAt;    // [B A]'
     MatZZ Hcost;  // [R S'; S Q]
   };
   int N, nx, nu, nbx, ng, nr, m, n;

@@ -4,7 +4,8 @@
 
 namespace mpcue::solver::detail {
 
-std::unique_ptr<CoreBase> make_dual_active_set_core_generic(const LqProblemData& data, int horizon) {
+std::unique_ptr<CoreBase> make_dual_active_set_core_generic(const LqProblemData& data,
+                                                            int horizon) {
   return std::make_unique<DualActiveSetCore<Eigen::Dynamic, Eigen::Dynamic>>(data, horizon);
 }
 

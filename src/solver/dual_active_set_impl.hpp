@@ -83,7 +83,8 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   factorise();
   has_affine = !c.isZero(0.0);
   Pc.assign(static_cast<std::size_t>(N) + 1, VecX::Zero(nx));
-  for (int k = 0; k <= N; ++k) Pc[static_cast<std::size_t>(k)] = Pk[static_cast<std::size_t>(k)] * c;
+  for (int k = 0; k <= N; ++k)
+    Pc[static_cast<std::size_t>(k)] = Pk[static_cast<std::size_t>(k)] * c;
 
   // The Gram matrix, column by column: the LQ response (x0 = 0, no affine term) to the row's
   // normal as the gradient is -H^{-1} a_j; its row values are -G(:, j).
@@ -209,7 +210,8 @@ void DualActiveSetCore<NX, NU>::set_bounds(const StageData& st, Info& info) {
       hi(o + nu + ng + i) = st.ubx[ku + 1](i);
     }
   }
-  for (int r = 0; r < m; ++r) finite += (std::isfinite(lo(r)) ? 1 : 0) + (std::isfinite(hi(r)) ? 1 : 0);
+  for (int r = 0; r < m; ++r)
+    finite += (std::isfinite(lo(r)) ? 1 : 0) + (std::isfinite(hi(r)) ? 1 : 0);
   info.n_constraints = finite;
 }
 

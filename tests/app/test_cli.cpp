@@ -15,8 +15,8 @@
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 
-#include "cli_runner.hpp"
 #include "../solver/kkt_check.hpp"
+#include "cli_runner.hpp"
 #include "support/octave_oracle.hpp"
 
 namespace {
@@ -195,12 +195,17 @@ double input_error(const mpcue::solver::QpDump& d, const std::vector<Eigen::Vect
 }
 
 // Issue 13's exactness: every QP the MPC solves on double-s (all 1001 ticks) and on the first 1000
-// ticks of the TORCS lap (its first 1101 rows: the reader drops the standing start), dumped by --dump-qp, re-solved by Octave's exact active-set qp through
-// the solver tests' independent oracle script: every input sequence within 1e-6 of the input's
-// range, none at the working-set cap. Where Octave's own answer is the less exact one (ours
-// feasible, and Octave's objective higher or lower only by violating a bound: its qp stops at its
-// own tolerances, ~1e-8), that is counted and must stay rare.
+// ticks of the TORCS lap (its first 1101 rows: the reader drops the standing start), dumped by
+// --dump-qp, re-solved by Octave's exact active-set qp through the solver tests' independent oracle
+// script: every input sequence within 1e-6 of the input's range, none at the working-set cap. Where
+// Octave's own answer is the less exact one (ours feasible, and Octave's objective higher or lower
+// only by violating a bound: its qp stops at its own tolerances, ~1e-8), that is counted and must
+// stay rare.
 TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
+#ifdef MPCUE_SANITIZED
+  GTEST_SKIP() << "numerical check of 8000 QPs: the Release pass runs it (dumps and the "
+                  "oracle run under the sanitizers in MpcBlocking.NonUniformQpAgreesWithOctave)";
+#endif
   const fs::path lap_dir = fresh_dir("exact_lap");
   fs::create_directories(lap_dir);
   const fs::path lap = lap_dir / "lap.csv";
@@ -213,7 +218,8 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
   struct Drive {
     std::string name, input;
   };
-  const Drive drives[] = {{"double-s", "--scenario double-s"}, {"torcs", "--input " + lap.string()}};
+  const Drive drives[] = {{"double-s", "--scenario double-s"},
+                          {"torcs", "--input " + lap.string()}};
   for (const Drive& drive : drives) {
     const fs::path out = fresh_dir("exact_out_" + drive.name);
     const fs::path dumps = fresh_dir("exact_qps_" + drive.name);
@@ -241,7 +247,8 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
       std::string line;
       bool solved = false;
       for (int i = 0; i < 5 && std::getline(head, line); ++i)
-        if (line.rfind("# name:", 0) == 0) solved = line.find(" status solved ") != std::string::npos;
+        if (line.rfind("# name:", 0) == 0)
+          solved = line.find(" status solved ") != std::string::npos;
       unsolved += solved ? 0 : 1;
       const mpcue::test_support::OracleResult r = mpcue::test_support::read_oracle(
           f.string() + ".oracle", d.data.nx(), d.data.nu(), d.horizon);
@@ -259,8 +266,8 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
           const auto ku = static_cast<std::size_t>(k);
           for (int i = 0; i < d.data.nbx(); ++i) {
             const double xi = r.x[ku](d.data.idxbx[static_cast<std::size_t>(i)]);
-            octave_violation = std::max(
-                {octave_violation, d.stage.lbx[ku](i) - xi, xi - d.stage.ubx[ku](i)});
+            octave_violation =
+                std::max({octave_violation, d.stage.lbx[ku](i) - xi, xi - d.stage.ubx[ku](i)});
           }
         }
         const bool ours_lower =
@@ -275,9 +282,10 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
       }
     }
     EXPECT_EQ(unsolved, 0) << drive.name << ": QPs at the cap or otherwise unsolved";
-    std::printf("%s: %zu QPs, largest |u - u_octave| / input range %.2e; on %d more up to %.2e, "
-                "ours feasible, Octave's objective higher or bought by a bound violation\n",
-                drive.name.c_str(), files.size(), worst, octave_less_exact, worst_octave);
+    std::printf(
+        "%s: %zu QPs, largest |u - u_octave| / input range %.2e; on %d more up to %.2e, "
+        "ours feasible, Octave's objective higher or bought by a bound violation\n",
+        drive.name.c_str(), files.size(), worst, octave_less_exact, worst_octave);
     EXPECT_LE(octave_less_exact, static_cast<int>(files.size()) / 100) << drive.name;
     fs::remove_all(dumps);
   }

@@ -89,7 +89,9 @@ void fixed_match_generic(Method method) {
   }
 }
 
-TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) { fixed_match_generic(Method::kInteriorPoint); }
+TEST(RiccatiQpCores, FixedSizeCoresMatchGenericCore) {
+  fixed_match_generic(Method::kInteriorPoint);
+}
 
 TEST(DualActiveSetCores, FixedSizeCoresMatchGenericCore) {
   fixed_match_generic(Method::kDualActiveSet);

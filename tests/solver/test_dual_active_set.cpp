@@ -54,7 +54,7 @@ Settings tight_interior_point() {
 
 TEST(DualActiveSet, SolutionsSatisfyKktExactlyAndMatchTheInteriorPoint) {
   std::mt19937 rng(41);
-  const BoundMix mixes[] = {BoundMix::kNone,  BoundMix::kWide,    BoundMix::kInputs,
+  const BoundMix mixes[] = {BoundMix::kNone,   BoundMix::kWide,  BoundMix::kInputs,
                             BoundMix::kStates, BoundMix::kMixed, BoundMix::kGeneral};
   for (int trial = 0; trial < 60; ++trial) {
     const RandomQpShape shape{3 + static_cast<int>(rng() % 6), 1 + static_cast<int>(rng() % 2),

@@ -119,9 +119,10 @@ TEST(SolverOracle, BothMethodsMatchOctaveActiveSet) {
     max_x_exact = std::max(max_x_exact, dx_exact);
     ++compared;
   }
-  std::printf("oracle: %d QPs compared; max relative difference: interior point objective %.2e, "
-              "u %.2e, x %.2e; dual active set u %.2e, x %.2e\n",
-              compared, max_obj, max_u, max_x, max_u_exact, max_x_exact);
+  std::printf(
+      "oracle: %d QPs compared; max relative difference: interior point objective %.2e, "
+      "u %.2e, x %.2e; dual active set u %.2e, x %.2e\n",
+      compared, max_obj, max_u, max_x, max_u_exact, max_x_exact);
   fs::remove_all(dir);
 }
 

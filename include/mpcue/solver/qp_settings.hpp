@@ -42,7 +42,8 @@ const char* to_string(Status status);
 enum class Method {
   kAuto,
   kDualActiveSet,  ///< Goldfarb-Idnani on the condensed QP, exact; iterations = working-set changes
-  kInteriorPoint,  ///< Mehrotra predictor-corrector on the Riccati recursion; iterations = Newton steps
+  kInteriorPoint,  ///< Mehrotra predictor-corrector on the Riccati recursion; iterations = Newton
+                   ///< steps
 };
 inline constexpr long long kAutoMaxGramRows = 2048;  // 32 MiB of Gram matrix per QP
 
