@@ -29,6 +29,7 @@
 #include "qp_input_check.hpp"
 #include "riccati_core.hpp"
 #include "small_blocks.hpp"
+#include "stage_models.hpp"
 #include "working_set.hpp"
 
 namespace mpcue::solver::detail {
@@ -36,24 +37,18 @@ namespace mpcue::solver::detail {
 template <int NX, int NU>
 class DualActiveSetCore final : public CoreBase {
  public:
-  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
-  static constexpr int MX = NX == Eigen::Dynamic ? kMaxStates : NX;
-  static constexpr int MU = NU == Eigen::Dynamic ? kMaxInputs : NU;
-  static constexpr int NZ = kFixed ? NX + NU : Eigen::Dynamic;
-  static constexpr int MZ = MX + MU;
-  static constexpr int MG = kMaxGeneralConstraints;
-  using VecX = Mat<NX, 1, MX, 1>;
-  using VecU = Mat<NU, 1, MU, 1>;
-  using VecG = Mat<Eigen::Dynamic, 1, MG, 1>;
-  using MatXX = Mat<NX, NX, MX, MX>;
-  using MatXU = Mat<NX, NU, MX, MU>;
-  using MatUX = Mat<NU, NX, MU, MX>;
-  using MatUU = Mat<NU, NU, MU, MU>;
-  using MatXZ = Mat<NX, NZ, MX, MZ>;
-  using MatZZ = Mat<NZ, NZ, MZ, MZ>;
-  using MatZX = Mat<NZ, NX, MZ, MX>;
-  using MatGX = Mat<Eigen::Dynamic, NX, MG, MX>;
-  using MatGU = Mat<Eigen::Dynamic, NU, MG, MU>;
+  using Bk = Blocks<NX, NU>;
+  using VecX = typename Bk::VecX;
+  using VecU = typename Bk::VecU;
+  using VecG = typename Bk::VecG;
+  using MatXX = typename Bk::MatXX;
+  using MatXU = typename Bk::MatXU;
+  using MatUX = typename Bk::MatUX;
+  using MatUU = typename Bk::MatUU;
+  using MatXZ = typename Bk::MatXZ;
+  using MatZZ = typename Bk::MatZZ;
+  using MatGX = typename Bk::MatGX;
+  using MatGU = typename Bk::MatGU;
 
   DualActiveSetCore(const LqProblemData& d, int horizon);
   Status solve(const Eigen::VectorXd& x0, const StageData& st, Solution& out, const Settings& cfg,
@@ -66,21 +61,10 @@ class DualActiveSetCore final : public CoreBase {
   }
 
  private:
-  struct StageModel {
-    MatXX A, At, Q;
-    MatXU B, S;
-    MatUX Bt;
-    MatUU R;
-    MatXZ BA;     // [B A]
-    MatZX BAt;    // [B A]'
-    MatZZ Hcost;  // [R S'; S Q]
-  };
   int N, nx, nu, nbx, ng, nr, m, n;
-  std::vector<StageModel> models;
-  std::vector<int> model_of;
-  [[nodiscard]] const StageModel& at(int k) const {
-    return models[static_cast<std::size_t>(model_of[static_cast<std::size_t>(k)])];
-  }
+  using StageModel = typename StageModels<NX, NU>::Model;
+  StageModels<NX, NU> stages;
+  [[nodiscard]] const StageModel& at(int k) const { return stages.at(k); }
   MatXX P;
   VecX c, zero_x;
   MatGX Cg;
@@ -115,7 +99,6 @@ class DualActiveSetCore final : public CoreBase {
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);
-  double objective(const StageData& st) const;
   void write_solution(Solution& out) const;
 };
 

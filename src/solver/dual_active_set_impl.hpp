@@ -26,33 +26,7 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   P = d.P;
   c = d.c;
   zero_x = VecX::Zero(nx);
-  const auto stage_model = [this](const LqStageModel& sm) {
-    StageModel e;
-    e.A = sm.A;
-    e.At = sm.A.transpose();
-    e.Q = sm.Q;
-    e.B = sm.B;
-    e.S = sm.S;
-    e.Bt = sm.B.transpose();
-    e.R = sm.R;
-    e.BA.resize(nx, nu + nx);
-    e.BA.leftCols(nu) = sm.B;
-    e.BA.rightCols(nx) = sm.A;
-    e.BAt = e.BA.transpose();
-    e.Hcost.resize(nu + nx, nu + nx);
-    e.Hcost.topLeftCorner(nu, nu) = sm.R;
-    e.Hcost.topRightCorner(nu, nx) = sm.S.transpose();
-    e.Hcost.bottomLeftCorner(nx, nu) = sm.S;
-    e.Hcost.bottomRightCorner(nx, nx) = sm.Q;
-    return e;
-  };
-  if (d.time_varying()) {
-    for (const LqStageModel& sm : d.stage_models) models.push_back(stage_model(sm));
-    model_of = d.stage_model;
-  } else {
-    models.push_back(stage_model({d.A, d.B, d.Q, d.S, d.R}));
-    model_of.assign(static_cast<std::size_t>(N), 0);
-  }
+  stages = StageModels<NX, NU>(d, N);
   Cg.resize(ng, nx);
   Dg.resize(ng, nu);
   if (ng > 0) {
@@ -424,7 +398,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     status = Status::kNumericalError;
   }
   write_solution(out);
-  out.objective = objective(st);
+  out.objective = stages.objective(P, st, x, u);
   info.objective = out.objective;
   if (status == Status::kSolved) {
     warm_size = ws.size();
@@ -452,26 +426,6 @@ void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
     ++kept;
   }
   warm_size = kept;
-}
-
-template <int NX, int NU>
-double DualActiveSetCore<NX, NU>::objective(const StageData& st) const {
-  // Scalar loops for the linear terms: see riccati_start.hpp (address-independent sums).
-  auto dot = [](const Eigen::VectorXd& a, const auto& b) {
-    double r = 0.0;
-    for (Eigen::Index i = 0; i < a.size(); ++i) r += a(i) * b(i);
-    return r;
-  };
-  double J = 0.0;
-  for (int k = 0; k < N; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    const StageModel& sm = at(k);
-    J += 0.5 * x[ku].dot(sm.Q.lazyProduct(x[ku])) + x[ku].dot(sm.S.lazyProduct(u[ku])) +
-         0.5 * u[ku].dot(sm.R.lazyProduct(u[ku])) + dot(st.q[ku], x[ku]) + dot(st.r[ku], u[ku]);
-  }
-  const auto uN = static_cast<std::size_t>(N);
-  J += 0.5 * x[uN].dot(P.lazyProduct(x[uN])) + dot(st.p, x[uN]);
-  return J;
 }
 
 template <int NX, int NU>

@@ -20,31 +20,28 @@
 
 #include "riccati_core.hpp"
 #include "small_blocks.hpp"
+#include "stage_models.hpp"
 
 namespace mpcue::solver::detail {
 
 template <int NX, int NU>
 class Core final : public CoreBase {
  public:
-  static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
-  static constexpr int MX = NX == Eigen::Dynamic ? kMaxStates : NX;
-  static constexpr int MU = NU == Eigen::Dynamic ? kMaxInputs : NU;
-  static constexpr int NZ = kFixed ? NX + NU : Eigen::Dynamic;
-  static constexpr int MZ = MX + MU;
-  static constexpr int MG = kMaxGeneralConstraints;
-  using VecX = Mat<NX, 1, MX, 1>;
-  using VecU = Mat<NU, 1, MU, 1>;
-  using VecG = Mat<Eigen::Dynamic, 1, MG, 1>;
-  using MatXX = Mat<NX, NX, MX, MX>;
-  using MatXU = Mat<NX, NU, MX, MU>;
-  using MatUX = Mat<NU, NX, MU, MX>;
-  using MatUU = Mat<NU, NU, MU, MU>;
-  using MatXZ = Mat<NX, NZ, MX, MZ>;
-  using MatZZ = Mat<NZ, NZ, MZ, MZ>;
-  using MatZX = Mat<NZ, NX, MZ, MX>;
-  using MatXUt = Mat<NX, NU, MX, MU>;
-  using MatGX = Mat<Eigen::Dynamic, NX, MG, MX>;
-  using MatGU = Mat<Eigen::Dynamic, NU, MG, MU>;
+  using Bk = Blocks<NX, NU>;
+  static constexpr int MG = Bk::MG;
+  using VecX = typename Bk::VecX;
+  using VecU = typename Bk::VecU;
+  using VecG = typename Bk::VecG;
+  using MatXX = typename Bk::MatXX;
+  using MatXU = typename Bk::MatXU;
+  using MatUX = typename Bk::MatUX;
+  using MatUU = typename Bk::MatUU;
+  using MatXZ = typename Bk::MatXZ;
+  using MatZZ = typename Bk::MatZZ;
+  using MatZX = typename Bk::MatZX;
+  using MatXUt = MatXU;
+  using MatGX = typename Bk::MatGX;
+  using MatGU = typename Bk::MatGU;
 
   // The Riccati factorisation of one Newton matrix (depends on the barrier weights only):
   //   P_N = P + Wx_N
@@ -74,26 +71,10 @@ class Core final : public CoreBase {
   // Per-stage offsets of the one-sided rows inside a stage block of nc slots.
   int off_lu, off_uu, off_lx, off_ux, off_lg, off_ug;
 
-  // One stage's dynamics and cost in fixed-size (or fixed-capacity) form.
-  struct StageModel {
-    MatXX A, Q;
-    MatXU B, S;
-    MatUX St;  // S'
-    MatUU R;
-    MatXZ BA;  // [B A]
-    // Explicit column-major transposes: Eigen's coefficient-based products vectorise along the
-    // columns of the left factor, so A'v, B'v and [B A]'M are cheaper with A', B', [B A]' stored.
-    MatXX At;
-    MatUX Bt;
-    MatZX BAt;
-    MatZZ Hcost;  // [R S'; S Q]
-  };
-  // The distinct stage models (one if time-invariant) and the model of each stage k = 0..N-1.
-  std::vector<StageModel> models;
-  std::vector<int> model_of;
-  [[nodiscard]] const StageModel& at(int k) const {
-    return models[static_cast<std::size_t>(model_of[static_cast<std::size_t>(k)])];
-  }
+  // The distinct stage models (one if time-invariant); stage k's by at(k).
+  using StageModel = typename StageModels<NX, NU>::Model;
+  StageModels<NX, NU> stages;
+  [[nodiscard]] const StageModel& at(int k) const { return stages.at(k); }
   MatXX P;
   VecX c;
   MatGX Cg;
@@ -192,34 +173,7 @@ Core<NX, NU>::Core(const LqProblemData& d, int horizon) {
 
   P = d.P;
   c = d.c;
-  const auto stage_model = [this](const LqStageModel& sm) {
-    StageModel m;
-    m.A = sm.A;
-    m.Q = sm.Q;
-    m.B = sm.B;
-    m.S = sm.S;
-    m.St = sm.S.transpose();
-    m.R = sm.R;
-    m.BA.resize(nx, nu + nx);
-    m.BA.leftCols(nu) = sm.B;
-    m.BA.rightCols(nx) = sm.A;
-    m.At = sm.A.transpose();
-    m.Bt = sm.B.transpose();
-    m.BAt = m.BA.transpose();
-    m.Hcost.resize(nu + nx, nu + nx);
-    m.Hcost.topLeftCorner(nu, nu) = sm.R;
-    m.Hcost.topRightCorner(nu, nx) = sm.S.transpose();
-    m.Hcost.bottomLeftCorner(nx, nu) = sm.S;
-    m.Hcost.bottomRightCorner(nx, nx) = sm.Q;
-    return m;
-  };
-  if (d.time_varying()) {
-    for (const LqStageModel& sm : d.stage_models) models.push_back(stage_model(sm));
-    model_of = d.stage_model;
-  } else {
-    models.push_back(stage_model({d.A, d.B, d.Q, d.S, d.R}));
-    model_of.assign(static_cast<std::size_t>(N), 0);
-  }
+  stages = StageModels<NX, NU>(d, N);
   Cg.resize(ng, nx);
   Dg.resize(ng, nu);
   if (ng > 0) {

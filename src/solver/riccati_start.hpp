@@ -148,23 +148,7 @@ void Core<NX, NU>::write_solution(const StageData& st, Solution& out) const {
       out.lam_ug[k](i) = lk[off_ug + i];
     }
   }
-  // Objective directly from the data (no allocation: fixed-size temporaries). The linear terms
-  // are summed by a scalar loop: Eigen's vectorised dot product of a heap vector peels according
-  // to its address, which with AVX (32-byte packets, 16-byte heap alignment) would make the
-  // objective of identical problems differ in the last bits.
-  auto dot = [](const Eigen::VectorXd& a, const auto& b) {
-    double r = 0.0;
-    for (Eigen::Index i = 0; i < a.size(); ++i) r += a(i) * b(i);
-    return r;
-  };
-  double J = 0.0;
-  for (int k = 0; k < N; ++k) {
-    const StageModel& sm = at(k);
-    J += 0.5 * x[k].dot(sm.Q.lazyProduct(x[k])) + x[k].dot(sm.S.lazyProduct(u[k])) +
-         0.5 * u[k].dot(sm.R.lazyProduct(u[k])) + dot(st.q[k], x[k]) + dot(st.r[k], u[k]);
-  }
-  J += 0.5 * x[N].dot(P.lazyProduct(x[N])) + dot(st.p, x[N]);
-  out.objective = J;
+  out.objective = stages.objective(P, st, x, u);
 }
 
 template <int NX, int NU>

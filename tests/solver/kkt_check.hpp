@@ -5,10 +5,22 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "mpcue/solver/qp_dump.hpp"
 
 namespace mpcue::solver::testing {
+
+/// Largest |a_k - b_k| over a trajectory, relative to max(1, largest |b_k|) (b: the reference).
+inline double rel_diff(const std::vector<Eigen::VectorXd>& a,
+                       const std::vector<Eigen::VectorXd>& b) {
+  double diff = 0.0, scale = 1.0;
+  for (std::size_t k = 0; k < a.size(); ++k) {
+    diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
+    scale = std::max(scale, b[k].cwiseAbs().maxCoeff());
+  }
+  return diff / scale;
+}
 
 struct KktReport {
   double stationarity = 0.0;  // inf-norm of the Lagrangian gradient

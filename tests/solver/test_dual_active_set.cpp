@@ -23,16 +23,8 @@ namespace {
 using testing::BoundMix;
 using testing::make_random_qp;
 using testing::RandomQpShape;
+using testing::rel_diff;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
-  double diff = 0.0, scale = 1.0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
-    scale = std::max(scale, b[k].cwiseAbs().maxCoeff());
-  }
-  return diff / scale;
-}
 
 Settings active_set() {
   Settings s;

@@ -21,19 +21,11 @@ namespace {
 
 namespace fs = std::filesystem;
 using testing::BoundMix;
+using testing::rel_diff;
 
 using test_support::OracleResult;
 using test_support::OracleRun;
 using test_support::read_oracle;
-
-double rel_diff(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
-  double diff = 0.0, scale = 1.0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
-    scale = std::max(scale, b[k].cwiseAbs().maxCoeff());
-  }
-  return diff / scale;
-}
 
 TEST(SolverOracle, BothMethodsMatchOctaveActiveSet) {
   const fs::path dir =

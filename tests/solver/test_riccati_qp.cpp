@@ -21,16 +21,8 @@ namespace {
 using testing::BoundMix;
 using testing::make_random_qp;
 using testing::RandomQpShape;
+using testing::rel_diff;
 constexpr double kInf = std::numeric_limits<double>::infinity();
-
-double rel_diff_traj(const std::vector<Eigen::VectorXd>& a, const std::vector<Eigen::VectorXd>& b) {
-  double diff = 0.0, scale = 1.0;
-  for (std::size_t k = 0; k < a.size(); ++k) {
-    diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
-    scale = std::max(scale, b[k].cwiseAbs().maxCoeff());
-  }
-  return diff / scale;
-}
 
 Settings tight() {
   Settings s;
@@ -53,8 +45,8 @@ TEST(RiccatiQp, UnconstrainedEqualsDenseKktSolution) {
     EXPECT_EQ(solver.info().iterations, 1);
     std::vector<Eigen::VectorXd> x, u;
     testing::dense_unconstrained(qp, x, u);
-    EXPECT_LT(rel_diff_traj(sol.u, u), 1e-9) << qp.name;
-    EXPECT_LT(rel_diff_traj(sol.x, x), 1e-9) << qp.name;
+    EXPECT_LT(rel_diff(sol.u, u), 1e-9) << qp.name;
+    EXPECT_LT(rel_diff(sol.x, x), 1e-9) << qp.name;
     const double J = evaluate_objective(qp.data, qp.stage, x, u);
     EXPECT_NEAR(sol.objective, J, 1e-9 * std::max(1.0, std::abs(J)));
     const auto kkt = testing::check_kkt(qp, sol);
@@ -78,13 +70,13 @@ TEST(RiccatiQp, InactiveBoundsGiveUnconstrainedSolutionInOneStep) {
     Solution sol = make_solution(qp.data, qp.horizon);
     ASSERT_EQ(solver.solve(qp.x0, qp.stage, sol), Status::kSolved);
     EXPECT_EQ(solver.info().iterations, 1);
-    EXPECT_LT(rel_diff_traj(sol.u, u), 1e-9);
+    EXPECT_LT(rel_diff(sol.u, u), 1e-9);
     // Without the shortcut the interior-point iterations reach the same point.
     Settings s = tight();
     s.unconstrained_shortcut = false;
     RiccatiQpSolver ipm(qp.data, qp.horizon, s);
     ASSERT_EQ(ipm.solve(qp.x0, qp.stage, sol), Status::kSolved);
-    EXPECT_LT(rel_diff_traj(sol.u, u), 1e-7);
+    EXPECT_LT(rel_diff(sol.u, u), 1e-7);
   }
 }
 
@@ -360,7 +352,7 @@ TEST(RiccatiQp, WarmStartReducesIterationsOnRecedingHorizon) {
     const Status b = warm.solve(x0, seq.window, sw);
     ASSERT_EQ(a, Status::kSolved) << "tick " << tick;
     ASSERT_EQ(b, Status::kSolved) << "tick " << tick;
-    EXPECT_LT(rel_diff_traj(sw.u, sc.u), 1e-4) << "tick " << tick;
+    EXPECT_LT(rel_diff(sw.u, sc.u), 1e-4) << "tick " << tick;
     it_cold += cold.info().iterations;
     it_warm += warm.info().iterations;
     ++solved;
@@ -393,7 +385,7 @@ TEST(RiccatiQp, StalledWarmStartRestartsColdAndStillSolves) {
     // would start cold anyway).
     ASSERT_EQ(warm.solve(qp.x0, other, sw), Status::kSolved) << trial;
     ASSERT_EQ(warm.solve(qp.x0, qp.stage, sw), Status::kSolved) << trial;
-    EXPECT_LT(rel_diff_traj(sw.u, sc.u), 1e-6) << trial;
+    EXPECT_LT(rel_diff(sw.u, sc.u), 1e-6) << trial;
     const auto kkt = testing::check_kkt(qp, sw);
     EXPECT_LT(kkt.bound_violation, 1e-8);
     EXPECT_GE(kkt.min_multiplier, 0.0);
