@@ -95,7 +95,7 @@ class DualActiveSetCore final : public CoreBase {
   void set_bounds(const StageData& st, Info& info);
   void fold_multipliers(const StageData& st);
   double bound_of(int p) const;
-  bool solve_working_set();
+  void solve_working_set();
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);

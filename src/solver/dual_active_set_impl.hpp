@@ -193,7 +193,6 @@ void DualActiveSetCore<NX, NU>::set_bounds(const StageData& st, Info& info) {
 // is the QP's optimum for the multipliers mu (stationarity of the Lagrangian).
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::fold_multipliers(const StageData& st) {
-  VecG mg(ng);
   for (int k = 0; k < N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     gq[ku] = st.q[ku];
@@ -223,11 +222,9 @@ double DualActiveSetCore<NX, NU>::bound_of(int p) const {
 }
 
 // mu_W = G_WW^{-1} (b_W - v0_W); while a multiplier has the wrong sign, drop the most wrong row
-// and solve again. Leaves mu on W (zero elsewhere) and v = v0 + G mu. Returns false if rows had
-// to be dropped (informational).
+// and solve again. Leaves mu on W (zero elsewhere) and v = v0 + G mu.
 template <int NX, int NU>
-bool DualActiveSetCore<NX, NU>::solve_working_set() {
-  bool kept_all = true;
+void DualActiveSetCore<NX, NU>::solve_working_set() {
   for (;;) {
     const int q = ws.size();
     for (int p = 0; p < q; ++p) rhs(p) = bound_of(p) - v0(ws.row(p));
@@ -241,7 +238,6 @@ bool DualActiveSetCore<NX, NU>::solve_working_set() {
     }
     if (worst < 0) break;
     ws.remove(worst);
-    kept_all = false;
   }
   mu.setZero();
   v = v0;
@@ -249,7 +245,6 @@ bool DualActiveSetCore<NX, NU>::solve_working_set() {
     mu(ws.row(p)) = dir(p);
     v.noalias() += dir(p) * gram.col(ws.row(p));
   }
-  return kept_all;
 }
 
 // The row outside the working set that violates its bounds most (by more than tol), or -1.
