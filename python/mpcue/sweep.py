@@ -217,7 +217,8 @@ def summarise(metrics):
             row[k] = metrics[k]
     solver = metrics.get("solver")
     if solver:
-        for k in ("fallbacks", "braking_fallbacks", "iteration_limit_hits", "time_limit_hits"):
+        for k in ("fallbacks", "braking_fallbacks", "relaxed_solves", "iteration_limit_hits",
+                  "time_limit_hits"):
             row[f"solver.{k}"] = solver.get(k)
     bound = metrics.get("bound")
     if bound:

@@ -5,9 +5,11 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <optional>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "mpcue/signals/lti.hpp"
 
@@ -205,6 +207,9 @@ struct MpcCueing::Subsystem {
   solver::LqProblemData data;
   std::optional<solver::QpSolver> qp;
   solver::StageData stage;
+  // State bounds to retry with when the QP's own cannot all hold (step()): the platform's
+  // limits without the margin, then none. Swapped into `stage` for the retry (no allocation).
+  std::vector<Eigen::VectorXd> lbx_unmargined, ubx_unmargined, lbx_none, ubx_none;
   solver::Solution solution;
   Eigen::VectorXd x, x_next, u, x0;  // x0: the initial state of the last QP
   std::optional<PerceptionPredictor> otolith, canal;
@@ -428,6 +433,17 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
         sub.stage.ubu[static_cast<std::size_t>(k)] = bounds.ubu;
       }
     }
+    MpcParameters unmargined = p;
+    unmargined.limit_margin = 0.0;
+    const MpcSubsystemBounds full = mpc_subsystem_bounds(m, limits, unmargined);
+    const auto stage_count = static_cast<std::size_t>(N) + 1;
+    sub.lbx_unmargined.assign(stage_count, full.lbx);
+    sub.ubx_unmargined.assign(stage_count, full.ubx);
+    const auto nbx = static_cast<Eigen::Index>(bounds.idxbx.size());
+    sub.lbx_none.assign(stage_count,
+                        Eigen::VectorXd::Constant(nbx, -std::numeric_limits<double>::infinity()));
+    sub.ubx_none.assign(stage_count,
+                        Eigen::VectorXd::Constant(nbx, std::numeric_limits<double>::infinity()));
 
     if (m.has_force)
       sub.otolith.emplace(otolith_state_space(vestibular, m.force_channel), sample_time);
@@ -552,7 +568,25 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
       s.periods_since_shift = 0;
     }
     s.x0 = s.x;
-    const solver::Status status = s.qp->solve(s.x, s.stage, s.solution);
+    solver::Status status = s.qp->solve(s.x, s.stage, s.solution);
+    // The state bounds hold only at the stage ends, and with stages of unequal length the last
+    // plan's stage ends are not the new plan's: the platform can reach a bound with a speed it
+    // cannot brake from inside the margin (measured: 1-8 QPs per training drive at 3 s). Such a
+    // QP is infeasible, not the tick: solve it again with the bounds at the platform's limits
+    // (the margin is there for this), and if that cannot hold either, with input bounds only.
+    // The final limiter keeps the command within the platform's limits in every case.
+    last_.relaxed[si] = false;
+    for (auto [lower, upper] :
+         {std::pair{&s.lbx_unmargined, &s.ubx_unmargined}, std::pair{&s.lbx_none, &s.ubx_none}}) {
+      if (status != solver::Status::kInfeasible) break;
+      s.stage.lbx.swap(*lower);
+      s.stage.ubx.swap(*upper);
+      status = s.qp->solve(s.x, s.stage, s.solution);
+      s.stage.lbx.swap(*lower);
+      s.stage.ubx.swap(*upper);
+      last_.relaxed[si] = status == solver::Status::kSolved;
+    }
+    if (last_.relaxed[si]) ++counters_.relaxed_solves;
     s.solved_once = true;
     last_.status[si] = status;
     last_.iterations[si] = s.qp->info().iterations;

@@ -162,6 +162,38 @@ TEST(MpcCueing, UnsolvedQpsFallBackToTheShiftedPlanAndAreCounted) {
   EXPECT_GT(capped.counters().iteration_limit_hits, 0u);
 }
 
+TEST(MpcCueing, AQpWhoseStateBoundsCannotHoldInsideTheMarginIsSolvedWithoutIt) {
+  // The platform already past the margin's bound, moving outward, with room to brake inside
+  // the platform's own limit: no plan can keep the margin, but one keeps the limit. That QP is
+  // solved again without the margin (counted), not left to the fallback plan.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  for (const double margin : {0.02, 0.1}) {
+    MpcParameters p = short_horizon();
+    p.limit_margin = margin;
+    p.block_time = 0.0;  // bounds at every period (blocked stages bound only their ends)
+    MpcCueing mpc(p, limits, kDt);
+    const CueingReference rest;
+    (void)mpc.step(rest);
+    const AxisLimits& surge = limits[Axis::kSurge];
+    const double room = 0.5 * margin * surge.max_position;  // to the limit, past the margin
+    // Outward at the speed that brakes to rest in half that room at full deceleration.
+    const double speed = std::sqrt(room * surge.max_acceleration);
+    PlatformCommand sent;
+    sent[Axis::kSurge] = AxisState{surge.max_position - room - speed * kDt, speed, 0.0};
+    mpc.track_actual(sent);
+    const PlatformCommand cmd = mpc.step(rest);
+    const std::size_t surge_pitch = 0;  // MpcSubsystemKind::kLongitudinalPitch
+    EXPECT_EQ(mpc.last_tick().status[surge_pitch], solver::Status::kSolved) << margin;
+    EXPECT_TRUE(mpc.last_tick().relaxed[surge_pitch]) << margin;
+    EXPECT_EQ(mpc.counters().relaxed_solves, 1u) << margin;
+    EXPECT_EQ(mpc.counters().fallbacks, 0u) << margin;
+    EXPECT_LT(cmd[Axis::kSurge].acceleration, -0.25 * surge.max_acceleration) << margin;  // brakes
+    EXPECT_TRUE(contains(limits, cmd, 1e-9)) << margin;
+    for (int k = 0; k < 200; ++k) ASSERT_TRUE(contains(limits, mpc.step(rest), 1e-9)) << k;
+    EXPECT_EQ(mpc.counters().fallbacks, 0u) << margin;
+  }
+}
+
 TEST(MpcCueing, PausedWashesOutToNeutral) {
   MpcCueing mpc(short_horizon(), platform_preset("generic-mid"), kDt);
   CueingReference ref;

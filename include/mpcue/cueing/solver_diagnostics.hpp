@@ -18,13 +18,16 @@ struct MpcTickStatistics {
   std::array<int, kMpcSubsystems> iterations{};
   std::array<solver::Status, kMpcSubsystems> status{};
   std::array<bool, kMpcSubsystems> fallback{};
-  double solve_time_s = 0.0;  ///< all four QPs and their set-up, wall clock
+  std::array<bool, kMpcSubsystems> relaxed{};  ///< solved only with the state bounds relaxed
+  double solve_time_s = 0.0;                   ///< all four QPs and their set-up, wall clock
 };
 
 struct MpcCounters {
   std::uint64_t ticks = 0;
-  std::uint64_t fallbacks = 0;             ///< subsystem-ticks on the shifted plan or braking
-  std::uint64_t braking_fallbacks = 0;     ///< of those, with no previous plan to shift
+  std::uint64_t fallbacks = 0;          ///< subsystem-ticks on the shifted plan or braking
+  std::uint64_t braking_fallbacks = 0;  ///< of those, with no previous plan to shift
+  /// QPs whose state bounds could not all hold, solved again with them relaxed (MpcCueing).
+  std::uint64_t relaxed_solves = 0;
   std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
   std::uint64_t time_limit_hits = 0;
 };
