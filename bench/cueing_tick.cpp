@@ -90,6 +90,7 @@ void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSamp
 // state.range: horizon, block (control periods), warm.
 void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSample>& samples) {
   mpcue::MpcParameters p;
+  p.block_times.clear();                                       // uniform stages
   p.horizon_time = static_cast<double>(state.range(0)) * kDt;  // ranges in control periods
   p.block_time = static_cast<double>(state.range(1)) * kDt;
   run_mpc_ticks(state, samples, p, state.range(2) == 0);
@@ -131,6 +132,7 @@ BENCHMARK(BM_MpcTickTorcs)
 // of docs/mpc.md; range(1) picks the drive (0 double-s, 1 the TORCS lap). Warm.
 void BM_MpcTickBlocks(benchmark::State& state) {
   mpcue::MpcParameters p;
+  p.block_times.clear();
   if (state.range(0) == 1)
     p.block_times = {0.01, 0.01, 0.02, 0.02, 0.03, 0.03, 0.04, 0.04, 0.05, 0.05,
                      0.05, 0.05, 0.06, 0.06, 0.07, 0.07, 0.08, 0.08, 0.09, 0.09};

@@ -2,7 +2,7 @@
 """Tables of docs/cue-quality.md from the runs of scripts/cue-quality-report.sh.
 
 Reads OUT/DRIVE/base/{washout,mpc}-{side-slip,vehicle}/metrics.json and
-OUT/DRIVE/{hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
+OUT/DRIVE/{decay,hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
 split; writes the report. Standard library only.
 """
 import argparse
@@ -15,12 +15,13 @@ import statistics
 # (key, label, pre-processing, run folder relative to OUT/DRIVE)
 RUNS = [
     ("washout", "washout", "side-slip", "base/washout-side-slip"),
-    ("decay", "MPC decay", "side-slip", "base/mpc-side-slip"),
+    ("default", "MPC track", "side-slip", "base/mpc-side-slip"),
+    ("decay", "MPC decay", "side-slip", "decay"),
     ("hold", "MPC hold", "side-slip", "hold"),
     ("vehicle", "MPC vehicle-pred.", "side-slip", "vehicle"),
     ("oracle", "MPC oracle", "side-slip", "oracle"),
     ("washout_veh", "washout", "vehicle", "base/washout-vehicle"),
-    ("decay_veh", "MPC decay", "vehicle", "base/mpc-vehicle"),
+    ("default_veh", "MPC track", "vehicle", "base/mpc-vehicle"),
 ]
 SIDE_SLIP = [r for r in RUNS if r[2] == "side-slip"]
 VEHICLE = [r for r in RUNS if r[2] == "vehicle"]
@@ -75,8 +76,8 @@ def cell(m, target, ch):
 
 
 def drive_tables(drive, split, runs):
-    ref = runs["decay"] or runs["washout"]
-    ref_veh = runs["decay_veh"] or runs["washout_veh"]
+    ref = runs["default"] or runs["washout"]
+    ref_veh = runs["default_veh"] or runs["washout_veh"]
     lines = []
     samples = ref["samples"] if ref else None
     lines.append(f"### {drive} ({split}{f', {samples} samples' if samples else ''})")
@@ -97,7 +98,7 @@ def drive_tables(drive, split, runs):
             lines.append("| " + " | ".join(row) + " |")
     lines.append("")
     head = ["run"] + [f"false {SYMBOL[c]}" for c in CHANNELS] + \
-           ["limit hits", "violations", "fallbacks", "iteration caps"]
+           ["limit hits", "violations", "fallbacks", "relaxed solves", "iteration caps"]
     lines.append("| " + " | ".join(head) + " |")
     lines.append("|" + "---|" * len(head))
     for r in RUNS:
@@ -108,7 +109,8 @@ def drive_tables(drive, split, runs):
         solver = m.get("solver") or {}
         row = [label(r)] + [f"{100 * m['channels'][c]['false_cue_share']:.1f} %" for c in CHANNELS]
         row += [str(m["limit_hits"]), str(m["limit_violations"]),
-                str(solver.get("fallbacks", "–")), str(solver.get("iteration_limit_hits", "–"))]
+                str(solver.get("fallbacks", "–")), str(solver.get("relaxed_solves", "–")),
+                str(solver.get("iteration_limit_hits", "–"))]
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
     return lines
@@ -136,7 +138,7 @@ def rmse(m, target, ch):
 
 
 def verdicts(drives, all_runs):
-    """Issue 11's targets on DRIVES for today's default (MPC, decay, side-slip)."""
+    """Issue 11's targets on DRIVES for today's default (MPC, track, side-slip)."""
     n = len(drives)
     out = []
 
@@ -149,35 +151,35 @@ def verdicts(drives, all_runs):
 
     for c in MAIN:
         tally(f"default MPC closes ≥ 0.5 of the tracking gap on {SYMBOL[c]}",
-              [(d, (gap(all_runs[d]["decay"], "tracking", c) or -math.inf) >= 0.5) for d in drives])
+              [(d, (gap(all_runs[d]["default"], "tracking", c) or -math.inf) >= 0.5) for d in drives])
     for c in MAIN:
         checks = []
         for d in drives:
-            a, w = rmse(all_runs[d]["decay"], "tracking", c), rmse(all_runs[d]["washout"], "tracking", c)
+            a, w = rmse(all_runs[d]["default"], "tracking", c), rmse(all_runs[d]["washout"], "tracking", c)
             checks.append((d, a is not None and w is not None and a < w))
         tally(f"default MPC tracks {SYMBOL[c]} better than the washout (linear-model RMSE)", checks)
     checks = []
     for d in drives:
         for c in CHANNELS:
-            b = bound_of(all_runs[d]["decay"], "fidelity", c)
+            b = bound_of(all_runs[d]["default"], "fidelity", c)
             if b is None or b["gap_closed"] is not None:
                 checks.append((f"{d} {SYMBOL[c]}", b is not None and b["gap_closed"] > 0))
     tally("default MPC's fidelity gap closed > 0 (drive-channels with a gap)", checks)
     for c in ["f_x", "f_y"]:
         tally(f"MPC in vehicle pre-processing closes ≥ 0.3 of the fidelity gap on {SYMBOL[c]}",
-              [(d, (gap(all_runs[d]["decay_veh"], "fidelity", c) or -math.inf) >= 0.3)
+              [(d, (gap(all_runs[d]["default_veh"], "fidelity", c) or -math.inf) >= 0.3)
                for d in drives])
     for name, key in [("limit violations", "limit_violations"),
                       ("final-limiter hits (no target, but none expected)", "limit_hits")]:
         tally(f"default MPC: 0 {name}",
-              [(d, all_runs[d]["decay"] is not None and all_runs[d]["decay"][key] == 0)
+              [(d, all_runs[d]["default"] is not None and all_runs[d]["default"][key] == 0)
                for d in drives])
     tally("default MPC: 0 solver fallbacks",
-          [(d, all_runs[d]["decay"] is not None and all_runs[d]["decay"]["solver"]["fallbacks"] == 0)
+          [(d, all_runs[d]["default"] is not None and all_runs[d]["default"]["solver"]["fallbacks"] == 0)
            for d in drives])
     checks = []
     for d in drives:
-        m, w = all_runs[d]["decay"], all_runs[d]["washout"]
+        m, w = all_runs[d]["default"], all_runs[d]["washout"]
         for c in CHANNELS:
             if m is None or w is None:
                 checks.append((f"{d} {SYMBOL[c]}", False))
@@ -225,9 +227,11 @@ def main():
     if skipped:
         doc.append(f"- **skipped, no log** (scripts/record-corpus.sh records them): {', '.join(skipped)}")
     doc += ["",
-            "Runs: the washout and the MPC with each prediction (`[mpc] prediction`: `decay` is "
-            "the default, `hold`, `vehicle` (vehicle-pred.), and `oracle`, the true future, an offline upper "
-            "bound) in the paper's `side-slip` pre-processing (the default), and the washout and "
+            "Runs: the washout and the MPC with each prediction (`[mpc] prediction`: `track`, the "
+            "lap memory, is the default and is `decay` on each drive's first lap; `decay`, `hold`, "
+            "`vehicle` (vehicle-pred.), and `oracle`, the true future, an offline upper bound), all "
+            "with the default horizon (`[mpc] block_times`: 20 stages over 3 s, docs/mpc.md), in "
+            "the paper's `side-slip` pre-processing (the default), and the washout and "
             "the default MPC in the `vehicle` pre-processing (docs/preprocessing.md), marked (veh). "
             "Cells are `run_rmse (gap_closed)`: the run's RMSE against the target measured in the "
             "bound's linear model, and (nothing − run)/(nothing − bound): 0 is doing nothing, 1 the "
@@ -237,9 +241,10 @@ def main():
             "for every run). RMSE in m/s² (f) and rad/s (ω). False cues: share of samples where the "
             "perceived platform and the perceived reference are both above threshold with opposite "
             "signs; limit hits: ticks the final limiter altered; violations: output samples outside "
-            "the limits; fallbacks and iteration caps: the MPC's solver (docs/outputs.md).", ""]
+            "the limits; fallbacks, relaxed solves and iteration caps: the MPC's solver "
+            "(docs/outputs.md, docs/mpc.md).", ""]
 
-    doc += ["## Against issue 11's targets (validation drives, default MPC: decay, side-slip)", ""]
+    doc += ["## Against issue 11's targets (validation drives, default MPC: track, side-slip)", ""]
     doc += ["The washout is today's default one: tuned on the training drives, its whole roll and "
             "pitch rate held to the MPC's 3 deg/s tilt-rate limit (docs/washout.md); "
             "\"better\" compares the two runs' tracking RMSE in the bound's linear model.", ""]
@@ -253,10 +258,10 @@ def main():
                 parts.append(f"{SYMBOL[c]} {gap_text(statistics.median(v)) if v else '–'}")
             return ", ".join(parts)
         doc += ["", "In short, median tracking gap closed on the validation drives: default MPC "
-                f"{medians('decay', 'tracking')} (target ≥ 0.5 on each), washout "
+                f"{medians('default', 'tracking')} (target ≥ 0.5 on each), washout "
                 f"{medians('washout', 'tracking')}, MPC with the true future (oracle) "
                 f"{medians('oracle', 'tracking')}; fidelity, MPC in vehicle pre-processing "
-                f"{medians('decay_veh', 'fidelity')} (target ≥ 0.3 on f_x and f_y)."]
+                f"{medians('default_veh', 'fidelity')} (target ≥ 0.3 on f_x and f_y)."]
     doc += ["", "## Summary: gap closed, median / worst", ""]
     for name, group in [("validation", validation), ("training", train)]:
         doc += [f"Over the {len(group)} {name} drives:", ""]

@@ -260,7 +260,8 @@ std::vector<Binding> bindings(RunConfiguration& c) {
 
   MpcParameters& m = c.mpc;
   b.push_back({"mpc", "horizon_time", &m.horizon_time,
-               "prediction horizon, s (the same at any control rate)",
+               "prediction horizon with uniform stages, s (the same at any control rate; a file "
+               "that sets it without block_times gets uniform stages)",
                R{.min = 0.0,
                  .max = 10.0,
                  .min_open = true,
@@ -280,7 +281,7 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   b.push_back({"mpc", "block_times", &m.block_times,
                "non-uniform move blocking: each QP stage's length, s, short first (rounded to "
                "whole control periods; replaces horizon_time and block_time, the horizon is the "
-               "sum; not set: uniform)",
+               "sum; a file that sets either of those and not this gets uniform stages)",
                R{.min = 0.0,
                  .max = 10.0,
                  .min_open = true,
@@ -665,11 +666,13 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
             **i = static_cast<int>(*v);
           } else if (auto* rp = std::get_if<ReferencePrediction*>(&target)) {
             const auto v = node.value<std::string>();
-            if (!v) throw wrong("\"hold\", \"decay\", \"vehicle\" or \"oracle\"");
+            constexpr const char* kPredictions =
+                "\"hold\", \"decay\", \"vehicle\", \"track\" or \"oracle\"";
+            if (!v) throw wrong(kPredictions);
             try {
               **rp = reference_prediction_from_string(*v);
             } catch (const std::invalid_argument&) {
-              throw wrong("\"hold\", \"decay\", \"vehicle\" or \"oracle\"");
+              throw wrong(kPredictions);
             }
           } else if (auto* vec = std::get_if<Eigen::Vector3d*>(&target)) {
             const toml::array* arr = node.as_array();
@@ -682,7 +685,9 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
           } else if (auto* list = std::get_if<std::vector<double>*>(&target)) {
             const toml::array* arr = node.as_array();
             if (!arr || arr->empty())
-              throw wrong("a non-empty array of times, s (leave the key out for uniform stages)");
+              throw wrong(
+                  "a non-empty array of times, s (for uniform stages give horizon_time and "
+                  "block_time without it)");
             (*list)->clear();
             for (const toml::node& e : *arr) {
               const auto v = e.value<double>();
@@ -693,6 +698,20 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
         }
       };
   walk(doc, "");
+  // A file that gives the uniform horizon (horizon_time or block_time) and no block_times means
+  // uniform stages: the default non-uniform list would otherwise replace what it set. With
+  // block_times given too, a uniform key changed from its default is not used: say so.
+  if (const toml::table* mpc = doc["mpc"].as_table()) {
+    const bool uniform_given = mpc->contains("horizon_time") || mpc->contains("block_time");
+    if (uniform_given && !mpc->contains("block_times")) c.mpc.block_times.clear();
+    const MpcParameters defaults;
+    if (mpc->contains("block_times") &&
+        (c.mpc.horizon_time != defaults.horizon_time || c.mpc.block_time != defaults.block_time))
+      emit_warning(warnings, fmt::format("{}: [mpc] horizon_time and block_time are not used: "
+                                         "block_times gives the stages (leave it out for uniform "
+                                         "stages)",
+                                         source));
+  }
   if (sample_time) c.sample_time = *sample_time;
   validate(c, source, warnings);
   return c;

@@ -64,16 +64,16 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
       << "name,track,robot,index,car,laps,decimation,split\n"
          "a,road/a,bt,1,car1-trb1,2,5,validation\nb,road/b,bt,1,car1-trb1,2,5,validation\n"
          "c,dirt/c,bt,1,car1-trb1,2,5,validation\nt,road/t,bt,1,car1-trb1,2,5,train\n";
-  const std::vector<std::pair<std::string, double>> decay = {
+  const std::vector<std::pair<std::string, double>> by_default = {
       {"a", 0.2}, {"b", 0.6}, {"c", 0.9}, {"t", 0.4}};
-  for (const auto& [drive, gap] : decay) {
+  for (const auto& [drive, gap] : by_default) {
     nlohmann::json mpc = fake_metrics(gap, 0.05, 0);
     if (drive == "b") mpc["solver"]["fallbacks"] = 1;
     write_run(out, drive, "base/mpc-side-slip", mpc);
     write_run(out, drive, "base/washout-side-slip", fake_metrics(0.1, 0.10, 0));
     write_run(out, drive, "base/mpc-vehicle", fake_metrics(0.35, 0.05, 0));
     write_run(out, drive, "base/washout-vehicle", fake_metrics(0.05, 0.10, 0));
-    for (const char* k : {"hold", "vehicle", "oracle"})
+    for (const char* k : {"decay", "hold", "vehicle", "oracle"})
       write_run(out, drive, k, fake_metrics(0.5, 0.05, 0));
   }
   const fs::path doc = dir / "report.md";
@@ -84,10 +84,11 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   ASSERT_EQ(r.exit_code, 0) << r.output;
   const std::string text = read_text(doc);
   // Validation: median / worst of {0.2, 0.6, 0.9}; training: the one drive's 0.4.
-  EXPECT_NE(text.find("| MPC decay (side-slip) | 0.60 / 0.20 | 0.60 / 0.20 | 0.60 / 0.20 |"),
+  EXPECT_NE(text.find("| MPC track (side-slip) | 0.60 / 0.20 | 0.60 / 0.20 | 0.60 / 0.20 |"),
             std::string::npos)
       << text;
-  EXPECT_NE(text.find("| MPC decay (side-slip) | 0.40 / 0.40 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| MPC track (side-slip) | 0.40 / 0.40 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| MPC decay (side-slip) | 0.50 / 0.50 |"), std::string::npos) << text;
   EXPECT_NE(text.find("≥ 0.5 of the tracking gap on f_x: **not met** (2 of 3; not on a)"),
             std::string::npos)
       << text;
@@ -114,7 +115,7 @@ TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
                            "' --doc '" + doc.string() + "' --mpcue '" MPCUE_CLI_PATH "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("skipping dirt-1_berniw_5: no log"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("[4/4] double-s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[5/5] double-s"), std::string::npos) << r.output;
   const std::string text = read_text(doc);
   EXPECT_NE(text.find("**skipped, no log**"), std::string::npos);
   EXPECT_NE(text.find("### double-s (built-in, 1001 samples)"), std::string::npos);

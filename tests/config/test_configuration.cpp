@@ -103,10 +103,33 @@ TEST(Configuration, BlockTimesAreAListOfStageLengths) {
   const std::string text = to_toml(c);
   EXPECT_NE(text.find("\nblock_times = [0.01, 0.02, 0.05, 0.2]  #"), std::string::npos);
   EXPECT_EQ(parse_configuration(text, "back.toml").mpc.block_times, c.mpc.block_times);
-  // Not set: written commented out, and reads back as not set (uniform).
+  // The default list is written out and reads back; a file that gives the uniform horizon
+  // (horizon_time or block_time) without the list gets uniform stages, with it the list.
   const std::string defaults = to_toml(default_configuration());
-  EXPECT_NE(defaults.find("\n# block_times = []  #"), std::string::npos);
-  EXPECT_TRUE(parse_configuration(defaults, "defaults.toml").mpc.block_times.empty());
+  EXPECT_NE(defaults.find("\nblock_times = [0.01, 0.02, 0.03, 0.04, 0.05,"), std::string::npos);
+  EXPECT_EQ(parse_configuration(defaults, "defaults.toml").mpc.block_times,
+            default_configuration().mpc.block_times);
+  EXPECT_EQ(parse_configuration("", "empty.toml").mpc.block_times.size(), 20u);
+  for (const char* uniform : {"[mpc]\nhorizon_time = 2.0\n", "[mpc]\nblock_time = 0.1\n"})
+    EXPECT_TRUE(parse_configuration(uniform, "uniform.toml").mpc.block_times.empty()) << uniform;
+  std::vector<std::string> warnings;
+  EXPECT_EQ(parse_configuration("[mpc]\nhorizon_time = 2.0\nblock_times = [0.01, 0.02]\n",
+                                "both.toml", std::nullopt, &warnings)
+                .mpc.block_times,
+            (std::vector<double>{0.01, 0.02}));
+  ASSERT_EQ(warnings.size(), 1u);
+  EXPECT_NE(warnings[0].find("both.toml: [mpc] horizon_time and block_time are not used"),
+            std::string::npos)
+      << warnings[0];
+  warnings.clear();
+  (void)parse_configuration(defaults, "defaults.toml", std::nullopt, &warnings);
+  EXPECT_TRUE(warnings.empty());  // the shipped file gives all three, unchanged
+  // With uniform stages the list is written commented out and reads back as not set.
+  RunConfiguration uniform = default_configuration();
+  uniform.mpc.block_times.clear();
+  const std::string uniform_text = to_toml(uniform);
+  EXPECT_NE(uniform_text.find("\n# block_times = []  #"), std::string::npos);
+  EXPECT_TRUE(parse_configuration(uniform_text, "uniform.toml").mpc.block_times.empty());
   expect_error("[mpc]\nblock_times = []\n", "[mpc] block_times");
   expect_error("[mpc]\nblock_times = 0.05\n", "[mpc] block_times");
   expect_error("[mpc]\nblock_times = [0.05, \"x\"]\n", "[mpc] block_times");
@@ -224,7 +247,8 @@ TEST(Configuration, CutOffsAreCheckedAtTheControlPeriodTheyRunAt) {
 }
 
 TEST(MpcStageLayout, HorizonAndBlockAreTimesRoundedToWholeControlPeriods) {
-  const MpcParameters p;  // 1 s horizon, 50 ms blocks
+  MpcParameters p;  // 1 s horizon, 50 ms blocks
+  p.block_times.clear();
   const MpcStageLayout at100 = mpc_stage_layout(p, 0.01);
   EXPECT_EQ(at100.block_periods, 5);  // today's 20 stages x 5 periods at 100 Hz
   EXPECT_EQ(at100.stages, 20);

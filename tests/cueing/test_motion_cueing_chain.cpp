@@ -127,7 +127,7 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
   std::vector<CueingReference> truth;
   {
     MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kDecay, limits);
-    for (int n = 0; n < ticks + 200; ++n)
+    for (int n = 0; n < ticks + 400; ++n)
       truth.push_back(
           chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true)).reference);
   }
@@ -142,7 +142,8 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
     if (n * kDt < 2.0 * lap_time + 2.0) continue;
     ASSERT_EQ(chain.track_preview()->state(), TrackPreviewState::kPreviewing) << n;
     const std::span<const CueingReference> predicted = chain.prediction();
-    ASSERT_EQ(predicted.size(), 100u);  // the default 1 s horizon at 100 Hz
+    // The default horizon (3 s) at 100 Hz, independently of the stage layout.
+    ASSERT_EQ(predicted.size(), 300u);
     for (std::size_t k = 0; k < predicted.size(); ++k) {
       const CueingReference& future = truth[static_cast<std::size_t>(n) + k + 1];
       const double decayed = std::exp(-static_cast<double>(k + 1) * kDt / 0.5);

@@ -73,11 +73,13 @@ void expect_same_plans(const MpcParameters& a, const MpcParameters& b, int ticks
 TEST(MpcBlocking, UniformListsPlanExactlyAsUniformBlocking) {
   // Today's default (20 stages of 50 ms) written as a list, and no blocking (40 x 10 ms).
   MpcParameters uniform;
+  uniform.block_times.clear();
   MpcParameters listed;
   listed.block_times.assign(20, 0.05);
   EXPECT_TRUE(mpc_stage_layout(listed, kDt).uniform());
   expect_same_plans(uniform, listed, 900);
   MpcParameters every;
+  every.block_times.clear();
   every.horizon_time = 0.4;
   every.block_time = 0.0;
   MpcParameters ones;

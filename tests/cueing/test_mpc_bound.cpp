@@ -125,6 +125,7 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
   // lateral inputs replayed through the same model. Both >= the bound.
   const auto mpc_rmse = [&](ReferencePrediction prediction, int block) {
     MpcParameters p;
+    p.block_times.clear();  // uniform stages of `block` periods
     p.prediction = prediction;
     p.block_time = block * kDt;
     MpcCueing mpc(p, limits, kDt);

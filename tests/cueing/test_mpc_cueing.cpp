@@ -18,8 +18,16 @@ namespace {
 
 constexpr double kDt = 0.01;
 
+// The defaults with uniform stages (1 s in 50 ms stages) instead of the default list.
+MpcParameters uniform_defaults() {
+  MpcParameters p;
+  p.block_times.clear();
+  return p;
+}
+
 MpcParameters short_horizon() {
   MpcParameters p;
+  p.block_times.clear();  // uniform stages
   p.horizon_time = 40 * kDt;
   return p;
 }
@@ -251,15 +259,15 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
 }
 
 TEST(MpcCueing, RejectsInvalidParameters) {
-  MpcParameters p;
+  MpcParameters p = uniform_defaults();
   p.horizon_time = 0.0;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
-  p = MpcParameters{};
+  p = uniform_defaults();
   p.block_time = 0.8;  // 1.25 stages of the 1 s horizon: one
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   p.block_time = -0.05;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
-  p = MpcParameters{};
+  p = uniform_defaults();
   p.lateral.position = -1.0;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   EXPECT_THROW((void)reference_prediction_from_string("crystal-ball"), std::invalid_argument);

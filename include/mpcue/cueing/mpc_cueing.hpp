@@ -24,8 +24,8 @@ namespace mpcue {
 /// How the reference is predicted over the horizon.
 enum class ReferencePrediction {
   kHold,  ///< the current reference persists (live; timid: every demand is assumed to last)
-  /// It decays exponentially to zero with `decay_time` (live; the default: high-passed
-  /// references do decay, and measured it tracks best of the live strategies, docs/mpc.md).
+  /// It decays exponentially to zero with `decay_time` (live: high-passed references do decay,
+  /// and measured it tracks best of the live strategies without a memory, docs/mpc.md).
   kDecay,
   kOracle,  ///< the true future (offline only, via preview(): an upper bound for evaluation)
   /// From the vehicle's own state (live): the centrifugal part and the course rate persist
@@ -61,13 +61,17 @@ struct MpcParameters {
   /// number of control periods (at least 1); 0 or anything below half a period plans every
   /// period (no blocking). Cost per tick is about linear in the stage count.
   double block_time = 0.05;
-  /// Non-uniform move blocking, s: each QP stage's length, short stages first (for example
-  /// 4 x 0.01, 4 x 0.05, 12 x 0.2 s: 20 stages, 2.6 s). Each rounded to whole control periods;
-  /// the model is discretised exactly per stage length and the stage costs are weighted by the
-  /// stage's duration. When not empty it replaces horizon_time and block_time (the horizon is
-  /// the sum). Empty (the default): uniform stages of block_time over horizon_time.
-  std::vector<double> block_times;
-  ReferencePrediction prediction = ReferencePrediction::kDecay;
+  /// Non-uniform move blocking, s: each QP stage's length, short stages first. Each rounded to
+  /// whole control periods; the model is discretised exactly per stage length and the stage
+  /// costs are weighted by the stage's duration. When not empty it replaces horizon_time and
+  /// block_time (the horizon is the sum); empty: uniform stages of block_time over
+  /// horizon_time. The default, 20 stages over 3 s, was chosen on the corpus's training drives
+  /// (docs/mpc.md, "Defaults chosen on the corpus"): it costs about what 20 uniform stages over
+  /// 1 s cost. Clear it to give horizon_time and block_time.
+  std::vector<double> block_times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.05, 0.05, 0.05, 0.1, 0.1,
+                                     0.1,  0.15, 0.15, 0.2,  0.2,  0.25, 0.3,  0.35, 0.4, 0.4};
+  /// kTrack, the lap memory, is the decay guess wherever no position comes in.
+  ReferencePrediction prediction = ReferencePrediction::kTrack;
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
   /// The lap memory of kTrack ([mpc.track_preview]); its live guess is `decay` with decay_time.
