@@ -17,8 +17,11 @@ void LqProblemData::validate() const {
   auto fail = [](const std::string& what) {
     throw std::invalid_argument("LqProblemData: " + what);
   };
-  if (n < 1 || n > kMaxStates) fail("nx must be in 1.." + std::to_string(kMaxStates));
-  if (m < 1 || m > kMaxInputs) fail("nu must be in 1.." + std::to_string(kMaxInputs));
+  // The value given with the capacity: a problem too large for the solver says which size.
+  if (n < 1 || n > kMaxStates)
+    fail("nx = " + std::to_string(n) + ", must be in 1.." + std::to_string(kMaxStates));
+  if (m < 1 || m > kMaxInputs)
+    fail("nu = " + std::to_string(m) + ", must be in 1.." + std::to_string(kMaxInputs));
   if (A.cols() != n) fail("A must be square");
   if (B.rows() != n) fail("B must have nx rows");
   if (c.size() != n) fail("c must have nx entries");
@@ -27,7 +30,8 @@ void LqProblemData::validate() const {
   if (R.rows() != m || R.cols() != m) fail("R must be nu x nu");
   if (P.rows() != n || P.cols() != n) fail("P must be nx x nx");
   if (ng() > kMaxGeneralConstraints) {
-    fail("at most " + std::to_string(kMaxGeneralConstraints) + " general constraint rows");
+    fail("ng = " + std::to_string(ng()) + " general constraint rows, at most " +
+         std::to_string(kMaxGeneralConstraints));
   }
   if ((Cg.rows() != 0 || Cg.cols() != 0) && Cg.cols() != n) fail("Cg must be ng x nx");
   if (Dg.rows() != ng() || (ng() > 0 && Dg.cols() != m)) fail("Dg must be ng x nu");

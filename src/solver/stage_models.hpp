@@ -11,7 +11,8 @@
 namespace mpcue::solver::detail {
 
 // Compile-time sizes for the MCA shapes, Eigen::Dynamic (with the fixed capacities kMaxStates /
-// kMaxInputs) for everything else.
+// kMaxInputs) for everything else. Every shape has capacity kMaxGeneralConstraints for the
+// general rows.
 template <int NX, int NU>
 struct Blocks {
   static constexpr bool kFixed = NX != Eigen::Dynamic && NU != Eigen::Dynamic;
@@ -55,11 +56,15 @@ class StageModels {
 
   StageModels() = default;
   StageModels(const LqProblemData& d, int horizon) {
+    // Built in place: a Model of the generic core has the full capacities (about 35 KiB),
+    // too much for a temporary on the stack.
     if (d.time_varying()) {
-      for (const LqStageModel& sm : d.stage_models) models_.push_back(make(sm));
+      models_.resize(d.stage_models.size());
+      for (std::size_t i = 0; i < models_.size(); ++i) fill(d.stage_models[i], models_[i]);
       model_of_ = d.stage_model;
     } else {
-      models_.push_back(make({d.A, d.B, d.Q, d.S, d.R}));
+      models_.resize(1);
+      fill({d.A, d.B, d.Q, d.S, d.R}, models_[0]);
       model_of_.assign(static_cast<std::size_t>(horizon), 0);
     }
   }
@@ -94,9 +99,8 @@ class StageModels {
   }
 
  private:
-  static Model make(const LqStageModel& sm) {
+  static void fill(const LqStageModel& sm, Model& m) {
     const auto nx = sm.A.rows(), nu = sm.B.cols();
-    Model m;
     m.A = sm.A;
     m.Q = sm.Q;
     m.B = sm.B;
@@ -114,7 +118,6 @@ class StageModels {
     m.Hcost.topRightCorner(nu, nx) = sm.S.transpose();
     m.Hcost.bottomLeftCorner(nx, nu) = sm.S;
     m.Hcost.bottomRightCorner(nx, nx) = sm.Q;
-    return m;
   }
 
   std::vector<Model> models_;

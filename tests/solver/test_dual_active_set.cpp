@@ -14,8 +14,8 @@
 #include "kkt_check.hpp"
 #include "mpcue/solver/qp_solver.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
+#include "no_allocation.hpp"
 #include "random_qp.hpp"
-#include "support/allocation_counter.hpp"
 
 namespace mpcue::solver {
 namespace {
@@ -139,19 +139,10 @@ TEST(DualActiveSet, SolveDoesNotAllocate) {
   std::mt19937 rng(44);
   for (BoundMix mix : {BoundMix::kNone, BoundMix::kMixed, BoundMix::kGeneral}) {
     const QpDump qp = make_random_qp(rng, {8, 2, 60, mix});
-    Settings s = active_set();
-    s.warm_start = true;
-    s.time_limit_s = 10.0;  // the clock path too
-    QpSolver solver(qp.data, qp.horizon, s);
-    Solution sol = make_solution(qp.data, qp.horizon);
-    const long before = mpcue::test_support::allocations();
-    const Status cold = solver.solve(qp.x0, qp.stage, sol);
-    solver.shift_warm_start();
-    const Status warm = solver.solve(qp.x0, qp.stage, sol);
-    const long after = mpcue::test_support::allocations();
-    EXPECT_EQ(cold, Status::kSolved);
-    EXPECT_EQ(warm, Status::kSolved);
-    EXPECT_EQ(after - before, 0) << "allocations in solve() for mix " << testing::to_string(mix);
+    const testing::SolveAllocations r = testing::allocations_in_solve(qp, active_set());
+    EXPECT_EQ(r.cold, Status::kSolved);
+    EXPECT_EQ(r.warm, Status::kSolved);
+    EXPECT_EQ(r.allocations, 0) << "allocations in solve() for mix " << testing::to_string(mix);
   }
 }
 

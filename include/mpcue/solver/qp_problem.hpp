@@ -16,10 +16,12 @@
 
 namespace mpcue::solver {
 
-/// Capacities of the fixed-size blocks the solver works with (stack-allocated Eigen matrices).
-inline constexpr int kMaxStates = 12;
-inline constexpr int kMaxInputs = 4;
-inline constexpr int kMaxGeneralConstraints = 6;
+/// Capacities of the fixed-capacity blocks of the solver's generic core (Eigen matrices of
+/// run-time size within these maxima): sized for the coupled hexapod QP (24 states, 6 inputs,
+/// 12 general rows per stage: docs/solver.md); larger problems are refused at set-up.
+inline constexpr int kMaxStates = 24;
+inline constexpr int kMaxInputs = 6;
+inline constexpr int kMaxGeneralConstraints = 12;
 
 /// The dynamics and stage cost of one stage when they vary over the horizon (move blocking with
 /// stages of unequal length: each length has its own discretisation and cost weight). Sizes as
