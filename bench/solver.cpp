@@ -14,8 +14,8 @@
 // Cost: perceived signals track the vehicle's, washout on the platform states, effort.
 //
 // BM_RiccatiQpAxis/shape/N/warm/method: one subsystem; BM_RiccatiQpTick/N/method: all four per
-// tick (the product's control tick, warm). method: 1 dual active set, 2 interior point
-// (solver::Method).
+// tick (the product's control tick, warm); BM_CoupledQp/N/warm/method: the coupled hexapod QP's
+// size. method: 1 dual active set, 2 interior point (solver::Method).
 
 #include <benchmark/benchmark.h>
 
@@ -23,8 +23,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <numbers>
+#include <random>
 #include <vector>
 
+#include "../tests/solver/random_qp.hpp"
 #include "mpcue/solver/qp_solver.hpp"
 
 namespace {
@@ -329,6 +331,50 @@ void BM_RiccatiQpTick(benchmark::State& state) {
 BENCHMARK(BM_RiccatiQpTick)
     ->ArgNames({"N", "method"})
     ->ArgsProduct({{20, 50, 100, 200},
+                   {static_cast<long>(Method::kDualActiveSet),
+                    static_cast<long>(Method::kInteriorPoint)}})
+    ->Unit(benchmark::kMicrosecond);
+
+// The coupled hexapod QP's size (24 states, 6 inputs, 12 general rows per stage: the solver's
+// capacities, the generic core), the random coupled QP of the solver tests
+// (tests/solver/random_qp.hpp, make_coupled_qp). warm = 0: the same QP solved cold each time;
+// warm = 1: its linear terms scaled by 1 + 0.05 sin(0.1 i) at solve i (a next tick's change),
+// warm-started from the previous solve. Reports the working-set changes / Newton steps.
+void BM_CoupledQp(benchmark::State& state) {
+  const int N = static_cast<int>(state.range(0));
+  const bool warm = state.range(1) != 0;
+  const auto method = static_cast<Method>(state.range(2));
+  std::mt19937 rng(1414);
+  const QpDump qp = mpcue::solver::testing::make_coupled_qp(rng, N);
+  StageData stage = qp.stage;
+  Settings s;
+  s.method = method;
+  s.warm_start = warm;
+  QpSolver solver(qp.data, N, s);
+  Solution sol = make_solution(qp.data, N);
+  long i = 0, iterations = 0, failures = 0;
+  for (auto _ : state) {
+    if (warm) {
+      const double scale = 1.0 + 0.05 * std::sin(0.1 * static_cast<double>(i));
+      for (int k = 0; k < N; ++k) {
+        stage.q[k] = scale * qp.stage.q[k];
+        stage.r[k] = scale * qp.stage.r[k];
+      }
+      stage.p = scale * qp.stage.p;
+    }
+    failures += solver.solve(qp.x0, stage, sol) != Status::kSolved;
+    iterations += solver.info().iterations;
+    ++i;
+    benchmark::DoNotOptimize(sol.u[0].data());
+  }
+  state.counters["qp_iterations"] = static_cast<double>(iterations) / static_cast<double>(i);
+  state.counters["failures"] = static_cast<double>(failures);
+}
+
+BENCHMARK(BM_CoupledQp)
+    ->ArgNames({"N", "warm", "method"})
+    ->ArgsProduct({{10, 20},
+                   {0, 1},
                    {static_cast<long>(Method::kDualActiveSet),
                     static_cast<long>(Method::kInteriorPoint)}})
     ->Unit(benchmark::kMicrosecond);
