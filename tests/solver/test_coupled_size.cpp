@@ -88,7 +88,10 @@ TEST(SolverCoupledSize, BothMethodsMatchOctaveAtTheCapacities) {
         << qp.name << " after " << ipm.info().iterations << " iterations";
     for (const Solution* sol : {&a, &b}) {
       const auto kkt = testing::check_kkt(qp, *sol);
-      EXPECT_LT(kkt.stationarity, 1e-8 * std::max(kkt.gradient_scale, 1.0)) << qp.name;
+      // The interior point's answer may be its best iterate, accepted within acceptable_factor
+      // (1e3) of tol_dual (1e-9); the active set's is exact.
+      const double stationarity = sol == &a ? 1e-8 : 1e-6;
+      EXPECT_LT(kkt.stationarity, stationarity * std::max(kkt.gradient_scale, 1.0)) << qp.name;
       EXPECT_LT(kkt.bound_violation, 1e-8) << qp.name;
       EXPECT_LT(kkt.dynamics, 1e-10) << qp.name;
       EXPECT_GE(kkt.min_multiplier, 0.0) << qp.name;
