@@ -215,6 +215,11 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
     std::string line;
     for (int row = 0; row <= 1101 && std::getline(in, line); ++row) out << line << "\n";
   }
+  // The uniform 1 s horizon (20 stages of 50 ms): Octave's qp took over 10 minutes for the
+  // 4000 QPs of the default 3 s non-uniform horizon on double-s, too long for the suite; those
+  // are checked on a sample (MpcBlocking.NonUniformQpAgreesWithOctave).
+  const fs::path config = lap_dir / "uniform.toml";
+  std::ofstream(config) << "[mpc]\nhorizon_time = 1.0\nblock_time = 0.05\nprediction = \"decay\"\n";
   struct Drive {
     std::string name, input;
   };
@@ -224,8 +229,8 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
     const fs::path out = fresh_dir("exact_out_" + drive.name);
     const fs::path dumps = fresh_dir("exact_qps_" + drive.name);
     const Outcome o = run("run --no-plots -q " + drive.input +
-                          " --algorithm mpc --preprocess side-slip --dump-qp " + dumps.string() +
-                          " --dump-every 1 --out " + out.string());
+                          " --algorithm mpc --preprocess side-slip --config " + config.string() +
+                          " --dump-qp " + dumps.string() + " --dump-every 1 --out " + out.string());
     ASSERT_EQ(o.exit_code, 0) << o.output;
     const fs::path dir = dumps / "mpc-side-slip";
     std::vector<fs::path> files;
