@@ -62,6 +62,13 @@ bool close(double a, double b, double scale) {
   return std::abs(a - b) <= 1e-6 * std::max(scale, 1e-3);
 }
 
+// The TORCS lap with the decay guess (golden/torcs-lap-mpc/decay.toml says why).
+constexpr const char* kTorcsLapWithDecay =
+    "--input " MPCUE_DATA_DIR
+    "/torcs_forza_berniw_100hz.csv"
+    " --algorithm mpc --preprocess side-slip"
+    " --config " MPCUE_TEST_DATA_DIR "/golden/torcs-lap-mpc/decay.toml";
+
 struct Case {
   const char* name;
   int step;  // every step-th row was recorded
@@ -127,9 +134,7 @@ INSTANTIATE_TEST_SUITE_P(
              "--scenario double-s --algorithm washout --preprocess side-slip"},
         Case{"double-s-mpc-dim-hexapod", 5,
              "--scenario double-s --algorithm mpc --preprocess side-slip --platform dim-hexapod"},
-        Case{"torcs-lap-mpc", 50,
-             "--input " MPCUE_DATA_DIR
-             "/torcs_forza_berniw_100hz.csv --algorithm mpc --preprocess side-slip"}),
+        Case{"torcs-lap-mpc", 50, kTorcsLapWithDecay}),
     [](const ::testing::TestParamInfo<Case>& info) {
       std::string n = info.param.name;
       std::replace(n.begin(), n.end(), '-', '_');

@@ -27,4 +27,4 @@ record double-s-washout 5 --scenario double-s --algorithm washout --preprocess s
 record double-s-mpc-dim-hexapod 5 --scenario double-s --algorithm mpc --preprocess side-slip \
   --platform dim-hexapod
 record torcs-lap-mpc 50 --input data/torcs_forza_berniw_100hz.csv --algorithm mpc \
-  --preprocess side-slip
+  --preprocess side-slip --config "$here/torcs-lap-mpc/decay.toml"
