@@ -6,10 +6,13 @@
 #include <benchmark/benchmark.h>
 
 #include <algorithm>
+#include <array>
 #include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <optional>
+#include <string>
 #include <vector>
 
 #include "mpcue/cueing/classical_washout.hpp"
@@ -41,19 +44,23 @@ const std::vector<mpcue::VehicleSample>& drive() {
   return samples;
 }
 
-// Runs the MPC tick with `p` over `samples`, kPasses times, warm or cold.
+// Runs the MPC tick with `p` over `samples`, kPasses times, warm or cold, on a platform preset
+// (a hexapod's legs given to the MPC: p.workspace decides whether it plans inside them).
 void run_mpc_ticks(benchmark::State& state, const std::vector<mpcue::VehicleSample>& samples,
-                   const mpcue::MpcParameters& p, bool cold) {
+                   const mpcue::MpcParameters& p, bool cold,
+                   const std::string& platform = "generic-mid") {
   if (samples.empty()) {
     state.SkipWithError("drive not available");
     return;
   }
-  auto algorithm =
-      std::make_unique<mpcue::MpcCueing>(p, mpcue::platform_preset("generic-mid"), kDt);
+  std::optional<mpcue::HexapodGeometry> hexapod;
+  if (platform != "generic-mid") hexapod = mpcue::hexapod_preset(platform);
+  auto algorithm = std::make_unique<mpcue::MpcCueing>(p, mpcue::platform_preset(platform), kDt,
+                                                      hexapod ? &*hexapod : nullptr);
   mpcue::MpcCueing* mpc = algorithm.get();
   mpc->set_warm_start(!cold);
   mpcue::MotionCueingChain chain(mpcue::InputLimits{}, mpcue::PreprocessingParameters::side_slip(),
-                                 std::move(algorithm), mpcue::platform_preset("generic-mid"), kDt);
+                                 std::move(algorithm), mpcue::platform_preset(platform), kDt);
   std::size_t k = 0;
   double iterations = 0.0;
   std::int64_t qps = 0;
@@ -152,6 +159,30 @@ BENCHMARK(BM_MpcTickBlocks)
 BENCHMARK(BM_MpcTickBlocks)
     ->ArgsProduct({{0, 1, 2, 3}, {1}})
     ->ArgNames({"nonuniform_s", "torcs"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kPasses* kTorcsTicks);
+
+// Leg constraints (docs/mpc.md, "Leg constraints"): state.range(0) the platform (0 generic-mid,
+// 1 generic-hexapod, 2 dim-hexapod), range(1) the workspace (0 the Cartesian box, 1 the legs),
+// range(2) the drive (0 double-s, 1 the TORCS lap), range(3) the preview (1: 1 s of uniform
+// 50 ms stages, 3: the default 3 s of 20 non-uniform stages). Warm.
+void BM_MpcTickLegs(benchmark::State& state) {
+  mpcue::MpcParameters p;
+  if (state.range(3) == 1) p.block_times.clear();
+  p.workspace = state.range(1) == 1 ? "legs" : "box";
+  static const std::array<const char*, 3> platforms{"generic-mid", "generic-hexapod",
+                                                    "dim-hexapod"};
+  run_mpc_ticks(state, state.range(2) == 0 ? drive() : torcs_lap(), p, false,
+                platforms[static_cast<std::size_t>(state.range(0))]);
+}
+BENCHMARK(BM_MpcTickLegs)
+    ->ArgsProduct({{0, 1, 2}, {0, 1}, {0}, {1, 3}})
+    ->ArgNames({"platform", "legs", "torcs", "preview_s"})
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kPasses* kDriveTicks);
+BENCHMARK(BM_MpcTickLegs)
+    ->ArgsProduct({{1, 2}, {0, 1}, {1}, {1, 3}})
+    ->ArgNames({"platform", "legs", "torcs", "preview_s"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kTorcsTicks);
 

@@ -49,11 +49,13 @@
 #include "mpcue/solver/qp_solver.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
 
-// cueing: input validation, pre-processing (eqs. 12-14), classical washout, the MPC, the chain
+// cueing: input validation, pre-processing (eqs. 12-14), classical washout, the MPC and its leg
+// constraints, the chain
 #include "mpcue/cueing/algorithm_factory.hpp"
 #include "mpcue/cueing/classical_washout.hpp"
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/input_validation.hpp"
+#include "mpcue/cueing/leg_constraints.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/cueing/mpc_model.hpp"

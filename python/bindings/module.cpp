@@ -122,10 +122,11 @@ class Chain {
     if (!preprocess.empty())
       config_.preprocessing.mode = preprocessing_mode_from_string(preprocess);
     description_ = resolve_platform_description(platform);
-    chain_ =
-        std::make_unique<MotionCueingChain>(config_.input_limits, config_.preprocessing,
-                                            make_algorithm(algorithm, config_, description_.limits),
-                                            description_.limits, config_.sample_time);
+    chain_ = std::make_unique<MotionCueingChain>(
+        config_.input_limits, config_.preprocessing,
+        make_algorithm(algorithm, config_, description_.limits,
+                       description_.hexapod ? &*description_.hexapod : nullptr),
+        description_.limits, config_.sample_time);
     output_ = std::make_unique<PlatformOutput>(description_.limits, description_.hexapod,
                                                config_.sample_time, PlatformStart::kCueing);
   }

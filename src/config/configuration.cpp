@@ -311,6 +311,9 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                  .warn_max = 0.2,
                  .warn_why = "gives away much of the workspace",
                  .unit = ""}});
+  b.push_back({"mpc", "workspace", &m.workspace,
+               "on a hexapod: \"legs\" (the plan keeps each leg inside its stroke and velocity "
+               "limit, linearised every tick) or \"box\" (the Cartesian limits only)"});
   b.push_back({"mpc", "solver", &m.solver,
                "QP method: \"auto\" (the dual active set unless its Gram matrix is too large), "
                "\"dual_active_set\" or \"interior_point\""});

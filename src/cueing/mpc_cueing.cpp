@@ -219,6 +219,8 @@ struct MpcCueing::Subsystem {
   int periods_since_shift = 0;                          // warm start: shift once per stage
   bool has_plan = false;
   bool solved_once = false;
+  // Where the position, velocity, angle and rate bounds sit in the state bounds (-1: none).
+  int bound_position = -1, bound_velocity = -1, bound_angle = -1, bound_rate = -1;
 };
 
 MpcSubsystemBounds mpc_subsystem_bounds(const MpcSubsystemModel& m, const PlatformLimits& limits,
@@ -261,8 +263,12 @@ MpcSubsystemBounds mpc_subsystem_bounds(const MpcSubsystemModel& m, const Platfo
   return out;
 }
 
-MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, double sample_time)
+MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, double sample_time,
+                     const HexapodGeometry* hexapod)
     : parameters_(p), sample_time_(sample_time) {
+  if (p.workspace != "legs" && p.workspace != "box")
+    throw std::invalid_argument("[mpc] workspace must be \"legs\" or \"box\" (got \"" +
+                                p.workspace + "\")");
   layout_ = mpc_stage_layout(p, sample_time);
   if (!(p.decay_time > 0.0)) throw std::invalid_argument("mpc: decay_time must be positive");
   // The track preview's live guess is this MPC's own `decay`.
@@ -412,6 +418,25 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
                                   "within 0..1e12, plausible <= 1e4)");
     const MpcSubsystemBounds bounds = mpc_subsystem_bounds(m, limits, p);
     sub.data.idxbx = bounds.idxbx;
+    MpcParameters unmargined = p;
+    unmargined.limit_margin = 0.0;
+    const MpcSubsystemBounds full = mpc_subsystem_bounds(m, limits, unmargined);
+    // The Cartesian room the legs' boxes are cut from, per axis, with and without the margin.
+    const auto room = [&](Axis axis, int bound, int& position_bound, int& rate_bound) {
+      const auto a = static_cast<int>(axis);
+      position_bound = bound;
+      rate_bound = bound + 1;
+      for (auto [limits_of, rooms] :
+           {std::pair{&bounds, &leg_room_}, std::pair{&full, &leg_room_full_}}) {
+        rooms->pose.lower[a] = limits_of->lbx(bound);
+        rooms->pose.upper[a] = limits_of->ubx(bound);
+        rooms->rate.lower[a] = limits_of->lbx(bound + 1);
+        rooms->rate.upper[a] = limits_of->ubx(bound + 1);
+      }
+    };
+    if (m.position >= 0) room(m.linear_axis, 0, sub.bound_position, sub.bound_velocity);
+    if (m.angle >= 0)
+      room(m.angular_axis, m.position >= 0 ? 2 : 0, sub.bound_angle, sub.bound_rate);
     sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
     sub.data.Dg = Eigen::MatrixXd::Zero(0, nu);
     try {
@@ -433,9 +458,6 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
         sub.stage.ubu[static_cast<std::size_t>(k)] = bounds.ubu;
       }
     }
-    MpcParameters unmargined = p;
-    unmargined.limit_margin = 0.0;
-    const MpcSubsystemBounds full = mpc_subsystem_bounds(m, limits, unmargined);
     const auto stage_count = static_cast<std::size_t>(N) + 1;
     sub.lbx_unmargined.assign(stage_count, full.lbx);
     sub.ubx_unmargined.assign(stage_count, full.ubx);
@@ -459,6 +481,24 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     subsystems_.push_back(std::move(sub));
   }
   reference_.assign(static_cast<std::size_t>(horizon) + 1, Eigen::Matrix<double, 6, 1>::Zero());
+  if (hexapod && p.workspace == "legs") {
+    legs_.emplace(*hexapod, p.limit_margin);
+    legs_full_.emplace(*hexapod, 0.0);
+    leg_at_.resize(static_cast<std::size_t>(N) + 1);
+    leg_rate_.assign(static_cast<std::size_t>(N) + 1, PoseVector::Zero());
+    // The new plan's stage end k is one control period later in the last plan (which started a
+    // period ago): in its stage leg_from_stage_[k], leg_from_time_[k] seconds after that
+    // stage's start (past the last stage's end for the final one: the last input continues).
+    leg_from_stage_.assign(static_cast<std::size_t>(N) + 1, N - 1);
+    leg_from_time_.assign(static_cast<std::size_t>(N) + 1, 0.0);
+    for (int k = 0; k <= N; ++k) {
+      const int later = start[static_cast<std::size_t>(k)] + 1;
+      const int from = later < horizon ? stage_of_period_[static_cast<std::size_t>(later)] : N - 1;
+      leg_from_stage_[static_cast<std::size_t>(k)] = from;
+      leg_from_time_[static_cast<std::size_t>(k)] =
+          (later - start[static_cast<std::size_t>(from)]) * sample_time;
+    }
+  }
   reset();
 }
 
@@ -519,6 +559,11 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   const int N = layout_.stages;
   PlatformCommand cmd;
   ++counters_.ticks;
+  if (legs_) {
+    linearise_legs();
+    write_leg_bounds(*legs_, leg_room_, false);
+  }
+  bool legs_unmargined_written = false;
 
   for (std::size_t si = 0; si < subsystems_.size(); ++si) {
     Subsystem& s = subsystems_[si];
@@ -579,6 +624,12 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     for (auto [lower, upper] :
          {std::pair{&s.lbx_unmargined, &s.ubx_unmargined}, std::pair{&s.lbx_none, &s.ubx_none}}) {
       if (status != solver::Status::kInfeasible) break;
+      // On a hexapod the platform's limits are the legs' strokes, linearised as the margined
+      // ones were (once a tick, for every subsystem still to solve).
+      if (legs_ && !legs_unmargined_written && lower == &s.lbx_unmargined) {
+        write_leg_bounds(*legs_full_, leg_room_full_, true);
+        legs_unmargined_written = true;
+      }
       s.stage.lbx.swap(*lower);
       s.stage.ubx.swap(*upper);
       status = s.qp->solve(s.x, s.stage, s.solution);
@@ -623,9 +674,86 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     s.x_next.noalias() += m.Bd * s.u;
     s.x = s.x_next;
   }
+  if (legs_) measure_leg_linearisation();
   last_.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return cmd;
+}
+
+void MpcCueing::linearise_legs() noexcept {
+  for (int k = 1; k <= layout_.stages; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    // The pose and its rates the last plan predicts for this stage end: its piecewise-constant
+    // accelerations integrated exactly from its stage end before (the current state held when
+    // a subsystem has no plan solved last tick).
+    PoseVector pose = PoseVector::Zero();
+    PoseVector& rate = leg_rate_[ku];
+    const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
+    const double t = leg_from_time_[ku];
+    for (const Subsystem& s : subsystems_) {
+      const MpcSubsystemModel& m = s.model;
+      const bool planned = s.has_plan && s.plan_offset == 0;
+      const Eigen::VectorXd& x = planned ? s.solution.x[from] : s.x;
+      const auto predict = [&](Axis axis, int position, int velocity, int input) {
+        const auto a = static_cast<int>(axis);
+        const double acceleration = planned ? s.solution.u[from](input) : 0.0;
+        const double dt = planned ? t : 0.0;
+        pose[a] = x(position) + x(velocity) * dt + 0.5 * acceleration * dt * dt;
+        rate[a] = planned ? x(velocity) + acceleration * dt : 0.0;
+      };
+      if (m.position >= 0) predict(m.linear_axis, m.position, m.velocity, m.linear_input);
+      if (m.angle >= 0) predict(m.angular_axis, m.angle, m.rate, m.angular_input);
+    }
+    legs_->linearise(pose, leg_room_.pose, leg_at_[ku]);
+  }
+}
+
+void MpcCueing::write_leg_bounds(const LegConstraints& legs, const LegRoom& room,
+                                 bool unmargined) noexcept {
+  for (int k = 1; k <= layout_.stages; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    const PoseBox poses = legs.pose_box(leg_at_[ku], room.pose);
+    const PoseBox rates = legs.rate_box(leg_at_[ku], leg_rate_[ku], room.rate);
+    for (Subsystem& s : subsystems_) {
+      const MpcSubsystemModel& m = s.model;
+      Eigen::VectorXd& lower = unmargined ? s.lbx_unmargined[ku] : s.stage.lbx[ku];
+      Eigen::VectorXd& upper = unmargined ? s.ubx_unmargined[ku] : s.stage.ubx[ku];
+      if (m.position >= 0) {
+        const auto a = static_cast<int>(m.linear_axis);
+        lower(s.bound_position) = poses.lower[a];
+        upper(s.bound_position) = poses.upper[a];
+        lower(s.bound_velocity) = rates.lower[a];
+        upper(s.bound_velocity) = rates.upper[a];
+      }
+      if (m.angle >= 0) {
+        const auto a = static_cast<int>(m.angular_axis);
+        lower(s.bound_angle) = poses.lower[a];
+        upper(s.bound_angle) = poses.upper[a];
+        lower(s.bound_rate) = rates.lower[a];
+        upper(s.bound_rate) = rates.upper[a];
+      }
+    }
+  }
+}
+
+void MpcCueing::measure_leg_linearisation() noexcept {
+  for (const Subsystem& s : subsystems_)
+    if (last_.status[static_cast<std::size_t>(s.model.kind)] != solver::Status::kSolved) return;
+  MpcCounters::LegLinearisation& e = counters_.leg_linearisation;
+  for (int k = 1; k <= layout_.stages; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    PoseVector pose = PoseVector::Zero();
+    for (const Subsystem& s : subsystems_) {
+      const MpcSubsystemModel& m = s.model;
+      if (m.position >= 0) pose[static_cast<int>(m.linear_axis)] = s.solution.x[ku](m.position);
+      if (m.angle >= 0) pose[static_cast<int>(m.angular_axis)] = s.solution.x[ku](m.angle);
+    }
+    const LegVector error =
+        legs_->predicted_lengths(leg_at_[ku], pose) - legs_->kinematics().leg_lengths(pose);
+    e.squared_sum += error.squaredNorm();
+    e.samples += kLegs;
+    e.max = std::max(e.max, error.cwiseAbs().maxCoeff());
+  }
 }
 
 void MpcCueing::track_actual(const PlatformCommand& command) noexcept {

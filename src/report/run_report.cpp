@@ -116,6 +116,16 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
                         .horizon_periods},
         {"prediction", std::string(to_string(run.settings.config.mpc.prediction))},
         {"method", run.settings.config.mpc.solver}};
+    // What the plan stayed inside: a hexapod's linearised legs, or the Cartesian box.
+    const bool legs = run.settings.hexapod && run.settings.config.mpc.workspace == "legs";
+    j["solver"]["workspace"] = legs ? "legs" : "box";
+    if (legs) {
+      const MpcCounters::LegLinearisation& e = sr.counters.leg_linearisation;
+      j["solver"]["leg_linearisation_error_m"] = {
+          {"rms", e.samples > 0 ? std::sqrt(e.squared_sum / static_cast<double>(e.samples)) : 0.0},
+          {"max", e.max},
+          {"samples", e.samples}};
+    }
   }
   if (m.bound) j["bound"] = detail::bound_object(*m.bound, true);
   return j.dump(2) + "\n";

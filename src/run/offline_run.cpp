@@ -35,8 +35,9 @@ bool inside(const HexapodGeometry& g, const LegStates& legs) {
 
 std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
                                                 const RunConfiguration& config,
-                                                const PlatformLimits& platform) {
-  return make_algorithm(name, config.washout, config.mpc, platform, config.sample_time);
+                                                const PlatformLimits& platform,
+                                                const HexapodGeometry* hexapod) {
+  return make_algorithm(name, config.washout, config.mpc, platform, config.sample_time, hexapod);
 }
 
 namespace {
@@ -70,7 +71,8 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
                       const RunProgress* progress) {
   const RunConfiguration& cfg = settings.config;
   MotionCueingChain chain(cfg.input_limits, cfg.preprocessing,
-                          make_algorithm(settings.algorithm, cfg, settings.platform),
+                          make_algorithm(settings.algorithm, cfg, settings.platform,
+                                         settings.hexapod ? &*settings.hexapod : nullptr),
                           settings.platform, cfg.sample_time);
   // Solver statistics and QP dumps of an algorithm that solves QPs (the MPC).
   const SolverDiagnostics* mpc = chain.algorithm().solver_diagnostics();

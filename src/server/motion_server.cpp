@@ -15,8 +15,9 @@ MotionServer::MotionServer(const RunConfiguration& config, const std::string& al
     : adapter_(make_telemetry_adapter(settings.format)),
       settings_(settings),
       chain_(config.input_limits, config.preprocessing,
-             make_algorithm(algorithm, config, platform.limits), platform.limits,
-             config.sample_time),
+             make_algorithm(algorithm, config, platform.limits,
+                            platform.hexapod ? &*platform.hexapod : nullptr),
+             platform.limits, config.sample_time),
       platform_(platform.limits, platform.hexapod, config.sample_time),
       pause_(settings.pause_after, config.sample_time) {
   if (!(std::isfinite(settings.input_timeout) && settings.input_timeout > 0.0))

@@ -222,22 +222,42 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
   std::ofstream(config) << "[mpc]\nhorizon_time = 1.0\nblock_time = 0.05\nprediction = \"decay\"\n";
   struct Drive {
     std::string name, input;
+    int every;
+    std::size_t min_qps;
   };
-  const Drive drives[] = {{"double-s", "--scenario double-s"},
-                          {"torcs", "--input " + lap.string()}};
+  // Also the QPs of the MPC planning inside dim-hexapod's legs (the leg boxes are their stage
+  // bounds, docs/mpc.md "Leg constraints"), every 5th tick.
+  const Drive drives[] = {{"double-s", "--scenario double-s", 1, 4000},
+                          {"torcs", "--input " + lap.string(), 1, 4000},
+                          {"dim-hexapod", "--scenario double-s --platform dim-hexapod", 5, 790}};
   for (const Drive& drive : drives) {
     const fs::path out = fresh_dir("exact_out_" + drive.name);
     const fs::path dumps = fresh_dir("exact_qps_" + drive.name);
     const Outcome o = run("run --no-plots -q " + drive.input +
                           " --algorithm mpc --preprocess side-slip --config " + config.string() +
-                          " --dump-qp " + dumps.string() + " --dump-every 1 --out " + out.string());
+                          " --dump-qp " + dumps.string() + " --dump-every " +
+                          std::to_string(drive.every) + " --out " + out.string());
     ASSERT_EQ(o.exit_code, 0) << o.output;
     const fs::path dir = dumps / "mpc-side-slip";
     std::vector<fs::path> files;
-    for (const auto& e : fs::directory_iterator(dir))
-      if (e.path().extension() == ".qp" && e.path().filename().string().rfind("tick", 0) == 0)
-        files.push_back(e.path());
-    ASSERT_GE(files.size(), 4u * 1000u) << drive.name;
+    // A QP solved again with relaxed bounds (metrics.json solver.relaxed_solves) is dumped with
+    // the bounds it could not meet: left out, and counted against the run's own count.
+    std::size_t relaxed = 0;
+    for (const auto& e : fs::directory_iterator(dir)) {
+      if (e.path().extension() != ".qp" || e.path().filename().string().rfind("tick", 0) != 0)
+        continue;
+      const mpcue::solver::QpDump d = mpcue::solver::read_qp_dump_file(e.path().string());
+      if (d.solution && mpcue::solver::testing::check_kkt(d, *d.solution).bound_violation > 1e-8) {
+        ++relaxed;
+        fs::remove(e.path());
+        continue;
+      }
+      files.push_back(e.path());
+    }
+    EXPECT_LE(relaxed,
+              read_json(out / "metrics.json")["solver"]["relaxed_solves"].get<std::size_t>())
+        << drive.name;
+    ASSERT_GE(files.size(), drive.min_qps) << drive.name;
     const mpcue::test_support::OracleRun oracle = mpcue::test_support::run_octave_oracle(dir);
     if (oracle.outcome == mpcue::test_support::OracleRun::Outcome::kUnavailable)
       GTEST_SKIP() << "oracle unavailable (python3 numpy/scipy + octave): " << oracle.log;

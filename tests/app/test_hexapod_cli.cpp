@@ -100,22 +100,29 @@ TEST_P(HexapodRun, TorcsLogWithLegsInsideTheActuatorLimits) {
 
 INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod", "dim-hexapod"));
 
-// The MPC on dim-hexapod over double-s, run once for the tests that read it (empty on failure).
+// The MPC over double-s on a hexapod, planning inside the legs ("legs", the default) or inside
+// the Cartesian box only ("box"), into DIR/out (empty on failure).
+fs::path mpc_double_s(const std::string& platform, const std::string& workspace,
+                      const std::string& input = "--scenario double-s") {
+  const fs::path dir = fresh_dir("mpc_" + platform + "_" + workspace);
+  fs::create_directories(dir);
+  const fs::path config = dir / "workspace.toml";
+  std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\n";
+  const Outcome o =
+      run("run --no-plots " + input + " --algorithm mpc --preprocess side-slip --platform " +
+          platform + " --quiet --config " + config.string() + " --out " + (dir / "out").string());
+  EXPECT_EQ(o.exit_code, 0) << o.output;
+  return o.exit_code == 0 ? dir / "out" : fs::path();
+}
+
+// The MPC on dim-hexapod in the Cartesian box, run once for the tests that read it.
 const fs::path& mpc_on_dim_hexapod() {
-  static const fs::path out = [] {
-    const fs::path dir = fresh_dir("mpc_dim");
-    const Outcome o =
-        run("run --no-plots --scenario double-s --algorithm mpc --preprocess side-slip --platform "
-            "dim-hexapod --quiet --out " +
-            dir.string());
-    EXPECT_EQ(o.exit_code, 0) << o.output;
-    return o.exit_code == 0 ? dir : fs::path();
-  }();
+  static const fs::path out = mpc_double_s("dim-hexapod", "box");
   return out;
 }
 
 TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
-  // The MPC uses the whole Cartesian box, whose combined corners need legs beyond their strokes
+  // In the Cartesian box the MPC's combined corners need legs beyond their strokes
   // (docs/platform.md, workspace): the envelope must intervene, and every leg stay inside.
   const fs::path& out = mpc_on_dim_hexapod();
   ASSERT_FALSE(out.empty());
@@ -128,6 +135,58 @@ TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
   double limited = 0;
   for (double v : cols.at("actuator_limited")) limited += v;
   EXPECT_EQ(limited, m["actuators"]["limit_hits"].get<double>());
+}
+
+// Issue 14: the MPC that plans inside the legs (linearised every tick, docs/mpc.md "Leg
+// constraints") against the one that plans in the Cartesian box, on the same hexapod and drive:
+// the envelope (which the box MPC needs on most ticks) alters at most 1 % of the ticks, no leg
+// leaves its stroke, no QP falls back, the linearised legs are within 1 mm RMS of the true ones
+// over the horizon, and the tracking of f_x and f_y is better (ω_z is not, on dim-hexapod:
+// docs/mpc.md).
+class MpcLegs : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(MpcLegs, OnDoubleSTheEnvelopeRarelyActsAndTheForcesTrackBetter) {
+  const fs::path legs = mpc_double_s(GetParam(), "legs");
+  const fs::path box = mpc_double_s(GetParam(), "box");
+  ASSERT_FALSE(legs.empty());
+  ASSERT_FALSE(box.empty());
+  const auto cols = read_csv(legs / "trajectory.csv");
+  expect_legs_inside(cols, GetParam());
+  const nlohmann::json m = read_json(legs / "metrics.json");
+  const nlohmann::json b = read_json(box / "metrics.json");
+  const auto ticks = static_cast<double>(cols.at("t").size());
+  double limited = 0;
+  for (double v : cols.at("actuator_limited")) limited += v;
+  EXPECT_LE(limited, 0.01 * ticks);
+  EXPECT_GT(b["actuators"]["limit_hits"].get<double>(), 0.3 * ticks);  // what the legs remove
+  EXPECT_EQ(m["actuators"]["violations"], 0);
+  EXPECT_EQ(m["solver"]["fallbacks"], 0);
+  EXPECT_EQ(m["solver"]["workspace"], "legs");
+  EXPECT_EQ(b["solver"]["workspace"], "box");
+  EXPECT_FALSE(b["solver"].contains("leg_linearisation_error_m"));
+  const nlohmann::json& e = m["solver"]["leg_linearisation_error_m"];
+  EXPECT_GT(e["samples"].get<double>(), 6 * ticks);
+  EXPECT_LT(e["rms"].get<double>(), 1e-3);
+  EXPECT_GT(e["rms"].get<double>(), 0.0);  // measured, not a placeholder
+  for (const char* c : {"f_x", "f_y"})
+    EXPECT_LT(m["channels"][c]["reference_rmse"].get<double>(),
+              0.97 * b["channels"][c]["reference_rmse"].get<double>())
+        << c;
+}
+
+INSTANTIATE_TEST_SUITE_P(Presets, MpcLegs, ::testing::Values("generic-hexapod", "dim-hexapod"));
+
+TEST(HexapodCli, MpcPlansInsideTheLegsOnTheTorcsLap) {
+  const fs::path log = fs::path(MPCUE_DATA_DIR) / "torcs_forza_berniw_100hz.csv";
+  const fs::path out = mpc_double_s("dim-hexapod", "legs", "--input " + log.string());
+  ASSERT_FALSE(out.empty());
+  const auto cols = read_csv(out / "trajectory.csv");
+  expect_legs_inside(cols, "dim-hexapod");
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_LE(m["actuators"]["limit_hits"].get<double>(),
+            0.01 * static_cast<double>(cols.at("t").size()));
+  EXPECT_EQ(m["solver"]["fallbacks"], 0);
+  EXPECT_LT(m["solver"]["leg_linearisation_error_m"]["rms"].get<double>(), 1e-3);
 }
 
 TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {

@@ -17,11 +17,10 @@ namespace mpcue {
 [[nodiscard]] std::vector<std::string> algorithm_names();
 
 /// The algorithm called `name`, running every `sample_time` seconds: "washout" uses `washout`,
-/// "mpc" uses `mpc` and the platform's limits. Throws std::invalid_argument for an unknown name.
-[[nodiscard]] std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
-                                                              const WashoutParameters& washout,
-                                                              const MpcParameters& mpc,
-                                                              const PlatformLimits& platform,
-                                                              double sample_time);
+/// "mpc" uses `mpc`, the platform's limits and, when given, the hexapod's legs (MpcParameters::
+/// workspace). Throws std::invalid_argument for an unknown name.
+[[nodiscard]] std::unique_ptr<CueingAlgorithm> make_algorithm(
+    const std::string& name, const WashoutParameters& washout, const MpcParameters& mpc,
+    const PlatformLimits& platform, double sample_time, const HexapodGeometry* hexapod = nullptr);
 
 }  // namespace mpcue

@@ -8,11 +8,13 @@
 
 #include <array>
 #include <cstdint>
+#include <optional>
 #include <span>
 #include <string_view>
 #include <vector>
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
+#include "mpcue/cueing/leg_constraints.hpp"
 #include "mpcue/cueing/mpc_model.hpp"
 #include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/cueing/track_preview.hpp"
@@ -114,8 +116,14 @@ struct MpcParameters {
   /// Roll and pitch rates are kept below this (tilt-rate perception threshold, 3 deg/s).
   double max_tilt_rate = 0.0523598776;
   /// The constraints use the platform limits shrunk by this share (room for rounding, so the
-  /// final limiter never has to act on a solved plan).
+  /// final limiter never has to act on a solved plan); on a hexapod also each leg's stroke
+  /// (from its neutral length to either end) and velocity limit.
   double limit_margin = 0.02;
+  /// What the plan must stay inside on a hexapod: "legs" (each leg's stroke and velocity limit,
+  /// linearised about the last plan every tick, inside the Cartesian limits: docs/mpc.md, "Leg
+  /// constraints") or "box" (the Cartesian limits only; the actuator envelope then holds the
+  /// legs). Platforms without legs always plan inside the box.
+  std::string workspace = "legs";
   /// Interior point: Newton steps per QP.
   /// 50, not 30: with 2 correctors a QP of a corpus training drive still needed 32 (docs/mpc.md,
   /// "Tuned on the corpus"); the worst tick stays ~50 x 4 QPs x 10 us, far inside 10 ms.
@@ -173,8 +181,10 @@ struct MpcSubsystemBounds {
 
 class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
  public:
-  /// Set-up (allocates, throws std::invalid_argument on invalid parameters).
-  MpcCueing(const MpcParameters& parameters, const PlatformLimits& limits, double sample_time);
+  /// Set-up (allocates, throws std::invalid_argument on invalid parameters). With a hexapod and
+  /// `workspace = "legs"`, the plan also keeps its legs inside their strokes (LegConstraints).
+  MpcCueing(const MpcParameters& parameters, const PlatformLimits& limits, double sample_time,
+            const HexapodGeometry* hexapod = nullptr);
   ~MpcCueing() override;
   MpcCueing(const MpcCueing&) = delete;
   MpcCueing& operator=(const MpcCueing&) = delete;
@@ -209,6 +219,8 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   /// Stages of each QP and control periods per stage (from horizon_time and block_time).
   [[nodiscard]] int stages() const noexcept { return layout_.stages; }
   [[nodiscard]] const MpcStageLayout& layout() const noexcept { return layout_; }
+  /// The plan keeps a hexapod's legs inside their strokes (a hexapod and workspace = "legs").
+  [[nodiscard]] bool plans_legs() const noexcept { return legs_.has_value(); }
 
   using QpView = MpcQpView;
   [[nodiscard]] QpView last_qp(MpcSubsystemKind kind) const noexcept override;
@@ -216,6 +228,16 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
  private:
   struct Subsystem;
   void predict_reference(const CueingReference& now) noexcept;
+  /// Leg constraints: each stage's legs linearised about the pose the last plan predicts there;
+  /// the stage's pose and rate bounds from them (the margined ones into the QPs' stage data,
+  /// the unmargined ones into the retry's bounds); after the solves, the linearisation's error
+  /// at the new plan.
+  struct LegRoom {
+    PoseBox pose, rate;
+  };
+  void linearise_legs() noexcept;
+  void write_leg_bounds(const LegConstraints& legs, const LegRoom& room, bool unmargined) noexcept;
+  void measure_leg_linearisation() noexcept;
   MpcParameters parameters_;
   double sample_time_;
   MpcStageLayout layout_;
@@ -230,6 +252,15 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   std::vector<int> window_first_, window_last_, stage_of_period_;
   std::vector<double> stage_weight_, decay_factor_;
   bool uniform_ = true;  ///< all stages of block_periods (the warm start is shifted by a stage)
+  /// Leg constraints (a hexapod with workspace = "legs"): the legs, the Cartesian room the
+  /// boxes are cut from, each stage's linearisation (k = 0..stages), and
+  /// where in the last plan each new stage end falls (its stage and the time into it).
+  std::optional<LegConstraints> legs_, legs_full_;  // with limit_margin, without
+  LegRoom leg_room_, leg_room_full_;
+  std::vector<LegConstraints::Linearisation> leg_at_;
+  std::vector<PoseVector> leg_rate_;  // the predicted pose rates, per stage end
+  std::vector<int> leg_from_stage_;
+  std::vector<double> leg_from_time_;
   std::span<const CueingReference> preview_;
   MpcTickStatistics last_;
   MpcCounters counters_;

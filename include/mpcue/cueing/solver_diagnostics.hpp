@@ -30,6 +30,13 @@ struct MpcCounters {
   std::uint64_t relaxed_solves = 0;
   std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
   std::uint64_t time_limit_hits = 0;
+  /// Leg constraints (MpcCueing on a hexapod): the linearised leg lengths of each solved plan's
+  /// stage ends against their true lengths there (inverse kinematics), m.
+  struct LegLinearisation {
+    double squared_sum = 0.0;   ///< sum of squared errors over every leg and stage end
+    std::uint64_t samples = 0;  ///< legs x stage ends in squared_sum
+    double max = 0.0;           ///< largest |error|
+  } leg_linearisation;
 };
 
 /// The QP a subsystem solved last tick (for --dump-qp): its data, x0, stage data and solution.

@@ -20,9 +20,9 @@ namespace mpcue {
 
 /// make_algorithm (cueing/algorithm_factory.hpp) with the configuration's parameters and sample
 /// time. Throws std::invalid_argument for an unknown name.
-[[nodiscard]] std::unique_ptr<CueingAlgorithm> make_algorithm(const std::string& name,
-                                                              const RunConfiguration& config,
-                                                              const PlatformLimits& platform);
+[[nodiscard]] std::unique_ptr<CueingAlgorithm> make_algorithm(
+    const std::string& name, const RunConfiguration& config, const PlatformLimits& platform,
+    const HexapodGeometry* hexapod = nullptr);
 
 struct RunSettings {
   std::string algorithm = "washout";

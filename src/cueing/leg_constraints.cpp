@@ -1,0 +1,94 @@
+#include "mpcue/cueing/leg_constraints.hpp"
+
+#include <algorithm>
+#include <stdexcept>
+
+namespace mpcue {
+
+void shrink_into_leg_rows(const HexapodJacobian& jacobian, const LegVector& up,
+                          const LegVector& down, PoseVector& lo, PoseVector& hi) noexcept {
+  // One pass, each side by the least factor of its rows: shrinking a side never fills another
+  // row, so every row holds afterwards. (Water-filling, growing the sides a tight row leaves
+  // free, changed the tracking by under 0.1 % on double-s and the TORCS lap on both hexapods
+  // at 1.5x the cost: not worth it.)
+  PoseVector keep_hi = PoseVector::Ones(), keep_lo = PoseVector::Ones();
+  for (int i = 0; i < kLegs; ++i) {
+    // The corner that lengthens leg i most takes hi_j where J_ij > 0 and lo_j where J_ij < 0;
+    // the one that shortens it most the other sides. Both sums are >= 0.
+    double lengthen = 0.0, shorten = 0.0;
+    for (int j = 0; j < 6; ++j) {
+      const double a = jacobian(i, j);
+      lengthen += a > 0.0 ? a * hi[j] : a * lo[j];
+      shorten -= a > 0.0 ? a * lo[j] : a * hi[j];
+    }
+    if (lengthen > up[i]) {
+      const double f = std::max(0.0, up[i]) / lengthen;
+      for (int j = 0; j < 6; ++j) {
+        if (jacobian(i, j) > 0.0) keep_hi[j] = std::min(keep_hi[j], f);
+        if (jacobian(i, j) < 0.0) keep_lo[j] = std::min(keep_lo[j], f);
+      }
+    }
+    if (shorten > down[i]) {
+      const double f = std::max(0.0, down[i]) / shorten;
+      for (int j = 0; j < 6; ++j) {
+        if (jacobian(i, j) > 0.0) keep_lo[j] = std::min(keep_lo[j], f);
+        if (jacobian(i, j) < 0.0) keep_hi[j] = std::min(keep_hi[j], f);
+      }
+    }
+  }
+  hi = hi.cwiseProduct(keep_hi);
+  lo = lo.cwiseProduct(keep_lo);
+}
+
+LegConstraints::LegConstraints(const HexapodGeometry& geometry, double margin)
+    : kinematics_(geometry) {
+  if (!(margin >= 0.0 && margin < 0.5))
+    throw std::invalid_argument("mpc: the legs' margin (limit_margin) must be in [0, 0.5)");
+  const LegVector& neutral = kinematics_.neutral_lengths();
+  const double keep = 1.0 - margin;
+  for (int i = 0; i < kLegs; ++i) {
+    const ActuatorLimits& a = geometry.actuators[static_cast<std::size_t>(i)];
+    min_length_[i] = neutral[i] - keep * (neutral[i] - a.min_length);
+    max_length_[i] = neutral[i] + keep * (a.max_length - neutral[i]);
+    max_velocity_[i] = keep * a.max_velocity;
+  }
+}
+
+void LegConstraints::linearise(const PoseVector& predicted, const PoseBox& room,
+                               Linearisation& out) const noexcept {
+  // Not moved back inside a stroke it is outside of (the last plan was inside its own
+  // linearisation, which the true legs differ from at second order, or is past a stroke between
+  // two of its stage ends): the box about it then only lets that leg shorten, and it keeps
+  // the last plan itself feasible (a centre moved towards neutral cut it off: measured, one QP
+  // in ten infeasible on double-s).
+  out.centre = predicted.cwiseMax(room.lower).cwiseMin(room.upper);
+  out.lengths = kinematics_.leg_lengths(out.centre);
+  out.jacobian = kinematics_.jacobian(out.centre);
+}
+
+PoseBox LegConstraints::pose_box(const Linearisation& at, const PoseBox& room) const noexcept {
+  PoseVector lo = (room.lower - at.centre).cwiseMin(0.0);
+  PoseVector hi = (room.upper - at.centre).cwiseMax(0.0);
+  const LegVector up = (max_length_ - at.lengths).cwiseMax(0.0);
+  const LegVector down = (at.lengths - min_length_).cwiseMax(0.0);
+  shrink_into_leg_rows(at.jacobian, up, down, lo, hi);
+  return {at.centre + lo, at.centre + hi};
+}
+
+PoseBox LegConstraints::rate_box(const Linearisation& at, const PoseVector& predicted_rate,
+                                 const PoseBox& room) const noexcept {
+  const PoseVector r = predicted_rate.cwiseMax(room.lower).cwiseMin(room.upper);
+  const LegVector rates = at.jacobian * r;
+  PoseVector lo = room.lower - r, hi = room.upper - r;
+  const LegVector up = (max_velocity_ - rates).cwiseMax(0.0);
+  const LegVector down = (rates + max_velocity_).cwiseMax(0.0);
+  shrink_into_leg_rows(at.jacobian, up, down, lo, hi);
+  return {r + lo, r + hi};
+}
+
+LegVector LegConstraints::predicted_lengths(const Linearisation& at,
+                                            const PoseVector& pose) const noexcept {
+  return at.lengths + at.jacobian * (pose - at.centre);
+}
+
+}  // namespace mpcue
