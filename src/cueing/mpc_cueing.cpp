@@ -210,6 +210,15 @@ struct MpcCueing::Subsystem {
   // State bounds to retry with when the QP's own cannot all hold (step()): the platform's
   // limits without the margin, then none. Swapped into `stage` for the retry (no allocation).
   std::vector<Eigen::VectorXd> lbx_unmargined, ubx_unmargined, lbx_none, ubx_none;
+  // The retry's bounds swapped into `stage` (null: its own). They stay there until the next
+  // tick, so that last_qp() shows the bounds the QP was solved with (--dump-qp).
+  std::vector<Eigen::VectorXd>*swapped_lower = nullptr, *swapped_upper = nullptr;
+  void restore_bounds() noexcept {
+    if (!swapped_lower) return;
+    stage.lbx.swap(*swapped_lower);
+    stage.ubx.swap(*swapped_upper);
+    swapped_lower = swapped_upper = nullptr;
+  }
   solver::Solution solution;
   Eigen::VectorXd x, x_next, u, x0;  // x0: the initial state of the last QP
   std::optional<PerceptionPredictor> otolith, canal;
@@ -506,6 +515,7 @@ MpcCueing::~MpcCueing() = default;
 
 void MpcCueing::reset() noexcept {
   for (Subsystem& s : subsystems_) {
+    s.restore_bounds();
     s.x.setZero();
     s.x_next.setZero();
     s.u.setZero();
@@ -559,6 +569,7 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   const int N = layout_.stages;
   PlatformCommand cmd;
   ++counters_.ticks;
+  for (Subsystem& s : subsystems_) s.restore_bounds();
   if (legs_) {
     linearise_legs();
     write_leg_bounds(*legs_, leg_room_, false);
@@ -630,11 +641,12 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
         write_leg_bounds(*legs_full_, leg_room_full_, true);
         legs_unmargined_written = true;
       }
+      s.restore_bounds();
       s.stage.lbx.swap(*lower);
       s.stage.ubx.swap(*upper);
+      s.swapped_lower = lower;
+      s.swapped_upper = upper;
       status = s.qp->solve(s.x, s.stage, s.solution);
-      s.stage.lbx.swap(*lower);
-      s.stage.ubx.swap(*upper);
       last_.relaxed[si] = status == solver::Status::kSolved;
     }
     if (last_.relaxed[si]) ++counters_.relaxed_solves;

@@ -240,23 +240,11 @@ TEST(Cli, EveryMpcQpOfDoubleSAndATorcsLapIsExact) {
     ASSERT_EQ(o.exit_code, 0) << o.output;
     const fs::path dir = dumps / "mpc-side-slip";
     std::vector<fs::path> files;
-    // A QP solved again with relaxed bounds (metrics.json solver.relaxed_solves) is dumped with
-    // the bounds it could not meet: left out, and counted against the run's own count.
-    std::size_t relaxed = 0;
-    for (const auto& e : fs::directory_iterator(dir)) {
-      if (e.path().extension() != ".qp" || e.path().filename().string().rfind("tick", 0) != 0)
-        continue;
-      const mpcue::solver::QpDump d = mpcue::solver::read_qp_dump_file(e.path().string());
-      if (d.solution && mpcue::solver::testing::check_kkt(d, *d.solution).bound_violation > 1e-8) {
-        ++relaxed;
-        fs::remove(e.path());
-        continue;
-      }
-      files.push_back(e.path());
-    }
-    EXPECT_LE(relaxed,
-              read_json(out / "metrics.json")["solver"]["relaxed_solves"].get<std::size_t>())
-        << drive.name;
+    // QPs solved again with relaxed bounds (metrics.json solver.relaxed_solves) are dumped
+    // with the bounds they were solved with, and checked like the others.
+    for (const auto& e : fs::directory_iterator(dir))
+      if (e.path().extension() == ".qp" && e.path().filename().string().rfind("tick", 0) == 0)
+        files.push_back(e.path());
     ASSERT_GE(files.size(), drive.min_qps) << drive.name;
     const mpcue::test_support::OracleRun oracle = mpcue::test_support::run_octave_oracle(dir);
     if (oracle.outcome == mpcue::test_support::OracleRun::Outcome::kUnavailable)

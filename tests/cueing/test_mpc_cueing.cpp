@@ -195,6 +195,18 @@ TEST(MpcCueing, AQpWhoseStateBoundsCannotHoldInsideTheMarginIsSolvedWithoutIt) {
     EXPECT_TRUE(mpc.last_tick().relaxed[surge_pitch]) << margin;
     EXPECT_EQ(mpc.counters().relaxed_solves, 1u) << margin;
     EXPECT_EQ(mpc.counters().fallbacks, 0u) << margin;
+    // The QP it shows (--dump-qp) is the one it solved: bounds at the platform's own limits,
+    // which its solution keeps.
+    const MpcQpView qp = mpc.last_qp(MpcSubsystemKind::kLongitudinalPitch);
+    EXPECT_EQ(qp.stage->ubx[1](0), surge.max_position) << margin;
+    for (int k = 1; k <= qp.stages; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      for (int b = 0; b < qp.data->nbx(); ++b) {
+        const double x = qp.solution->x[ku](qp.data->idxbx[static_cast<std::size_t>(b)]);
+        EXPECT_LE(x, qp.stage->ubx[ku](b) + 1e-9) << margin << " stage " << k;
+        EXPECT_GE(x, qp.stage->lbx[ku](b) - 1e-9) << margin << " stage " << k;
+      }
+    }
     EXPECT_LT(cmd[Axis::kSurge].acceleration, -0.25 * surge.max_acceleration) << margin;  // brakes
     EXPECT_TRUE(contains(limits, cmd, 1e-9)) << margin;
     for (int k = 0; k < 200; ++k) ASSERT_TRUE(contains(limits, mpc.step(rest), 1e-9)) << k;
@@ -226,6 +238,30 @@ TEST(MpcCueing, TickDoesNotAllocate) {
   EXPECT_EQ(test_support::allocations(), before);
   std::vector<int> v(3);  // the counter counts
   EXPECT_GT(test_support::allocations(), before);
+}
+
+TEST(MpcCueing, TickInsideAHexapodsLegsDoesNotAllocate) {
+  const HexapodGeometry legs = hexapod_preset("dim-hexapod");
+  MpcCueing mpc(MpcParameters{}, platform_preset("dim-hexapod"), kDt, &legs);
+  ASSERT_TRUE(mpc.plans_legs());
+  CueingReference ref;
+  ref.specific_force = {1.0, 2.0, 0.0};
+  (void)mpc.step(ref);
+  const long before = test_support::allocations();
+  for (int k = 0; k < 200; ++k) {
+    ref.specific_force.y() = 4.0 * std::sin(0.05 * k);
+    ref.angular_velocity.z() = 0.4 * std::cos(0.05 * k);
+    (void)mpc.step(ref);
+  }
+  EXPECT_EQ(test_support::allocations(), before);
+  EXPECT_GT(mpc.counters().leg_linearisation.samples, 0u);
+  // Without legs, or with workspace = "box", the MPC plans in the Cartesian box.
+  EXPECT_FALSE(MpcCueing(MpcParameters{}, platform_preset("dim-hexapod"), kDt).plans_legs());
+  MpcParameters box;
+  box.workspace = "box";
+  EXPECT_FALSE(MpcCueing(box, platform_preset("dim-hexapod"), kDt, &legs).plans_legs());
+  box.workspace = "cartesian";
+  EXPECT_THROW(MpcCueing(box, platform_preset("dim-hexapod"), kDt, &legs), std::invalid_argument);
 }
 
 TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {

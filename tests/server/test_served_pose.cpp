@@ -38,7 +38,11 @@ TEST_P(ServedPose, EveryPacketCarriesThePoseOfItsLegs) {
   const PlatformDescription platform = resolve_platform_description(GetParam());
   ASSERT_TRUE(platform.hexapod);
   const HexapodGeometry& g = *platform.hexapod;
-  MotionServer s(default_configuration(), "mpc", platform, ServerSettings{});
+  // The MPC planning in the Cartesian box, so that the steps drive the legs into the envelope
+  // (planning inside the legs it does not: MpcInsideTheLegsLeavesTheEnvelopeAlone below).
+  RunConfiguration config = default_configuration();
+  config.mpc.workspace = "box";
+  MotionServer s(config, "mpc", platform, ServerSettings{});
   const double T = s.sample_time();
   const int per_tick = 4;
   double worst = 0.0;
@@ -70,6 +74,29 @@ TEST_P(ServedPose, EveryPacketCarriesThePoseOfItsLegs) {
   EXPECT_LT(worst, 1e-6) << "m: a packet's pose is not the pose its legs take";
   EXPECT_GT(boxed, 500u);
   EXPECT_GT(limited, 50u);  // the steps drive the legs into the envelope
+}
+
+TEST_P(ServedPose, MpcInsideTheLegsLeavesTheEnvelopeAlone) {
+  // The same 5 g steps served with the default MPC, which plans inside the legs (docs/mpc.md,
+  // "Leg constraints"): the envelope alters at most 1 % of the ticks, the legs stay inside.
+  const PlatformDescription platform = resolve_platform_description(GetParam());
+  const HexapodGeometry& g = *platform.hexapod;
+  MotionServer s(default_configuration(), "mpc", platform, ServerSettings{});
+  std::size_t limited = 0;
+  constexpr std::uint32_t kTicks = 2000;
+  for (std::uint32_t k = 0; k < kTicks; ++k) {
+    const double t = s.sample_time() * k;
+    std::array<std::uint8_t, native::kInputPacketSize> bytes{};
+    native::encode_input({k + 1, five_g_steps(t)}, bytes);
+    s.receive(bytes);
+    const native::OutputPacket p = on_the_wire(s.tick(t));
+    for (int i = 0; i < kLegs; ++i) {
+      ASSERT_GE(p.leg_lengths[i], g.actuators[i].min_length - 1e-12) << k;
+      ASSERT_LE(p.leg_lengths[i], g.actuators[i].max_length + 1e-12) << k;
+    }
+    if (p.status & native::kEnvelopeLimited) ++limited;
+  }
+  EXPECT_LE(limited, kTicks / 100);
 }
 
 INSTANTIATE_TEST_SUITE_P(Hexapods, ServedPose, ::testing::Values("generic-hexapod", "dim-hexapod"));
