@@ -79,6 +79,10 @@ PoseBox LegConstraints::rate_box(const Linearisation& at, const PoseVector& pred
                                  const PoseBox& room) const noexcept {
   const PoseVector r = predicted_rate.cwiseMax(room.lower).cwiseMin(room.upper);
   const LegVector rates = at.jacobian * r;
+  // Only where the legs move fast: the Cartesian rate limits' corners exceed the legs' limit
+  // at every pose of these presets, and a box about the predicted rates at every stage made
+  // 2-133 QPs per drive infeasible for no change in tracking (docs/mpc.md).
+  if ((rates.cwiseAbs() - kRateBoxFrom * max_velocity_).maxCoeff() <= 0.0) return room;
   PoseVector lo = room.lower - r, hi = room.upper - r;
   const LegVector up = (max_velocity_ - rates).cwiseMax(0.0);
   const LegVector down = (rates + max_velocity_).cwiseMax(0.0);

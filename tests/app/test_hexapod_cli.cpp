@@ -104,7 +104,7 @@ INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod
 // the Cartesian box only ("box"), into DIR/out (empty on failure).
 fs::path mpc_double_s(const std::string& platform, const std::string& workspace,
                       const std::string& input = "--scenario double-s") {
-  const fs::path dir = fresh_dir("mpc_" + platform + "_" + workspace);
+  const fs::path dir = fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace);
   fs::create_directories(dir);
   const fs::path config = dir / "workspace.toml";
   std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\n";
@@ -187,6 +187,33 @@ TEST(HexapodCli, MpcPlansInsideTheLegsOnTheTorcsLap) {
             0.01 * static_cast<double>(cols.at("t").size()));
   EXPECT_EQ(m["solver"]["fallbacks"], 0);
   EXPECT_LT(m["solver"]["leg_linearisation_error_m"]["rms"].get<double>(), 1e-3);
+}
+
+TEST(HexapodCli, MpcKeepsSlowLegsWithinTheirVelocityLimit) {
+  // dim-hexapod with legs of 0.3 m/s (a platform file): the strokes alone do not keep the
+  // legs' rates; the rate boxes do (docs/mpc.md, "Leg constraints": without them the envelope
+  // altered 672 of 1001 ticks).
+  const fs::path dir = fresh_dir("slow_legs");
+  fs::create_directories(dir);
+  const Outcome shown = run("platforms --show dim-hexapod");
+  ASSERT_EQ(shown.exit_code, 0) << shown.output;
+  std::string toml = shown.output;
+  const std::string fast = "\nmax_velocity = 0.8";
+  const std::size_t at = toml.find(fast, toml.find("[hexapod.actuator]"));
+  ASSERT_NE(at, std::string::npos) << toml;
+  toml.replace(at, fast.size(), "\nmax_velocity = 0.3");
+  std::ofstream(dir / "slow.toml") << toml;
+  const fs::path out = mpc_double_s((dir / "slow.toml").string(), "legs");
+  ASSERT_FALSE(out.empty());
+  const auto cols = read_csv(out / "trajectory.csv");
+  double limited = 0, fastest = 0;
+  for (double v : cols.at("actuator_limited")) limited += v;
+  for (int i = 1; i <= mpcue::kLegs; ++i)
+    for (double v : cols.at("leg_" + std::to_string(i) + "_velocity"))
+      fastest = std::max(fastest, std::abs(v));
+  EXPECT_LE(limited, 0.01 * static_cast<double>(cols.at("t").size()));
+  EXPECT_LE(fastest, 0.3 + 1e-9);
+  EXPECT_GT(fastest, 0.2);  // the legs do move fast enough for the limit to matter
 }
 
 TEST(HexapodCli, PoseColumnsAreThePoseTheLegsTake) {

@@ -164,7 +164,7 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
   const PoseBox room = room_of(GetParam());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> share(-1.0, 1.0);
-  int cut = 0;
+  int cut = 0, slow = 0;
   for (int trial = 0; trial < 200; ++trial) {
     PoseVector predicted, rate;
     for (int j = 0; j < 6; ++j) predicted[j] = 0.5 * share(rng) * room.upper[j];
@@ -174,7 +174,7 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
       const double v = (j < 3 ? 1.0 : 2.0) * (1.0 + share(rng));
       rates.lower[j] = -v;
       rates.upper[j] = v;
-      rate[j] = 0.3 * share(rng) * v;
+      rate[j] = (trial % 2 == 0 ? 0.3 : 0.05) * share(rng) * v;
     }
     LegConstraints::Linearisation at;
     legs.linearise(predicted, room, at);
@@ -185,6 +185,13 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
     cut += shrunk;
     const LegVector centre_rates = leg_rates_of(g, at.centre, rate);
     const bool inside = (centre_rates.cwiseAbs() - s.velocity).maxCoeff() <= 0.0;
+    // Legs moving at under half their limit: no cut (the rates cannot get there in a tick).
+    if ((centre_rates.cwiseAbs() - LegConstraints::kRateBoxFrom * s.velocity).maxCoeff() < -1e-9) {
+      ++slow;
+      EXPECT_EQ(box.lower, rates.lower) << "trial " << trial;
+      EXPECT_EQ(box.upper, rates.upper) << "trial " << trial;
+      continue;
+    }
     for (int bits = 0; bits < 64; ++bits) {
       const LegVector r = leg_rates_of(g, at.centre, corner(box, bits));
       for (int i = 0; i < kLegs; ++i) {
@@ -194,7 +201,8 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
       }
     }
   }
-  EXPECT_GT(cut, 100);
+  EXPECT_GT(cut, 50);
+  EXPECT_GT(slow, 20);
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, LegBoxes, ::testing::Values("generic-hexapod", "dim-hexapod"));

@@ -36,6 +36,9 @@ void shrink_into_leg_rows(const HexapodJacobian& jacobian, const LegVector& up,
 
 class LegConstraints {
  public:
+  /// The share of a leg's velocity limit its predicted rate must reach for rate_box() to cut.
+  static constexpr double kRateBoxFrom = 0.5;
+
   /// One stage's linearisation (L1): the centre c and the legs' lengths and Jacobian there.
   struct Linearisation {
     PoseVector centre = PoseVector::Zero();
@@ -55,8 +58,9 @@ class LegConstraints {
   /// inside its shrunk stroke (L2). Real-time.
   [[nodiscard]] PoseBox pose_box(const Linearisation& at, const PoseBox& room) const noexcept;
   /// The box of pose rates about `predicted_rate` (clamped into `room`), inside `room`, whose
-  /// corners keep every leg's rate J(c) q' within its shrunk velocity limit. `room` itself when
-  /// no combination of its rates can exceed a leg's limit. Real-time.
+  /// corners keep every leg's rate J(c) q' within its shrunk velocity limit, where the legs move
+  /// fast: `room` itself when every leg's predicted rate is below kRateBoxFrom of its limit, or
+  /// when no combination of the room's rates can exceed a leg's limit. Real-time.
   [[nodiscard]] PoseBox rate_box(const Linearisation& at, const PoseVector& predicted_rate,
                                  const PoseBox& room) const noexcept;
   /// The linearised leg lengths (L1) at `pose`.
