@@ -730,20 +730,15 @@ void MpcCueing::write_leg_bounds(const LegConstraints& legs, const LegRoom& room
       const MpcSubsystemModel& m = s.model;
       Eigen::VectorXd& lower = unmargined ? s.lbx_unmargined[ku] : s.stage.lbx[ku];
       Eigen::VectorXd& upper = unmargined ? s.ubx_unmargined[ku] : s.stage.ubx[ku];
-      if (m.position >= 0) {
-        const auto a = static_cast<int>(m.linear_axis);
-        lower(s.bound_position) = poses.lower[a];
-        upper(s.bound_position) = poses.upper[a];
-        lower(s.bound_velocity) = rates.lower[a];
-        upper(s.bound_velocity) = rates.upper[a];
-      }
-      if (m.angle >= 0) {
-        const auto a = static_cast<int>(m.angular_axis);
-        lower(s.bound_angle) = poses.lower[a];
-        upper(s.bound_angle) = poses.upper[a];
-        lower(s.bound_rate) = rates.lower[a];
-        upper(s.bound_rate) = rates.upper[a];
-      }
+      const auto bound = [&](Axis axis, int pose_bound, int rate_bound) {
+        const auto a = static_cast<int>(axis);
+        lower(pose_bound) = poses.lower[a];
+        upper(pose_bound) = poses.upper[a];
+        lower(rate_bound) = rates.lower[a];
+        upper(rate_bound) = rates.upper[a];
+      };
+      if (m.position >= 0) bound(m.linear_axis, s.bound_position, s.bound_velocity);
+      if (m.angle >= 0) bound(m.angular_axis, s.bound_angle, s.bound_rate);
     }
   }
 }

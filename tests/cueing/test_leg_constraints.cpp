@@ -62,14 +62,17 @@ PoseBox room_of(const std::string& preset) {
   return room;
 }
 
-class LegBoxes : public ::testing::TestWithParam<std::string> {};
-
-TEST_P(LegBoxes, EveryCornerKeepsTheLinearisedLegsInsideTheShrunkStrokes) {
+// One hexapod preset's legs (margin 2 %), their shrunk strokes and the Cartesian room.
+class LegBoxes : public ::testing::TestWithParam<std::string> {
+ protected:
+  static constexpr double kMargin = 0.02;
   const HexapodGeometry g = hexapod_preset(GetParam());
-  constexpr double kMargin = 0.02;
-  const LegConstraints legs(g, kMargin);
+  const LegConstraints legs{g, kMargin};
   const Strokes s = strokes(g, kMargin);
   const PoseBox room = room_of(GetParam());
+};
+
+TEST_P(LegBoxes, EveryCornerKeepsTheLinearisedLegsInsideTheShrunkStrokes) {
   std::mt19937 rng(14);
   std::uniform_real_distribution<double> share(-1.0, 1.0);
   int inside_centres = 0, shrunk = 0;
@@ -127,11 +130,8 @@ TEST_P(LegBoxes, NearTheCentreTheTrueLegsAgreeWithTheLinearisedToSecondOrder) {
   // What the MPC's plan moves by from one tick's linearisation: millimetres and milliradians.
   // The error of (L1) at the corners of a box of half-width h is below 1 mm at h = 1 cm (and
   // 10 mrad) on all six axes at once, and a quarter of that at h / 2 (second order).
-  const HexapodGeometry g = hexapod_preset(GetParam());
-  const LegConstraints legs(g, 0.02);
   std::mt19937 rng(7);
   std::uniform_real_distribution<double> share(-1.0, 1.0);
-  const PoseBox room = room_of(GetParam());
   const auto worst_error = [&](const LegConstraints::Linearisation& at, double h) {
     PoseBox box{at.centre, at.centre};
     box.lower.array() -= h;
@@ -157,11 +157,6 @@ TEST_P(LegBoxes, NearTheCentreTheTrueLegsAgreeWithTheLinearisedToSecondOrder) {
 }
 
 TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
-  const HexapodGeometry g = hexapod_preset(GetParam());
-  constexpr double kMargin = 0.02;
-  const LegConstraints legs(g, kMargin);
-  const Strokes s = strokes(g, kMargin);
-  const PoseBox room = room_of(GetParam());
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> share(-1.0, 1.0);
   int cut = 0, slow = 0;
