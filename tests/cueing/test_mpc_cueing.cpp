@@ -6,8 +6,11 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
+#include <memory>
 #include <random>
 
+#include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
@@ -149,6 +152,59 @@ TEST(MpcCueing, CommandsStayInsideTheLimitsForRandomAndSpikyReferences) {
       const PlatformCommand cmd = mpc.step(r);
       ASSERT_TRUE(contains(limits, cmd, 1e-6)) << preset << " tick " << k;
     }
+  }
+}
+
+TEST(MpcCueing, OnAHexapodRandomAndSpikyDrivesKeepTheLegsInside) {
+  // Random vehicle motion with spikes and garbage through the whole chain (validation,
+  // pre-processing, the MPC planning inside each hexapod's legs, the final limiter): the MPC's
+  // own command has its legs (inverse kinematics, here) inside their strokes on all but a few
+  // ticks (a QP relaxed to input bounds only may leave them: the envelope holds those), and
+  // no QP falls back.
+  for (const std::string& preset : hexapod_preset_names()) {
+    const PlatformLimits limits = platform_preset(preset);
+    const HexapodGeometry legs = hexapod_preset(preset);
+    const HexapodKinematics kinematics(legs);
+    MotionCueingChain chain(InputLimits{}, PreprocessingParameters::side_slip(),
+                            std::make_unique<MpcCueing>(MpcParameters{}, limits, kDt, &legs),
+                            limits, kDt);
+    const auto* mpc = chain.algorithm().solver_diagnostics();
+    ASSERT_NE(mpc, nullptr);
+    std::mt19937 rng(5);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    VehicleSample v;
+    v.velocity = {20.0, 0.0, 0.0};
+    int outside = 0;
+    constexpr int kTicks = 3000;
+    for (int k = 0; k < kTicks; ++k) {
+      v.t = k * kDt;
+      if (k % 37 == 0) {
+        v.specific_force = {6.0 * n(rng), 6.0 * n(rng), kGravity + 2.0 * n(rng)};
+        v.angular_velocity = {0.3 * n(rng), 0.3 * n(rng), 0.8 * n(rng)};
+      }
+      VehicleSample s = v;
+      if (uni(rng) < 0.02) s.specific_force.y() = 1e6;    // a spike
+      if (uni(rng) < 0.01) s.angular_velocity.z() = NAN;  // garbage
+      const ChainTick& t = chain.tick(s);
+      ASSERT_TRUE(contains(limits, t.command, 1e-9)) << preset << " tick " << k;
+      PoseVector pose;
+      for (int a = 0; a < kAxes; ++a)
+        pose[a] = t.desired.axes[static_cast<std::size_t>(a)].position;
+      const LegVector L = kinematics.leg_lengths(pose);
+      for (int i = 0; i < kLegs; ++i) {
+        if (!(L[i] <= legs.actuators[i].max_length + 1e-6 &&
+              L[i] >= legs.actuators[i].min_length - 1e-6)) {
+          ++outside;
+          break;
+        }
+      }
+    }
+    std::printf("%s: legs outside their strokes on %d of %d ticks, %llu relaxed QPs\n",
+                preset.c_str(), outside, kTicks,
+                static_cast<unsigned long long>(mpc->counters().relaxed_solves));
+    EXPECT_LE(outside, kTicks / 100) << preset;
+    EXPECT_EQ(mpc->counters().fallbacks, 0u) << preset;
   }
 }
 
