@@ -208,8 +208,11 @@ struct MpcCueing::Subsystem {
   std::optional<solver::QpSolver> qp;
   solver::StageData stage;
   // State bounds to retry with when the QP's own cannot all hold (step()): the platform's
-  // limits without the margin, then none. Swapped into `stage` for the retry (no allocation).
-  std::vector<Eigen::VectorXd> lbx_unmargined, ubx_unmargined, lbx_none, ubx_none;
+  // limits without the margin, then those limits widened to what the hardest braking from the
+  // current state reaches (write_braking_bounds). Swapped into `stage` for the retry (no
+  // allocation). full_lbx/full_ubx: the unmargined limits.
+  std::vector<Eigen::VectorXd> lbx_unmargined, ubx_unmargined, lbx_braking, ubx_braking;
+  Eigen::VectorXd full_lbx, full_ubx;
   // The retry's bounds swapped into `stage` (null: its own). They stay there until the next
   // tick, so that last_qp() shows the bounds the QP was solved with (--dump-qp).
   std::vector<Eigen::VectorXd>*swapped_lower = nullptr, *swapped_upper = nullptr;
@@ -470,11 +473,10 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     const auto stage_count = static_cast<std::size_t>(N) + 1;
     sub.lbx_unmargined.assign(stage_count, full.lbx);
     sub.ubx_unmargined.assign(stage_count, full.ubx);
-    const auto nbx = static_cast<Eigen::Index>(bounds.idxbx.size());
-    sub.lbx_none.assign(stage_count,
-                        Eigen::VectorXd::Constant(nbx, -std::numeric_limits<double>::infinity()));
-    sub.ubx_none.assign(stage_count,
-                        Eigen::VectorXd::Constant(nbx, std::numeric_limits<double>::infinity()));
+    sub.lbx_braking.assign(stage_count, full.lbx);
+    sub.ubx_braking.assign(stage_count, full.ubx);
+    sub.full_lbx = full.lbx;
+    sub.full_ubx = full.ubx;
 
     if (m.has_force)
       sub.otolith.emplace(otolith_state_space(vestibular, m.force_channel), sample_time);
@@ -629,12 +631,16 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     // plan's stage ends are not the new plan's: the platform can reach a bound with a speed it
     // cannot brake from inside the margin (measured: 1-8 QPs per training drive at 3 s). Such a
     // QP is infeasible, not the tick: solve it again with the bounds at the platform's limits
-    // (the margin is there for this), and if that cannot hold either, with input bounds only.
-    // The final limiter keeps the command within the platform's limits in every case.
+    // (the margin is there for this), and if that cannot hold either, with each bound widened
+    // just enough for the hardest braking from here (always feasible: the plan brakes and comes
+    // back inside as soon as it can; dropping the state bounds instead let a plan run away from
+    // the limits, measured on random and spiky references). The final limiter keeps the
+    // command within the platform's limits in every case.
     last_.relaxed[si] = false;
-    for (auto [lower, upper] :
-         {std::pair{&s.lbx_unmargined, &s.ubx_unmargined}, std::pair{&s.lbx_none, &s.ubx_none}}) {
+    for (auto [lower, upper] : {std::pair{&s.lbx_unmargined, &s.ubx_unmargined},
+                                std::pair{&s.lbx_braking, &s.ubx_braking}}) {
       if (status != solver::Status::kInfeasible) break;
+      if (lower == &s.lbx_braking) write_braking_bounds(s);
       // On a hexapod the platform's limits are the legs' strokes, linearised as the margined
       // ones were (once a tick, for every subsystem still to solve).
       if (legs_ && !legs_unmargined_written && lower == &s.lbx_unmargined) {
@@ -690,6 +696,38 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   last_.solve_time_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   return cmd;
+}
+
+void MpcCueing::write_braking_bounds(Subsystem& s) noexcept {
+  const MpcSubsystemModel& m = s.model;
+  const int N = layout_.stages;
+  // Per axis, the stage-end states of a plan that brakes as hard as the input bounds allow and
+  // returns inside the limits (each stage's input the one that stops within the stage, or
+  // outside the limits the one that reaches them, clamped): the QP's own dynamics with inputs
+  // held over a stage, so that this plan meets the bounds exactly and the QP is feasible.
+  const auto widen = [&](int position, int velocity, int input, int position_bound,
+                         int velocity_bound) {
+    double p = s.x(position), v = s.x(velocity);
+    const double lo = s.full_lbx(position_bound), hi = s.full_ubx(position_bound);
+    for (int k = 1; k <= N; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const double dt = sample_time_ * layout_.stage_periods[ku - 1];
+      const double inside = std::clamp(p, lo, hi);
+      const double wanted = inside == p ? -v / dt : 2.0 * (inside - p - v * dt) / (dt * dt);
+      const double a = std::clamp(wanted, s.stage.lbu[ku - 1](input), s.stage.ubu[ku - 1](input));
+      p += v * dt + 0.5 * a * dt * dt;
+      v += a * dt;
+      // Room for the solver's tolerances (it declares infeasible what it meets only to 1e-9).
+      const double slack_p = 1e-7 * (1.0 + std::abs(p)), slack_v = 1e-7 * (1.0 + std::abs(v));
+      s.lbx_braking[ku](position_bound) = std::min(s.full_lbx(position_bound), p - slack_p);
+      s.ubx_braking[ku](position_bound) = std::max(s.full_ubx(position_bound), p + slack_p);
+      s.lbx_braking[ku](velocity_bound) = std::min(s.full_lbx(velocity_bound), v - slack_v);
+      s.ubx_braking[ku](velocity_bound) = std::max(s.full_ubx(velocity_bound), v + slack_v);
+    }
+  };
+  if (m.position >= 0)
+    widen(m.position, m.velocity, m.linear_input, s.bound_position, s.bound_velocity);
+  if (m.angle >= 0) widen(m.angle, m.rate, m.angular_input, s.bound_angle, s.bound_rate);
 }
 
 void MpcCueing::linearise_legs() noexcept {

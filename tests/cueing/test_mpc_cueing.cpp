@@ -155,11 +155,58 @@ TEST(MpcCueing, CommandsStayInsideTheLimitsForRandomAndSpikyReferences) {
   }
 }
 
+TEST(MpcCueing, WithTheDefaultHorizonRandomAndSpikyReferencesStayNearTheLimits) {
+  // The default 3 s of non-uniform stages bounds the states only at the stage ends, 0.01-0.4 s
+  // apart, so a plan can reach a limit faster than it can brake inside it. Such a QP is solved
+  // again at the limits, then with its bounds widened to what braking from the current state
+  // reaches and back inside: the bare MPC (no final limiter, its state following its own
+  // command) then stays within a few millimetres of its limits. (With the state bounds dropped
+  // instead, as before, it ran away: 800 m and 900 rad past the limits by the end of this stream.)
+  for (const std::string& preset : platform_preset_names()) {
+    const PlatformLimits limits = platform_preset(preset);
+    MpcCueing mpc(MpcParameters{}, limits, kDt);
+    std::mt19937 rng(3);
+    std::normal_distribution<double> n(0.0, 1.0);
+    std::uniform_real_distribution<double> uni(0.0, 1.0);
+    CueingReference ref;
+    double worst_linear = 0.0, worst_angular = 0.0;
+    for (int k = 0; k < 3000; ++k) {
+      if (k % 37 == 0) {
+        ref.specific_force = {4.0 * n(rng), 4.0 * n(rng), 2.0 * n(rng)};
+        ref.angular_velocity = {0.3 * n(rng), 0.3 * n(rng), 0.8 * n(rng)};
+      }
+      CueingReference r = ref;
+      if (uni(rng) < 0.02) r.specific_force.y() = 1e6;
+      if (uni(rng) < 0.01) r.angular_velocity.z() = NAN;
+      r.paused = uni(rng) < 0.005;
+      const PlatformCommand cmd = mpc.step(r);
+      for (int a = 0; a < kAxes; ++a) {
+        const AxisLimits& l = limits.axes[static_cast<std::size_t>(a)];
+        const AxisState& c = cmd.axes[static_cast<std::size_t>(a)];
+        ASSERT_TRUE(std::isfinite(c.position) && std::isfinite(c.velocity)) << k;
+        ASSERT_LE(std::abs(c.acceleration), l.max_acceleration) << preset << " tick " << k;
+        const double over = std::max(c.position - l.max_position, l.min_position - c.position);
+        (a < 3 ? worst_linear : worst_angular) =
+            std::max(a < 3 ? worst_linear : worst_angular, over);
+      }
+    }
+    std::printf("%s: furthest past a limit %.2g m, %.2g rad; %llu relaxed QPs, %llu fallbacks\n",
+                preset.c_str(), worst_linear, worst_angular,
+                static_cast<unsigned long long>(mpc.counters().relaxed_solves),
+                static_cast<unsigned long long>(mpc.counters().fallbacks));
+    EXPECT_LT(worst_linear, 5e-3) << preset;
+    EXPECT_LT(worst_angular, 1e-3) << preset;
+    // A few QPs of the 12000 end in the solver's numerical error on the 1e6 m/s^2 spikes (the
+    // chain's input validation never lets those through): on the shifted plan, counted.
+    EXPECT_LE(mpc.counters().fallbacks, 12u) << preset;
+  }
+}
+
 TEST(MpcCueing, OnAHexapodRandomAndSpikyDrivesKeepTheLegsInside) {
   // Random vehicle motion with spikes and garbage through the whole chain (validation,
   // pre-processing, the MPC planning inside each hexapod's legs, the final limiter): the MPC's
   // own command has its legs (inverse kinematics, here) inside their strokes on all but a few
-  // ticks (a QP relaxed to input bounds only may leave them: the envelope holds those), and
+  // ticks (a QP relaxed to its braking bounds may leave them: the envelope holds those), and
   // no QP falls back.
   for (const std::string& preset : hexapod_preset_names()) {
     const PlatformLimits limits = platform_preset(preset);

@@ -236,6 +236,9 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
     PoseBox pose, rate;
   };
   void linearise_legs() noexcept;
+  /// A QP infeasible even at the platform's limits: its state bounds widened to the stage ends
+  /// of the hardest braking from the current state (the last retry's bounds).
+  void write_braking_bounds(Subsystem& s) noexcept;
   void write_leg_bounds(const LegConstraints& legs, const LegRoom& room, bool unmargined) noexcept;
   void measure_leg_linearisation() noexcept;
   MpcParameters parameters_;
