@@ -231,8 +231,9 @@ struct MpcCueing::Subsystem {
   int periods_since_shift = 0;                          // warm start: shift once per stage
   bool has_plan = false;
   bool solved_once = false;
-  // Where the position, velocity, angle and rate bounds sit in the state bounds (-1: none).
-  int bound_position = -1, bound_velocity = -1, bound_angle = -1, bound_rate = -1;
+  // Where the position and angle bounds sit in the state bounds (-1: none); each one's rate
+  // bound follows it (mpc_subsystem_bounds' order).
+  int bound_position = -1, bound_angle = -1;
 };
 
 MpcSubsystemBounds mpc_subsystem_bounds(const MpcSubsystemModel& m, const PlatformLimits& limits,
@@ -434,10 +435,13 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     unmargined.limit_margin = 0.0;
     const MpcSubsystemBounds full = mpc_subsystem_bounds(m, limits, unmargined);
     // The Cartesian room the legs' boxes are cut from, per axis, with and without the margin.
-    const auto room = [&](Axis axis, int bound, int& position_bound, int& rate_bound) {
+    // The bound of a state, by its index in the model, from the bounds' own order.
+    const auto bound_of = [&](int state) {
+      return static_cast<int>(std::find(bounds.idxbx.begin(), bounds.idxbx.end(), state) -
+                              bounds.idxbx.begin());
+    };
+    const auto room = [&](Axis axis, int bound) {
       const auto a = static_cast<int>(axis);
-      position_bound = bound;
-      rate_bound = bound + 1;
       for (auto [limits_of, rooms] :
            {std::pair{&bounds, &leg_room_}, std::pair{&full, &leg_room_full_}}) {
         rooms->pose.lower[a] = limits_of->lbx(bound);
@@ -446,9 +450,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
         rooms->rate.upper[a] = limits_of->ubx(bound + 1);
       }
     };
-    if (m.position >= 0) room(m.linear_axis, 0, sub.bound_position, sub.bound_velocity);
-    if (m.angle >= 0)
-      room(m.angular_axis, m.position >= 0 ? 2 : 0, sub.bound_angle, sub.bound_rate);
+    if (m.position >= 0) room(m.linear_axis, sub.bound_position = bound_of(m.position));
+    if (m.angle >= 0) room(m.angular_axis, sub.bound_angle = bound_of(m.angle));
     sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
     sub.data.Dg = Eigen::MatrixXd::Zero(0, nu);
     try {
@@ -726,8 +729,8 @@ void MpcCueing::write_braking_bounds(Subsystem& s) noexcept {
     }
   };
   if (m.position >= 0)
-    widen(m.position, m.velocity, m.linear_input, s.bound_position, s.bound_velocity);
-  if (m.angle >= 0) widen(m.angle, m.rate, m.angular_input, s.bound_angle, s.bound_rate);
+    widen(m.position, m.velocity, m.linear_input, s.bound_position, s.bound_position + 1);
+  if (m.angle >= 0) widen(m.angle, m.rate, m.angular_input, s.bound_angle, s.bound_angle + 1);
 }
 
 void MpcCueing::linearise_legs() noexcept {
@@ -775,8 +778,8 @@ void MpcCueing::write_leg_bounds(const LegConstraints& legs, const LegRoom& room
         lower(rate_bound) = rates.lower[a];
         upper(rate_bound) = rates.upper[a];
       };
-      if (m.position >= 0) bound(m.linear_axis, s.bound_position, s.bound_velocity);
-      if (m.angle >= 0) bound(m.angular_axis, s.bound_angle, s.bound_rate);
+      if (m.position >= 0) bound(m.linear_axis, s.bound_position, s.bound_position + 1);
+      if (m.angle >= 0) bound(m.angular_axis, s.bound_angle, s.bound_angle + 1);
     }
   }
 }
