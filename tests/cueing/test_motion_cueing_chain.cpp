@@ -139,7 +139,9 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
     const ChainTick& tick =
         chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true));
     expect_safe(limits, tick, n);
-    if (n * kDt < 2.0 * lap_time + 2.0) continue;
+    // Lap 3, and the end of lap 2, whose horizon runs into the lap's first metres (kept from
+    // lap 1 until the closing tick overwrote them: 10 times this error).
+    if (n * kDt < 2.0 * lap_time - 4.0) continue;
     ASSERT_EQ(chain.track_preview()->state(), TrackPreviewState::kPreviewing) << n;
     const std::span<const CueingReference> predicted = chain.prediction();
     // The default horizon (3 s) at 100 Hz, independently of the stage layout.
@@ -153,9 +155,9 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
       ++count;
     }
   }
-  // RMS over every tick of lap 3 and every stage of the horizon, m/s^2. (The maximum is not a
-  // fair measure: the curvature steps where straight meets circle, and a step remembered 1 m
-  // apart is off by its whole height for a tick.)
+  // RMS over every tick of the last 4 s of lap 2 and of lap 3, and over every stage of the horizon,
+  // m/s^2. (The maximum is not a fair measure: the curvature steps where straight meets circle, and
+  // a step remembered 1 m apart is off by its whole height for a tick.)
   track_error = std::sqrt(track_error / count);
   decay_error = std::sqrt(decay_error / count);
   EXPECT_GT(decay_error, 0.1);                // the guess is poor at a curve's entry and exit
