@@ -68,6 +68,7 @@
 #include "mpcue/evaluation/achievable_bound.hpp"
 #include "mpcue/evaluation/evaluation_perception.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
+#include "mpcue/evaluation/laps.hpp"
 #include "mpcue/evaluation/metrics.hpp"
 #include "mpcue/evaluation/run_metrics.hpp"
 

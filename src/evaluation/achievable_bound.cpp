@@ -155,22 +155,26 @@ ChannelBound channel_bound(int channel, std::span<const double> target, const Bo
   return out;
 }
 
-double linear_model_rmse(int channel, std::span<const PlatformCommand> motion,
-                         std::span<const double> target, const BoundSettings& s) {
+std::vector<double> linear_model_errors(int channel, std::span<const PlatformCommand> motion,
+                                        std::span<const double> target, const BoundSettings& s) {
   if (motion.size() != target.size())
     throw std::invalid_argument("bound: the motion and the target differ in length");
   const ChannelModel cm = channel_model(channel);
   const MpcSubsystemModel m = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
   const Eigen::RowVectorXd& C = cm.force ? m.perceived_force : m.perceived_rate;
   Eigen::VectorXd x = Eigen::VectorXd::Zero(m.states());
-  double sum = 0.0;
+  std::vector<double> errors(motion.size());
   for (std::size_t k = 0; k < motion.size(); ++k) {
     set_platform_states(m, motion[k], x);
-    const double e = C.dot(x) - target[k];
-    sum += e * e;
+    errors[k] = C.dot(x) - target[k];
     x = m.Ad * x + m.Bd * inputs_of(m, motion[k]);
   }
-  return motion.empty() ? 0.0 : std::sqrt(sum / static_cast<double>(motion.size()));
+  return errors;
+}
+
+double linear_model_rmse(int channel, std::span<const PlatformCommand> motion,
+                         std::span<const double> target, const BoundSettings& s) {
+  return rms(linear_model_errors(channel, motion, target, s));
 }
 
 double gap_closed(double nothing_rmse, double bound_rmse, double run_rmse) noexcept {

@@ -15,6 +15,28 @@ nlohmann::json number(double v) {
   return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr);
 }
 
+// One part of the drive (a lap, or from the second lap on): its time span and, per target and
+// channel, the RMSEs and the gap closed over it.
+nlohmann::ordered_json part_object(const PartGaps& part, double sample_time) {
+  nlohmann::ordered_json j;
+  j["start_s"] = static_cast<double>(part.first) * sample_time;
+  j["end_s"] = static_cast<double>(part.end) * sample_time;
+  j["samples"] = part.end - part.first;
+  for (int t = 0; t < kBoundTargets; ++t) {
+    nlohmann::ordered_json target;
+    for (int c = 0; c < kBoundChannels; ++c) {
+      const ChannelGap& g = part.gaps[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)];
+      target[kChannelNames[static_cast<std::size_t>(c)]] = {
+          {"bound_rmse", number(g.bound_rmse)},
+          {"nothing_rmse", number(g.nothing_rmse)},
+          {"run_rmse", number(g.run_rmse)},
+          {"gap_closed", number(g.gap_closed)}};
+    }
+    j[std::string(to_string(static_cast<BoundTarget>(t)))] = target;
+  }
+  return j;
+}
+
 }  // namespace
 
 nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
@@ -54,6 +76,18 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
     }
     j[std::string(to_string(static_cast<BoundTarget>(t)))] = target;
   }
+  if (with_run && b.from_second_lap) {
+    nlohmann::ordered_json laps = nlohmann::ordered_json::array();
+    for (std::size_t i = 0; i < b.laps.size(); ++i) {
+      nlohmann::ordered_json lap;
+      lap["lap"] = i + 1;
+      lap["closed"] = b.laps[i].closed;
+      lap.update(part_object(b.laps[i], s.sample_time));
+      laps.push_back(lap);
+    }
+    j["laps"] = laps;
+    j["from_second_lap"] = part_object(*b.from_second_lap, s.sample_time);
+  }
   if (b.bound.joint_ticks_outside_legs[0])
     j["joint_ticks_outside_legs"] = {{"tracking", *b.bound.joint_ticks_outside_legs[0]},
                                      {"fidelity", *b.bound.joint_ticks_outside_legs[1]}};
@@ -83,6 +117,17 @@ void print_bound_table(std::ostream& os, const RunBound& b, bool with_run) {
             std::isfinite(g.gap_closed) ? fmt::format("{:.3f}", g.gap_closed) : std::string("-"));
       os << "\n";
     }
+  }
+  if (with_run && b.from_second_lap) {
+    const PartGaps& p = *b.from_second_lap;
+    os << fmt::format("  {} laps; gap closed from lap 2 ({:.1f} s on), tracking:", b.laps.size(),
+                      static_cast<double>(p.first) * b.bound.settings.sample_time);
+    for (int c = 0; c < kBoundChannels; ++c) {
+      const double g = p.gaps[0][static_cast<std::size_t>(c)].gap_closed;
+      os << fmt::format(" {} {}", kChannelNames[static_cast<std::size_t>(c)],
+                        std::isfinite(g) ? fmt::format("{:.3f}", g) : std::string("-"));
+    }
+    os << "\n";
   }
 }
 

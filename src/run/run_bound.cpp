@@ -1,12 +1,21 @@
 #include "mpcue/run/run_bound.hpp"
 
+#include <cmath>
 #include <stdexcept>
+
+#include "mpcue/evaluation/laps.hpp"
 
 namespace mpcue {
 namespace {
 
 double channel(const PerceivedMotion& m, int c) {
   return c < 3 ? m.specific_force[c] : m.angular_velocity[c - 3];
+}
+
+double rms_over(const std::vector<double>& x, std::size_t first, std::size_t end) {
+  double sum = 0.0;
+  for (std::size_t k = first; k < end; ++k) sum += x[k] * x[k];
+  return end > first ? std::sqrt(sum / static_cast<double>(end - first)) : 0.0;
 }
 
 }  // namespace
@@ -51,8 +60,20 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
   if (bound.joint[0].size() != run.ticks.size())
     throw std::invalid_argument("bound: computed for a drive of another length");
   std::vector<PlatformCommand> motion;
+  std::vector<VehicleSample> samples;
   motion.reserve(run.ticks.size());
-  for (const TickRecord& r : run.ticks) motion.push_back(r.platform);
+  samples.reserve(run.ticks.size());
+  for (const TickRecord& r : run.ticks) {
+    motion.push_back(r.platform);
+    samples.push_back(r.input);
+  }
+  const TrackPreviewSettings& memory = run.settings.config.mpc.track_preview;
+  const std::vector<Lap> laps = split_laps(samples, {memory.close_radius, memory.min_lap_length});
+  const bool per_lap = laps.size() > 1;
+  if (per_lap) {
+    for (const Lap& l : laps) out.laps.push_back({l.first, l.end, l.closed, {}});
+    out.from_second_lap = PartGaps{laps[1].first, run.ticks.size(), false, {}};
+  }
   for (int t = 0; t < kBoundTargets; ++t)
     for (int c = 0; c < kBoundChannels; ++c) {
       const auto ti = static_cast<std::size_t>(t), ci = static_cast<std::size_t>(c);
@@ -63,6 +84,23 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
       g.run_rmse = linear_model_rmse(c, motion, targets[ti][ci], bound.settings);
       g.gap_closed = gap_closed(g.nothing_rmse, g.bound_rmse, g.run_rmse);
       g.joint_rmse = bound.joint_rmse[ti][ci];
+      if (!per_lap) continue;
+      // Each part's RMSEs of the whole drive's error series: the states at a lap's first tick
+      // are where the drive left them, as the driver felt it.
+      const std::vector<double> run_errors =
+          linear_model_errors(c, motion, targets[ti][ci], bound.settings);
+      const std::vector<double> bound_errors =
+          linear_model_errors(c, b.trajectory, targets[ti][ci], bound.settings);
+      const auto measure = [&](PartGaps& part) {
+        ChannelGap& pg = part.gaps[ti][ci];
+        pg.bound_rmse = rms_over(bound_errors, part.first, part.end);
+        pg.nothing_rmse = rms_over(targets[ti][ci], part.first, part.end);
+        pg.run_rmse = rms_over(run_errors, part.first, part.end);
+        pg.gap_closed = gap_closed(pg.nothing_rmse, pg.bound_rmse, pg.run_rmse);
+        pg.joint_rmse = std::nan("");
+      };
+      for (PartGaps& part : out.laps) measure(part);
+      measure(*out.from_second_lap);
     }
   return out;
 }

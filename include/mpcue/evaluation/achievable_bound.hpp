@@ -91,6 +91,12 @@ struct ChannelBound {
 [[nodiscard]] double linear_model_rmse(int channel, std::span<const PlatformCommand> motion,
                                        std::span<const double> target,
                                        const BoundSettings& settings);
+/// The same model's error (perceived platform - target) at each tick, whose RMS
+/// linear_model_rmse() is: for measuring part of a drive (a lap) with the whole drive's states.
+[[nodiscard]] std::vector<double> linear_model_errors(int channel,
+                                                      std::span<const PlatformCommand> motion,
+                                                      std::span<const double> target,
+                                                      const BoundSettings& settings);
 
 /// (nothing - run) / (nothing - bound): 0 for doing nothing, 1 for the bound. NaN when the bound
 /// is not below doing nothing by more than a relative 1e-9 (nothing to close).
@@ -126,9 +132,27 @@ struct ChannelGap {
   double joint_rmse = 0.0;  ///< AchievableBound::joint_rmse (evaluation chain)
 };
 
+using BoundGaps = std::array<std::array<ChannelGap, kBoundChannels>, kBoundTargets>;
+
+/// The run against the bound over some of the drive's ticks, [first, end): every RMSE of the
+/// whole drive's series (the bound's optimum, doing nothing, the run) taken over those ticks
+/// only. joint_rmse is not measured per part (NaN).
+struct PartGaps {
+  std::size_t first = 0;
+  std::size_t end = 0;
+  bool closed = false;  ///< a lap that ended by crossing the start (evaluation/laps.hpp)
+  BoundGaps gaps{};
+};
+
 struct RunBound {
   AchievableBound bound;
-  std::array<std::array<ChannelGap, kBoundChannels>, kBoundTargets> gaps{};
+  BoundGaps gaps{};
+  /// Per lap (evaluation/laps.hpp), when the drive has positions and closes at least one lap;
+  /// else empty.
+  std::vector<PartGaps> laps;
+  /// From the second lap's first tick to the end of the drive (what a lap memory can preview);
+  /// with laps only.
+  std::optional<PartGaps> from_second_lap;
 };
 
 /// targets[t][c]: target t, channel c, per tick (all series of one length). Throws
