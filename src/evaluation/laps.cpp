@@ -19,7 +19,8 @@ std::vector<Lap> split_laps(std::span<const VehicleSample> samples,
   std::optional<Eigen::Vector2d> along;
   double driven = 0.0;
   for (std::size_t k = 0; k < samples.size(); ++k) {
-    if (!samples[k].has_position) continue;
+    // A non-finite position (a log's gap, as read) is no position: it would poison the distance.
+    if (!samples[k].has_position || !samples[k].position.head<2>().allFinite()) continue;
     const Eigen::Vector2d p = samples[k].position.head<2>();
     if (!start) {
       start = last = p;

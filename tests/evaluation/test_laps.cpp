@@ -83,6 +83,13 @@ TEST(Laps, SamplesWithoutPositionAreOneLapAndAGapInPositionsIsBridged) {
   const std::vector<Lap> laps = split_laps(gap);
   ASSERT_EQ(laps.size(), 2U);
   EXPECT_EQ(laps[1].first, first_tick_past(test_support::kOvalLapLength));
+  // Non-finite positions flagged as present (a log's empty cells, as read) are no positions.
+  std::vector<VehicleSample> holes = oval(1.5);
+  for (std::size_t k = 1000; k < 1100; ++k) holes[k].position.x() = std::nan("");
+  holes[1200].position.y() = INFINITY;
+  const std::vector<Lap> bridged = split_laps(holes);
+  ASSERT_EQ(bridged.size(), 2U);
+  EXPECT_EQ(bridged[1].first, first_tick_past(test_support::kOvalLapLength));
 }
 
 TEST(Laps, DrivingTheCircuitBackwardsClosesWhereItStarted) {

@@ -29,8 +29,8 @@ struct Lap {
   bool closed = false;  ///< ended by crossing the start (the last lap: the drive ended first)
 };
 
-/// The laps of a drive. Samples without a position neither start nor close a lap and add no
-/// distance; a drive with no position at all is one lap, not closed. Throws
+/// The laps of a drive. Samples without a (finite) position neither start nor close a lap and add
+/// no distance; a drive with no position at all is one lap, not closed. Throws
 /// std::invalid_argument on settings that are not positive and finite.
 [[nodiscard]] std::vector<Lap> split_laps(std::span<const VehicleSample> samples,
                                           const LapSplitSettings& settings = {});
