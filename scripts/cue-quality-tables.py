@@ -132,6 +132,33 @@ def summary(drives, all_runs):
     return lines
 
 
+def lap_gap(m, ch):
+    """Tracking gap closed from the second lap on (bound.from_second_lap), or None."""
+    part = (m or {}).get("bound", {}).get("from_second_lap")
+    return None if part is None else part["tracking"][ch]["gap_closed"]
+
+
+def from_second_lap(drives, all_runs):
+    """Per run: median / worst tracking gap closed from lap 2, f_x, f_y, ω_z (side-slip runs)."""
+    head = ["run"] + [f"{SYMBOL[c]} from lap 2" for c in MAIN]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for r in SIDE_SLIP:
+        row = [label(r)]
+        for c in MAIN:
+            values = [v for v in (lap_gap(all_runs[d][r[0]], c) for d in drives) if v is not None]
+            row.append(f"{gap_text(statistics.median(values))} / {gap_text(min(values))}"
+                       if values else "–")
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    head = ["drive"] + [f"{SYMBOL[c]}: decay / track / oracle" for c in MAIN]
+    lines += ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for d in drives:
+        row = [d] + [" / ".join(gap_text(lap_gap(all_runs[d][k], c))
+                                for k in ("decay", "default", "oracle")) for c in MAIN]
+        lines.append("| " + " | ".join(row) + " |")
+    return lines
+
+
 def rmse(m, target, ch):
     b = bound_of(m, target, ch)
     return None if b is None else b["run_rmse"]
@@ -266,6 +293,27 @@ def main():
     for name, group in [("validation", validation), ("training", train)]:
         doc += [f"Over the {len(group)} {name} drives:", ""]
         doc += summary(group, all_runs) if group else ["none run"]
+        doc.append("")
+    doc += ["## From the second lap on", "",
+            "What the lap memory previews: the tracking gap closed over the ticks from each "
+            "drive's second lap to its end (`bound.from_second_lap`, docs/bound.md, \"Per lap\"; "
+            "the first lap of `track` is the decay guess). Issue 12's target for the default "
+            "from lap 2 is ≥ 0.75 on each channel.", ""]
+    for name, group in [("validation", validation), ("training", train)]:
+        with_laps = [d for d in group if lap_gap(all_runs[d]["default"], "f_x") is not None]
+        doc += [f"Over the {len(with_laps)} {name} drives that lap, median / worst:", ""]
+        doc += from_second_lap(with_laps, all_runs) if with_laps else ["none"]
+        doc.append("")
+        if name != "validation" or not with_laps:
+            continue
+        for c in MAIN:
+            checks = [(d, lap_gap(all_runs[d]["default"], c) >= 0.75) for d in with_laps
+                      if lap_gap(all_runs[d]["default"], c) is not None]
+            failed = sorted(d for d, ok in checks if not ok)
+            doc.append(f"- default MPC closes ≥ 0.75 of the tracking gap on {SYMBOL[c]} from "
+                       f"lap 2: {'**met**' if checks and not failed else '**not met**'} "
+                       f"({len(checks) - len(failed)} of {len(checks)}"
+                       + (f"; not on {', '.join(failed)}" if failed else "") + ")")
         doc.append("")
     doc += ["## Per drive", ""]
     for d in drives:
