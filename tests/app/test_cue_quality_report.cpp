@@ -69,6 +69,12 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   for (const auto& [drive, gap] : by_default) {
     nlohmann::json mpc = fake_metrics(gap, 0.05, 0);
     if (drive == "b") mpc["solver"]["fallbacks"] = 1;
+    // From lap 2 the memory closes 0.8 of every gap on a and c, 0.7 on b's f_y; drive t does
+    // not lap (no from_second_lap: left out of that section).
+    if (drive != "t")
+      for (const char* c : kChannels)
+        mpc["bound"]["from_second_lap"]["tracking"][c]["gap_closed"] =
+            drive == "b" && std::string(c) == "f_y" ? 0.7 : 0.8;
     write_run(out, drive, "base/mpc-side-slip", mpc);
     write_run(out, drive, "base/washout-side-slip", fake_metrics(0.1, 0.10, 0));
     write_run(out, drive, "base/mpc-vehicle", fake_metrics(0.35, 0.05, 0));
@@ -103,6 +109,15 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
       << text;
   EXPECT_NE(text.find("0 limit violations: **met** (3 of 3)"), std::string::npos) << text;
   EXPECT_NE(text.find("### a (validation, 100 samples)"), std::string::npos) << text;
+  // From the second lap: the three validation drives that lap, none of the training ones.
+  EXPECT_NE(text.find("| MPC track (side-slip) | 0.80 / 0.80 | 0.80 / 0.70 | 0.80 / 0.80 |"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| b | – / 0.80 / – | – / 0.70 / – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("on f_y from lap 2: **not met** (2 of 3; not on b)"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("on ω_z from lap 2: **met** (3 of 3)"), std::string::npos) << text;
+  EXPECT_NE(text.find("Over the 0 training drives that lap"), std::string::npos) << text;
 }
 
 TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
