@@ -229,6 +229,14 @@ def summarise(metrics):
         gaps = [bound["tracking"][c]["gap_closed"] for c in SUMMARY_CHANNELS
                 if bound.get("tracking", {}).get(c, {}).get("gap_closed") is not None]
         row["gap_closed"] = sum(gaps) / len(gaps) if gaps else None
+        # A drive that laps: what a lap memory previews (docs/bound.md, "Per lap").
+        part = bound.get("from_second_lap")
+        if part:
+            for ch, m in part.get("tracking", {}).items():
+                row[f"bound.from_second_lap.tracking.{ch}.gap_closed"] = m.get("gap_closed")
+            lap_gaps = [part["tracking"][c]["gap_closed"] for c in SUMMARY_CHANNELS
+                        if part.get("tracking", {}).get(c, {}).get("gap_closed") is not None]
+            row["gap_closed_from_lap_2"] = sum(lap_gaps) / len(lap_gaps) if lap_gaps else None
     shares = [metrics["channels"][c]["false_cue_share"] for c in SUMMARY_CHANNELS
               if c in metrics.get("channels", {})]
     row["false_cue_share"] = sum(shares) / len(shares) if shares else None

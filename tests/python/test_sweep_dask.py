@@ -99,6 +99,22 @@ def test_a_missing_log_is_an_error_row(cluster, tmp_path):
     assert rows["step-steer"]["error"] == ""
 
 
+def test_a_drive_that_laps_gets_its_gap_closed_from_lap_2():
+    def part(gaps):
+        return {"tracking": {c: {"gap_closed": g} for c, g in gaps.items()}}
+    bound = part({"f_x": 0.2, "f_y": 0.4, "f_z": None, "omega_z": 0.9})
+    bound["from_second_lap"] = part({"f_x": 0.7, "f_y": 0.8, "f_z": 0.1, "omega_z": None})
+    row = sweep.summarise({"bound": bound})
+    assert row["gap_closed"] == pytest.approx(0.5)  # f_x, f_y, omega_z
+    assert row["gap_closed_from_lap_2"] == pytest.approx(0.75)  # omega_z has no gap there
+    assert row["bound.from_second_lap.tracking.f_z.gap_closed"] == 0.1
+    # A drive that does not lap has neither column.
+    del bound["from_second_lap"]
+    row = sweep.summarise({"bound": bound})
+    assert "gap_closed_from_lap_2" not in row
+    assert not any(k.startswith("bound.from_second_lap") for k in row)
+
+
 def test_config_toml_substitutes_keys_and_keeps_the_rest():
     base = "[mpc]\nhorizon_time = 1.0  # s\n\n[mpc.lateral]\nposition = 1.0  # m^-2\n"
     text = sweep.config_toml({"mpc.lateral.position": 2.5, "washout.sway.gain": 0.2}, base)
