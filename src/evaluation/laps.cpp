@@ -28,6 +28,7 @@ std::vector<Lap> split_laps(std::span<const VehicleSample> samples,
     }
     const Eigen::Vector2d moved = p - *last;
     driven += moved.norm();
+    laps.back().length += moved.norm();
     last = p;
     if (!along) {
       if ((p - *start).norm() >= 1.0) along = (p - *start).normalized();
@@ -37,7 +38,8 @@ std::vector<Lap> split_laps(std::span<const VehicleSample> samples,
         along->dot(p - *start) >= 0.0 && along->dot(moved) > 0.0) {
       laps.back().end = k;
       laps.back().closed = true;
-      laps.push_back({k, samples.size(), false});
+      // The step that crossed the start belongs to the lap it closed.
+      laps.push_back({k, samples.size(), false, 0.0});
       driven = 0.0;
     }
   }

@@ -22,6 +22,7 @@ nlohmann::ordered_json part_object(const PartGaps& part, double sample_time) {
   j["start_s"] = static_cast<double>(part.first) * sample_time;
   j["end_s"] = static_cast<double>(part.end) * sample_time;
   j["samples"] = part.end - part.first;
+  j["length_m"] = part.length;
   for (int t = 0; t < kBoundTargets; ++t) {
     nlohmann::ordered_json target;
     for (int c = 0; c < kBoundChannels; ++c) {
@@ -76,7 +77,7 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
     }
     j[std::string(to_string(static_cast<BoundTarget>(t)))] = target;
   }
-  if (with_run && b.from_second_lap) {
+  if (with_run && !b.laps.empty()) {
     nlohmann::ordered_json laps = nlohmann::ordered_json::array();
     for (std::size_t i = 0; i < b.laps.size(); ++i) {
       nlohmann::ordered_json lap;
@@ -86,7 +87,7 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
       laps.push_back(lap);
     }
     j["laps"] = laps;
-    j["from_second_lap"] = part_object(*b.from_second_lap, s.sample_time);
+    if (b.from_second_lap) j["from_second_lap"] = part_object(*b.from_second_lap, s.sample_time);
   }
   if (b.bound.joint_ticks_outside_legs[0])
     j["joint_ticks_outside_legs"] = {{"tracking", *b.bound.joint_ticks_outside_legs[0]},

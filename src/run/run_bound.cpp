@@ -71,8 +71,15 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
   const std::vector<Lap> laps = split_laps(samples, {memory.close_radius, memory.min_lap_length});
   const bool per_lap = laps.size() > 1;
   if (per_lap) {
-    for (const Lap& l : laps) out.laps.push_back({l.first, l.end, l.closed, {}});
-    out.from_second_lap = PartGaps{laps[1].first, run.ticks.size(), false, {}};
+    double after_first = 0.0;
+    for (const Lap& l : laps) {
+      out.laps.push_back({l.first, l.end, l.closed, l.length, {}});
+      if (&l != &laps.front()) after_first += l.length;
+    }
+    // Not for the last second of a one-lap log (a TORCS log ends past its grid point): from
+    // lap 2 needs at least a least-lap-length of driving to say anything.
+    if (after_first >= memory.min_lap_length)
+      out.from_second_lap = PartGaps{laps[1].first, run.ticks.size(), false, after_first, {}};
   }
   for (int t = 0; t < kBoundTargets; ++t)
     for (int c = 0; c < kBoundChannels; ++c) {
@@ -100,7 +107,7 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
         pg.joint_rmse = std::nan("");
       };
       for (PartGaps& part : out.laps) measure(part);
-      measure(*out.from_second_lap);
+      if (out.from_second_lap) measure(*out.from_second_lap);
     }
   return out;
 }

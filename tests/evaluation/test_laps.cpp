@@ -46,6 +46,11 @@ TEST(Laps, AnOvalClosesALapAtEveryMultipleOfItsLength) {
   EXPECT_TRUE(laps[0].closed);
   EXPECT_TRUE(laps[1].closed);
   EXPECT_FALSE(laps[2].closed);  // the drive ended half-way round
+  // Each lap's length is the oval's (the chord of each 0.3 m step on the curves: well under
+  // a millimetre short), the last half of it.
+  EXPECT_NEAR(laps[0].length, test_support::kOvalLapLength, 0.5);
+  EXPECT_NEAR(laps[1].length, test_support::kOvalLapLength, 0.5);
+  EXPECT_NEAR(laps[2].length, 0.5 * test_support::kOvalLapLength, 0.5);
 }
 
 TEST(Laps, ALoopShorterThanTheLeastLapLengthClosesOnlyOnceThatIsDriven) {

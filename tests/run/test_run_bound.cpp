@@ -64,10 +64,10 @@ TEST(RunBound, TheMpcNeverBeatsTheBoundAndTheBoundBeatsNothingOnDoubleS) {
 // 2.2 laps of the oval (tests/support/oval_circuit.hpp), from the middle of its straight (the
 // chain starts at rest there: no start-up transient for lap 2 to preview); its laps close at
 // multiples of its length.
-Drive oval_drive() {
+Drive oval_drive(double laps = 2.2) {
   const double dt = default_configuration().sample_time, step = test_support::kOvalSpeed * dt;
   std::vector<VehicleSample> samples;
-  for (int k = 0; step * k <= 2.2 * test_support::kOvalLapLength; ++k)
+  for (int k = 0; step * k <= laps * test_support::kOvalLapLength; ++k)
     samples.push_back(test_support::oval_circuit_sample(100.0 + step * k, dt * k, true));
   return make_drive("oval", samples, dt);
 }
@@ -122,6 +122,16 @@ TEST(RunBound, PerLapTheGapsPartitionTheDriveAndTheMemoryClosesMoreFromLapTwo) {
               decay.from_second_lap->gaps[0][ci].gap_closed + 0.05)
         << kNames[c];
   }
+}
+
+TEST(RunBound, ALapAndALittleHasLapsButNoFigureFromLapTwo) {
+  // 1.1 laps: 78 m after the first lap closes, under the least lap length (400 m).
+  const RunBound b = run_bound(mpc_run(oval_drive(1.1), ReferencePrediction::kTrack));
+  ASSERT_EQ(b.laps.size(), 2U);
+  EXPECT_TRUE(b.laps[0].closed);
+  EXPECT_FALSE(b.laps[1].closed);
+  EXPECT_NEAR(b.laps[1].length, 0.1 * test_support::kOvalLapLength, 1.0);
+  EXPECT_FALSE(b.from_second_lap.has_value());
 }
 
 TEST(RunBound, ADriveWithoutPositionsHasNoLaps) {

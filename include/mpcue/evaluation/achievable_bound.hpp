@@ -141,6 +141,7 @@ struct PartGaps {
   std::size_t first = 0;
   std::size_t end = 0;
   bool closed = false;  ///< a lap that ended by crossing the start (evaluation/laps.hpp)
+  double length = 0.0;  ///< m driven in it
   BoundGaps gaps{};
 };
 
@@ -151,7 +152,7 @@ struct RunBound {
   /// else empty.
   std::vector<PartGaps> laps;
   /// From the second lap's first tick to the end of the drive (what a lap memory can preview);
-  /// with laps only.
+  /// with laps, and at least [mpc.track_preview] min_lap_length driven after the first.
   std::optional<PartGaps> from_second_lap;
 };
 

@@ -27,6 +27,7 @@ struct Lap {
   std::size_t first = 0;
   std::size_t end = 0;
   bool closed = false;  ///< ended by crossing the start (the last lap: the drive ended first)
+  double length = 0.0;  ///< m driven in it (between its positions, in the ground plane)
 };
 
 /// The laps of a drive. Samples without a (finite) position neither start nor close a lap and add
