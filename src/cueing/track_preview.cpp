@@ -69,7 +69,6 @@ void TrackPreview::forget() noexcept {
   index_ = 0;
   fraction_ = 0.0;
   offline_distance_ = 0.0;
-  search_now_ = false;
   state_ = TrackPreviewState::kRecording;
 }
 
@@ -111,10 +110,9 @@ void TrackPreview::record(const Eigen::Vector2d& position) noexcept {
       index_ = 0;
       // The vehicle is at the first point: this lap starts overwriting there. (Left to the
       // first global search, the first metres kept the standing start's speeds, and the time
-      // warp then crawled over them: ~1 s of lap 1's start previewed at every lap's end.)
+      // warp then crawled over them: ~1 s of lap 1's start previewed as lap 2 ended.)
       memory_[0].speed = speed_;
       memory_[0].reference = now_;
-      search_now_ = true;
       const Eigen::Vector2d ab = memory_[1].position - start;
       fraction_ = std::clamp(ab.dot(position - start) / ab.squaredNorm(), 0.0, 1.0);
       return;
@@ -194,11 +192,12 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
         start_recording(position);  // a lap is one continuous drive
       else
         record(position);
-      // Closed here: on the line at its first point, so the next tick follows it locally.
       state_ = TrackPreviewState::kRecording;
     } else {
       const std::size_t before = index_;
       const bool was_on = state_ == TrackPreviewState::kPreviewing;
+      // Still recording last tick, yet closed: the lap closed then.
+      const bool just_closed = state_ == TrackPreviewState::kRecording;
       bool on = false;
       if (speed_ >= settings_.min_speed && course.squaredNorm() > 0.0 && !paused_) {
         on = !jump && was_on && locate(position, course, false);
@@ -208,9 +207,8 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
         // Just closed: at once, so this lap overwrites its first metres too. (Not locally from
         // the first point: a standing start's first points lie off the racing line, and
         // followed from there the preview crawled along the launch, measured on TORCS.)
-        if (!on && (jump || was_on || search_now_ || ++search_ticks_ % period == 0))
+        if (!on && (jump || was_on || just_closed || ++search_ticks_ % period == 0))
           on = locate(position, course, true);
-        search_now_ = false;
       }
       if (on) {
         target = 1.0;

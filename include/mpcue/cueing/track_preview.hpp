@@ -115,7 +115,6 @@ class TrackPreview {
   bool paused_ = false;
   double t_ = 0.0;
   std::uint64_t search_ticks_ = 0;  // ticks lost, for the whole-memory search's period
-  bool search_now_ = false;         // the lap has just closed: search the whole memory now
   std::uint64_t dropped_ = 0;
 };
 
