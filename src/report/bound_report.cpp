@@ -19,10 +19,11 @@ nlohmann::json number(double v) {
 // channel, the RMSEs and the gap closed over it.
 nlohmann::ordered_json part_object(const PartGaps& part, double sample_time) {
   nlohmann::ordered_json j;
-  j["start_s"] = static_cast<double>(part.first) * sample_time;
-  j["end_s"] = static_cast<double>(part.end) * sample_time;
-  j["samples"] = part.end - part.first;
-  j["length_m"] = part.length;
+  const Lap& s = part.span;
+  j["start_s"] = static_cast<double>(s.first) * sample_time;
+  j["end_s"] = static_cast<double>(s.end) * sample_time;
+  j["samples"] = s.end - s.first;
+  j["length_m"] = s.length;
   for (int t = 0; t < kBoundTargets; ++t) {
     nlohmann::ordered_json target;
     for (int c = 0; c < kBoundChannels; ++c) {
@@ -82,7 +83,7 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
     for (std::size_t i = 0; i < b.laps.size(); ++i) {
       nlohmann::ordered_json lap;
       lap["lap"] = i + 1;
-      lap["closed"] = b.laps[i].closed;
+      lap["closed"] = b.laps[i].span.closed;
       lap.update(part_object(b.laps[i], s.sample_time));
       laps.push_back(lap);
     }
@@ -122,7 +123,7 @@ void print_bound_table(std::ostream& os, const RunBound& b, bool with_run) {
   if (with_run && b.from_second_lap) {
     const PartGaps& p = *b.from_second_lap;
     os << fmt::format("  {} laps; gap closed from lap 2 ({:.1f} s on), tracking:", b.laps.size(),
-                      static_cast<double>(p.first) * b.bound.settings.sample_time);
+                      static_cast<double>(p.span.first) * b.bound.settings.sample_time);
     for (int c = 0; c < kBoundChannels; ++c) {
       const double g = p.gaps[0][static_cast<std::size_t>(c)].gap_closed;
       os << fmt::format(" {} {}", kChannelNames[static_cast<std::size_t>(c)],

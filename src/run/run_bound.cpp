@@ -3,8 +3,6 @@
 #include <cmath>
 #include <stdexcept>
 
-#include "mpcue/evaluation/laps.hpp"
-
 namespace mpcue {
 namespace {
 
@@ -73,13 +71,13 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
   if (per_lap) {
     double after_first = 0.0;
     for (const Lap& l : laps) {
-      out.laps.push_back({l.first, l.end, l.closed, l.length, {}});
+      out.laps.push_back({l, {}});
       if (&l != &laps.front()) after_first += l.length;
     }
     // Not for the last second of a one-lap log (a TORCS log ends past its grid point): from
     // lap 2 needs at least a least-lap-length of driving to say anything.
     if (after_first >= memory.min_lap_length)
-      out.from_second_lap = PartGaps{laps[1].first, run.ticks.size(), false, after_first, {}};
+      out.from_second_lap = PartGaps{{laps[1].first, run.ticks.size(), false, after_first}, {}};
   }
   for (int t = 0; t < kBoundTargets; ++t)
     for (int c = 0; c < kBoundChannels; ++c) {
@@ -88,21 +86,22 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
       ChannelGap& g = out.gaps[ti][ci];
       g.bound_rmse = b.bound_rmse;
       g.nothing_rmse = b.nothing_rmse;
-      g.run_rmse = linear_model_rmse(c, motion, targets[ti][ci], bound.settings);
+      const std::vector<double> run_errors =
+          linear_model_errors(c, motion, targets[ti][ci], bound.settings);
+      g.run_rmse = rms_over(run_errors, 0, run_errors.size());
       g.gap_closed = gap_closed(g.nothing_rmse, g.bound_rmse, g.run_rmse);
       g.joint_rmse = bound.joint_rmse[ti][ci];
       if (!per_lap) continue;
       // Each part's RMSEs of the whole drive's error series: the states at a lap's first tick
       // are where the drive left them, as the driver felt it.
-      const std::vector<double> run_errors =
-          linear_model_errors(c, motion, targets[ti][ci], bound.settings);
       const std::vector<double> bound_errors =
           linear_model_errors(c, b.trajectory, targets[ti][ci], bound.settings);
       const auto measure = [&](PartGaps& part) {
         ChannelGap& pg = part.gaps[ti][ci];
-        pg.bound_rmse = rms_over(bound_errors, part.first, part.end);
-        pg.nothing_rmse = rms_over(targets[ti][ci], part.first, part.end);
-        pg.run_rmse = rms_over(run_errors, part.first, part.end);
+        const Lap& s = part.span;
+        pg.bound_rmse = rms_over(bound_errors, s.first, s.end);
+        pg.nothing_rmse = rms_over(targets[ti][ci], s.first, s.end);
+        pg.run_rmse = rms_over(run_errors, s.first, s.end);
         pg.gap_closed = gap_closed(pg.nothing_rmse, pg.bound_rmse, pg.run_rmse);
         pg.joint_rmse = std::nan("");
       };

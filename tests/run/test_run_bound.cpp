@@ -83,10 +83,10 @@ TEST(RunBound, PerLapTheGapsPartitionTheDriveAndTheMemoryClosesMoreFromLapTwo) {
   ASSERT_EQ(b.laps.size(), 3U);
   ASSERT_TRUE(b.from_second_lap.has_value());
   const double lap_ticks = test_support::kOvalLapLength / (test_support::kOvalSpeed * 0.01);
-  EXPECT_NEAR(static_cast<double>(b.laps[1].first), lap_ticks, 1.0);
-  EXPECT_EQ(b.from_second_lap->first, b.laps[1].first);
-  EXPECT_EQ(b.from_second_lap->end, track.ticks.size());
-  EXPECT_EQ(b.laps.back().end, track.ticks.size());
+  EXPECT_NEAR(static_cast<double>(b.laps[1].span.first), lap_ticks, 1.0);
+  EXPECT_EQ(b.from_second_lap->span.first, b.laps[1].span.first);
+  EXPECT_EQ(b.from_second_lap->span.end, track.ticks.size());
+  EXPECT_EQ(b.laps.back().span.end, track.ticks.size());
   // The laps partition the drive: their squared errors add up to the whole drive's, for doing
   // nothing, the bound and the run (each computed from its own series).
   for (int t = 0; t < kBoundTargets; ++t)
@@ -96,7 +96,7 @@ TEST(RunBound, PerLapTheGapsPartitionTheDriveAndTheMemoryClosesMoreFromLapTwo) {
            {&ChannelGap::nothing_rmse, &ChannelGap::bound_rmse, &ChannelGap::run_rmse}) {
         double sum = 0.0;
         for (const PartGaps& lap : b.laps)
-          sum += squares(lap.gaps[ti][ci], rmse, lap.end - lap.first);
+          sum += squares(lap.gaps[ti][ci], rmse, lap.span.end - lap.span.first);
         const double whole = squares(b.gaps[ti][ci], rmse, track.ticks.size());
         EXPECT_NEAR(sum, whole, 1e-9 * whole + 1e-15) << kNames[c];
       }
@@ -104,15 +104,16 @@ TEST(RunBound, PerLapTheGapsPartitionTheDriveAndTheMemoryClosesMoreFromLapTwo) {
     }
   // Doing nothing over a lap is the target's RMS over it, computed here from the ticks.
   double sum = 0.0;
-  for (std::size_t k = b.laps[1].first; k < b.laps[1].end; ++k)
+  for (std::size_t k = b.laps[1].span.first; k < b.laps[1].span.end; ++k)
     sum += std::pow(track.ticks[k].perceived_reference.specific_force.y(), 2);
   EXPECT_NEAR(b.laps[1].gaps[0][1].nothing_rmse,
-              std::sqrt(sum / static_cast<double>(b.laps[1].end - b.laps[1].first)), 1e-12);
+              std::sqrt(sum / static_cast<double>(b.laps[1].span.end - b.laps[1].span.first)),
+              1e-12);
   // The memory previews from lap 2 on: there it closes more of the gap on the cornering
   // channels than the decay guess does on the same laps, and on f_y more than on its own first
   // lap. (Yaw's decay guess closes 0.85 of lap 1 already: less room than the laps differ by.)
   // The lap-end bug this caught: the memory's first metres kept lap 1's start, and from lap 2
-  // closed 0.44 of yaw's gap against the decay guess's 0.77.
+  // it closed 0.73 of yaw's gap against the decay guess's 0.80.
   const RunBound decay = run_bound(mpc_run(drive, ReferencePrediction::kDecay), b.bound);
   ASSERT_EQ(decay.laps.size(), 3U);
   EXPECT_GT(b.laps[1].gaps[0][1].gap_closed, b.laps[0].gaps[0][1].gap_closed + 0.2);
@@ -128,9 +129,9 @@ TEST(RunBound, ALapAndALittleHasLapsButNoFigureFromLapTwo) {
   // 1.1 laps: 78 m after the first lap closes, under the least lap length (400 m).
   const RunBound b = run_bound(mpc_run(oval_drive(1.1), ReferencePrediction::kTrack));
   ASSERT_EQ(b.laps.size(), 2U);
-  EXPECT_TRUE(b.laps[0].closed);
-  EXPECT_FALSE(b.laps[1].closed);
-  EXPECT_NEAR(b.laps[1].length, 0.1 * test_support::kOvalLapLength, 1.0);
+  EXPECT_TRUE(b.laps[0].span.closed);
+  EXPECT_FALSE(b.laps[1].span.closed);
+  EXPECT_NEAR(b.laps[1].span.length, 0.1 * test_support::kOvalLapLength, 1.0);
   EXPECT_FALSE(b.from_second_lap.has_value());
 }
 

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "mpcue/cueing/mpc_cueing.hpp"
+#include "mpcue/evaluation/laps.hpp"
 #include "mpcue/perception/vestibular.hpp"
 #include "mpcue/platform/hexapod.hpp"
 #include "mpcue/platform/limits.hpp"
@@ -134,14 +135,12 @@ struct ChannelGap {
 
 using BoundGaps = std::array<std::array<ChannelGap, kBoundChannels>, kBoundTargets>;
 
-/// The run against the bound over some of the drive's ticks, [first, end): every RMSE of the
-/// whole drive's series (the bound's optimum, doing nothing, the run) taken over those ticks
-/// only. joint_rmse is not measured per part (NaN).
+/// The run against the bound over part of the drive (a lap, or from the second lap on), its
+/// ticks [span.first, span.end): every RMSE of the whole drive's series (the bound's optimum,
+/// doing nothing, the run) taken over those ticks only. joint_rmse is not measured per part
+/// (NaN).
 struct PartGaps {
-  std::size_t first = 0;
-  std::size_t end = 0;
-  bool closed = false;  ///< a lap that ended by crossing the start (evaluation/laps.hpp)
-  double length = 0.0;  ///< m driven in it
+  Lap span;
   BoundGaps gaps{};
 };
 
