@@ -7,6 +7,9 @@
 //
 // DIR: a dump directory (tickNNNNNN-<subsystem>.qp; the slowest-* files are ignored). BLOCK:
 // control periods per QP stage (the MPC shifts its warm start once a whole stage has passed).
+// Each QP is solved from and into buffers reused across the sequence (the MPC's StageData and
+// Solution per subsystem), copied in and out untimed, so that the time is the solver's and not
+// the cache misses of thousands of QPs held in memory at once.
 // Each method solves the whole sequence REPS times (default 5), the repetitions interleaved;
 // a QP's time is its minimum over them (the machine is shared: the minimum is the least noisy).
 // Each answer is also compared with the dual active set's, relative to the input's range.
@@ -105,6 +108,11 @@ int main(int argc, char** argv) {
           t.assign(seq.qp.size(), 1e300);
           u.assign(seq.qp.size(), make_solution(first.data, first.horizon));
         }
+        // The MPC solves from one StageData and into one Solution per subsystem, rewritten each
+        // tick and so in cache: each QP is copied into these first, outside the timing.
+        StageData stage = first.stage;
+        Eigen::VectorXd x0 = first.x0;
+        Solution out = make_solution(first.data, first.horizon);
         int periods = 0;
         long failed = 0, iterations = 0;
         for (std::size_t i = 0; i < seq.qp.size(); ++i) {
@@ -113,9 +121,12 @@ int main(int argc, char** argv) {
             solver.shift_warm_start();
             periods = 0;
           }
+          stage = qp.stage;
+          x0 = qp.x0;
           const auto t0 = std::chrono::steady_clock::now();
-          const Status st = solver.solve(qp.x0, qp.stage, u[i]);
+          const Status st = solver.solve(x0, stage, out);
           const auto t1 = std::chrono::steady_clock::now();
+          u[i] = out;
           t[i] = std::min(t[i], std::chrono::duration<double, std::micro>(t1 - t0).count());
           failed += st != Status::kSolved;
           iterations += solver.info().iterations;

@@ -62,6 +62,9 @@ class DualActiveSetCore final : public CoreBase {
 
  private:
   int N, nx, nu, nbx, ng, nr, m, n;
+  // nx and nu as compile-time constants in the fixed-size cores: loops over them unroll.
+  [[nodiscard]] int size_x() const { return NX == Eigen::Dynamic ? nx : NX; }
+  [[nodiscard]] int size_u() const { return NU == Eigen::Dynamic ? nu : NU; }
   using StageModel = typename StageModels<NX, NU>::Model;
   StageModels<NX, NU> stages;
   [[nodiscard]] const StageModel& at(int k) const { return stages.at(k); }
@@ -84,6 +87,9 @@ class DualActiveSetCore final : public CoreBase {
   // Work space.
   std::vector<VecX> gq, s, x, pi;
   std::vector<VecU> gr, kff, u;
+  // The problem's linear terms, fixed-size: q_k (k < N) and p (k = N); r_k.
+  std::vector<VecX> q_lin;
+  std::vector<VecU> r_lin;
   Eigen::VectorXd lo, hi, v0, v, mu, l, dir, rhs;
   // Warm start: the working set of the last solved QP (rows, sides).
   std::vector<int> warm_row, warm_side;
@@ -92,8 +98,9 @@ class DualActiveSetCore final : public CoreBase {
   void factorise();
   void pass(const VecX& x0, bool affine, bool costates);
   void row_values(Eigen::VectorXd& out) const;
-  void set_bounds(const StageData& st, Info& info);
-  void fold_multipliers(const StageData& st);
+  void copy_data(const StageData& st, Info& info);
+  Status check_copied_data(const Eigen::VectorXd& x0, const StageData& st) const;
+  void fold_multipliers();
   double bound_of(int p) const;
   void solve_working_set();
   int most_violated(double tol) const;

@@ -43,6 +43,8 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   K.assign(static_cast<std::size_t>(N), MatUX::Zero(nu, nx));
   Linv.assign(static_cast<std::size_t>(N), MatUU::Identity(nu, nu));
   sized(gq, N + 1, nx);
+  sized(q_lin, N + 1, nx);
+  sized(r_lin, N, nu);
   sized(s, N + 1, nx);
   sized(x, N + 1, nx);
   sized(pi, N + 1, nx);
@@ -158,47 +160,77 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates)
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::row_values(Eigen::VectorXd& out) const {
   VecG g(ng);
-  for (int k = 0; k < N; ++k) {
+  const int* bx = idxbx.data();
+  double* o = out.data();
+  for (int k = 0; k < N; ++k, o += nr) {
     const auto ku = static_cast<std::size_t>(k);
-    double* o = out.data() + static_cast<Eigen::Index>(k) * nr;
-    for (int i = 0; i < nu; ++i) o[i] = u[ku](i);
+    const double* uk = u[ku].data();
+    for (int i = 0; i < size_u(); ++i) o[i] = uk[i];
     if (ng > 0) {
       g.noalias() = Cg.lazyProduct(x[ku]);
       g.noalias() += Dg.lazyProduct(u[ku]);
       for (int i = 0; i < ng; ++i) o[nu + i] = g(i);
     }
-    for (int i = 0; i < nbx; ++i) o[nu + ng + i] = x[ku + 1](idxbx[static_cast<std::size_t>(i)]);
+    const double* xk = x[ku + 1].data();
+    for (int i = 0; i < nbx; ++i) o[nu + ng + i] = xk[bx[i]];
   }
 }
 
+// The row bounds, flat in row order, and the linear terms as fixed-size copies (read once from
+// the caller's run-time-size vectors: the dual iterations, the passes and the objective use them).
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::set_bounds(const StageData& st, Info& info) {
-  int finite = 0;
-  for (int k = 0; k < N; ++k) {
+void DualActiveSetCore<NX, NU>::copy_data(const StageData& st, Info& info) {
+  double *l = lo.data(), *h = hi.data();
+  for (int k = 0; k < N; ++k, l += nr, h += nr) {
     const auto ku = static_cast<std::size_t>(k);
-    const Eigen::Index o = static_cast<Eigen::Index>(k) * nr;
-    for (int i = 0; i < nu; ++i) lo(o + i) = st.lbu[ku](i), hi(o + i) = st.ubu[ku](i);
-    for (int i = 0; i < ng; ++i) lo(o + nu + i) = st.lg[ku](i), hi(o + nu + i) = st.ug[ku](i);
-    for (int i = 0; i < nbx; ++i) {
-      lo(o + nu + ng + i) = st.lbx[ku + 1](i);
-      hi(o + nu + ng + i) = st.ubx[ku + 1](i);
-    }
+    copy_short(st.lbu[ku].data(), size_u(), l);
+    copy_short(st.ubu[ku].data(), size_u(), h);
+    copy_short(st.lg[ku].data(), ng, l + nu);
+    copy_short(st.ug[ku].data(), ng, h + nu);
+    copy_short(st.lbx[ku + 1].data(), nbx, l + nu + ng);
+    copy_short(st.ubx[ku + 1].data(), nbx, h + nu + ng);
+    copy_short(st.q[ku].data(), size_x(), q_lin[ku].data());
+    copy_short(st.r[ku].data(), size_u(), r_lin[ku].data());
   }
-  for (int r = 0; r < m; ++r)
-    finite += (std::isfinite(lo(r)) ? 1 : 0) + (std::isfinite(hi(r)) ? 1 : 0);
+  copy_short(st.p.data(), size_x(), q_lin[static_cast<std::size_t>(N)].data());
+  int finite = 0;  // the bounds are not NaN (check_qp_input): |b| < inf is finiteness
+  for (int r = 0; r < m; ++r) {
+    finite += static_cast<int>(std::abs(lo(r)) < kInfinity) +
+              static_cast<int>(std::abs(hi(r)) < kInfinity);
+  }
   info.n_constraints = finite;
+}
+
+template <int NX, int NU>
+Status DualActiveSetCore<NX, NU>::check_copied_data(const Eigen::VectorXd& x0,
+                                                    const StageData& st) const {
+  bool finite = all_finite(x0.data(), nx);
+  if constexpr (Bk::kFixed) {  // fixed-size blocks lie back to back: one run each
+    static_assert(sizeof(VecX) == NX * sizeof(double) && sizeof(VecU) == NU * sizeof(double));
+    finite &= all_finite(q_lin[0].data(), static_cast<Eigen::Index>(N + 1) * NX);
+    finite &= all_finite(r_lin[0].data(), static_cast<Eigen::Index>(N) * NU);
+  } else {
+    for (int k = 0; k <= N; ++k)
+      finite &= all_finite(q_lin[static_cast<std::size_t>(k)].data(), nx);
+    for (int k = 0; k < N; ++k) finite &= all_finite(r_lin[static_cast<std::size_t>(k)].data(), nu);
+  }
+  if (!finite) return Status::kInvalidInput;
+  BoundPairs pairs;
+  pairs.add(lo.data(), hi.data(), m);
+  pairs.add_ignored(st.lbx[0].data(), st.ubx[0].data(), nbx);
+  return pairs.status();
 }
 
 // The linear terms of the problem minus sum_i mu_i (row i's normal): its unconstrained optimum
 // is the QP's optimum for the multipliers mu (stationarity of the Lagrangian).
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::fold_multipliers(const StageData& st) {
+void DualActiveSetCore<NX, NU>::fold_multipliers() {
   for (int k = 0; k < N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    gq[ku] = st.q[ku];
-    gr[ku] = st.r[ku];
+    gq[ku] = q_lin[ku];
+    gr[ku] = r_lin[ku];
   }
-  gq[static_cast<std::size_t>(N)] = st.p;
+  gq[static_cast<std::size_t>(N)] = q_lin[static_cast<std::size_t>(N)];
   for (int p = 0; p < ws.size(); ++p) {
     const int r = ws.row(p), k = r / nr, i = r % nr;
     const double mr = mu(r);
@@ -248,8 +280,11 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
 }
 
 // The row outside the working set that violates its bounds most (by more than tol), or -1.
+// Working-set rows sit at their bounds (to round-off, far below tol), so a vectorised maximum
+// over all rows answers the common case, nothing violated, without the per-row test.
 template <int NX, int NU>
 int DualActiveSetCore<NX, NU>::most_violated(double tol) const {
+  if (m == 0 || (lo - v).cwiseMax(v - hi).maxCoeff() <= tol) return -1;
   int best = -1;
   double worst = tol;
   for (int r = 0; r < m; ++r) {
@@ -326,16 +361,20 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
     return status;
   };
-  Status status = check_qp_input({N, nx, nu, nbx, ng}, x0, st, out);
+  // check_qp_input's rules, on the flat copies.
+  Status status = Status::kInvalidInput;
+  if (qp_sizes_ok({N, nx, nu, nbx, ng}, x0, st, out)) {
+    copy_data(st, info);
+    status = check_copied_data(x0, st);
+  }
   if (status != Status::kSolved) {
     have_warm = false;
     return finish(status);
   }
-  set_bounds(st, info);
 
   // Unconstrained optimum and its row values.
   ws.clear();
-  fold_multipliers(st);  // with no working set: the problem's own linear terms
+  fold_multipliers();  // with no working set: the problem's own linear terms
   const VecX x0v = x0;
   pass(x0v, true, false);
   row_values(v0);
@@ -358,10 +397,12 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   int changes = 0;
   status = Status::kSolved;
   for (int refinement = 0;; ++refinement) {
+    const int changes_before = changes;
     for (int j = most_violated(tol); j >= 0 && status == Status::kSolved; j = most_violated(tol)) {
       status = add(j, cfg, changes, cap, start);
     }
-    if (status != Status::kSolved || refinement == 2) break;
+    // With no change in this round the values are still the factor's own: nothing drifted.
+    if (status != Status::kSolved || changes == changes_before || refinement == 2) break;
     // Against drift in the incremental updates: the multipliers and values afresh from the
     // factor; done when nothing is violated any more.
     const int q_before = ws.size();
@@ -373,7 +414,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   // The primal solution for these multipliers (with no row in the working set: the first pass's,
   // but for the costates).
   if (ws.size() > 0) {
-    fold_multipliers(st);
+    fold_multipliers();
     pass(x0v, true, true);
     row_values(v);
   } else {
@@ -384,8 +425,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     }
     v = v0;
   }
-  double violation = 0.0;
-  for (int r = 0; r < m; ++r) violation = std::max({violation, lo(r) - v(r), v(r) - hi(r)});
+  const double violation = m > 0 ? std::max(0.0, (lo - v).cwiseMax(v - hi).maxCoeff()) : 0.0;
   info.res_primal = violation;
   info.res_dual = 0.0;
   info.res_comp = 0.0;
@@ -393,7 +433,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     status = Status::kNumericalError;
   }
   write_solution(out);
-  out.objective = stages.objective(P, st, x, u);
+  out.objective = stages.objective(P, q_lin, r_lin, q_lin[static_cast<std::size_t>(N)], x, u);
   info.objective = out.objective;
   if (status == Status::kSolved) {
     warm_size = ws.size();
@@ -427,16 +467,16 @@ template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::write_solution(Solution& out) const {
   for (int k = 0; k <= N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
-    out.x[ku] = x[ku];
-    out.pi[ku] = pi[ku];
-    out.lam_lbx[ku].setZero();
-    out.lam_ubx[ku].setZero();
+    copy_short(x[ku].data(), size_x(), out.x[ku].data());
+    copy_short(pi[ku].data(), size_x(), out.pi[ku].data());
+    zero_short(out.lam_lbx[ku].data(), nbx);
+    zero_short(out.lam_ubx[ku].data(), nbx);
     if (k < N) {
-      out.u[ku] = u[ku];
-      out.lam_lbu[ku].setZero();
-      out.lam_ubu[ku].setZero();
-      out.lam_lg[ku].setZero();
-      out.lam_ug[ku].setZero();
+      copy_short(u[ku].data(), size_u(), out.u[ku].data());
+      zero_short(out.lam_lbu[ku].data(), size_u());
+      zero_short(out.lam_ubu[ku].data(), size_u());
+      zero_short(out.lam_lg[ku].data(), ng);
+      zero_short(out.lam_ug[ku].data(), ng);
     }
   }
   for (int p = 0; p < ws.size(); ++p) {

@@ -2,81 +2,60 @@
 
 #include "qp_input_check.hpp"
 
-#include <cmath>
-
-#include "small_blocks.hpp"
-
 namespace mpcue::solver::detail {
 
 namespace {
-// Scalar loops: this runs every solve, and Eigen's allFinite()/hasNaN() on short run-time-size
-// vectors cost more than the small Riccati passes they guard (measured: the largest share of a
-// 20-stage 4x1 solve).
-bool finite(const Eigen::VectorXd& v) {
-  const double* p = v.data();
-  for (Eigen::Index i = 0; i < v.size(); ++i)
-    if (!std::isfinite(p[i])) return false;
-  return true;
-}
-enum class Pair { kOk, kInfeasible, kNaN };
-// A bound pair: NaN anywhere, or one that no value meets (lb > ub, lb = +inf, ub = -inf).
-Pair bound_pair(const Eigen::VectorXd& lo, const Eigen::VectorXd& hi) {
-  Pair r = Pair::kOk;
-  for (Eigen::Index i = 0; i < lo.size(); ++i) {
-    const double l = lo.data()[i], h = hi.data()[i];
-    if (std::isnan(l) || std::isnan(h)) return Pair::kNaN;
-    if (l > h || l == kInfinity || h == -kInfinity) r = Pair::kInfeasible;
+
+// `count` entries, each of size n. Unrolled by four: the sizes sit 16 bytes apart, one load and
+// one compare each.
+bool sizes(const std::vector<Eigen::VectorXd>& v, std::size_t count, Eigen::Index n) {
+  if (v.size() != count) return false;
+  Eigen::Index bad = 0;
+  std::size_t k = 0;
+  for (; k + 4 <= count; k += 4) {
+    bad |=
+        (v[k].size() ^ n) | (v[k + 1].size() ^ n) | (v[k + 2].size() ^ n) | (v[k + 3].size() ^ n);
   }
-  return r;
+  for (; k < count; ++k) bad |= v[k].size() ^ n;
+  return bad == 0;
 }
+
+bool finite(const std::vector<Eigen::VectorXd>& v) {
+  bool ok = true;
+  for (const Eigen::VectorXd& e : v) ok &= all_finite(e.data(), e.size());
+  return ok;
+}
+
 }  // namespace
+
+bool qp_sizes_ok(const QpShape& shape, const Eigen::VectorXd& x0, const StageData& st,
+                 const Solution& out) noexcept {
+  const auto [N, nx, nu, nbx, ng] = shape;
+  const std::size_t n0 = N, n1 = n0 + 1;
+  const bool data = x0.size() == nx && st.p.size() == nx && sizes(st.q, n0, nx) &&
+                    sizes(st.r, n0, nu) && sizes(st.lbu, n0, nu) && sizes(st.ubu, n0, nu) &&
+                    sizes(st.lbx, n1, nbx) && sizes(st.ubx, n1, nbx) && sizes(st.lg, n0, ng) &&
+                    sizes(st.ug, n0, ng);
+  return data && sizes(out.x, n1, nx) && sizes(out.u, n0, nu) && sizes(out.pi, n1, nx) &&
+         sizes(out.lam_lbu, n0, nu) && sizes(out.lam_ubu, n0, nu) && sizes(out.lam_lbx, n1, nbx) &&
+         sizes(out.lam_ubx, n1, nbx) && sizes(out.lam_lg, n0, ng) && sizes(out.lam_ug, n0, ng);
+}
 
 Status check_qp_input(const QpShape& shape, const Eigen::VectorXd& x0, const StageData& st,
                       const Solution& out) noexcept {
-  const auto [N, nx, nu, nbx, ng] = shape;
-  const auto sz = [](const auto& v, std::size_t n) { return v.size() == n; };
-  const std::size_t n0 = N, n1 = N + 1;
-  if (x0.size() != nx || !finite(x0)) return Status::kInvalidInput;
-  if (!sz(st.q, n0) || !sz(st.r, n0) || st.p.size() != nx || !sz(st.lbu, n0) || !sz(st.ubu, n0) ||
-      !sz(st.lbx, n1) || !sz(st.ubx, n1) || !sz(st.lg, n0) || !sz(st.ug, n0)) {
+  if (!qp_sizes_ok(shape, x0, st, out)) return Status::kInvalidInput;
+  if (!all_finite(x0.data(), x0.size()) || !all_finite(st.p.data(), st.p.size()) || !finite(st.q) ||
+      !finite(st.r)) {
     return Status::kInvalidInput;
   }
-  if (!sz(out.x, n1) || !sz(out.u, n0) || !sz(out.pi, n1) || !sz(out.lam_lbu, n0) ||
-      !sz(out.lam_ubu, n0) || !sz(out.lam_lbx, n1) || !sz(out.lam_ubx, n1) || !sz(out.lam_lg, n0) ||
-      !sz(out.lam_ug, n0)) {
-    return Status::kInvalidInput;
+  BoundPairs pairs;
+  for (int k = 0; k < shape.N; ++k) {
+    pairs.add(st.lbu[k].data(), st.ubu[k].data(), shape.nu);
+    pairs.add(st.lg[k].data(), st.ug[k].data(), shape.ng);
+    pairs.add(st.lbx[k + 1].data(), st.ubx[k + 1].data(), shape.nbx);
   }
-  if (!finite(st.p)) return Status::kInvalidInput;
-  bool infeasible = false;
-  const auto pair = [&infeasible](const Eigen::VectorXd& lo, const Eigen::VectorXd& hi,
-                                  bool counts) {
-    const Pair p = bound_pair(lo, hi);
-    if (p == Pair::kInfeasible && counts) infeasible = true;
-    return p != Pair::kNaN;
-  };
-  for (int k = 0; k <= N; ++k) {
-    if (st.lbx[k].size() != nbx || st.ubx[k].size() != nbx) return Status::kInvalidInput;
-    // Entry 0 is ignored (x_0 is given), but must not be NaN.
-    if (!pair(st.lbx[k], st.ubx[k], k > 0)) return Status::kInvalidInput;
-    if (out.x[k].size() != nx || out.pi[k].size() != nx || out.lam_lbx[k].size() != nbx ||
-        out.lam_ubx[k].size() != nbx) {
-      return Status::kInvalidInput;
-    }
-    if (k == N) break;
-    if (st.q[k].size() != nx || st.r[k].size() != nu || !finite(st.q[k]) || !finite(st.r[k])) {
-      return Status::kInvalidInput;
-    }
-    if (st.lbu[k].size() != nu || st.ubu[k].size() != nu || st.lg[k].size() != ng ||
-        st.ug[k].size() != ng || !pair(st.lbu[k], st.ubu[k], true) ||
-        !pair(st.lg[k], st.ug[k], true)) {
-      return Status::kInvalidInput;
-    }
-    if (out.u[k].size() != nu || out.lam_lbu[k].size() != nu || out.lam_ubu[k].size() != nu ||
-        out.lam_lg[k].size() != ng || out.lam_ug[k].size() != ng) {
-      return Status::kInvalidInput;
-    }
-  }
-  return infeasible ? Status::kInfeasible : Status::kSolved;
+  pairs.add_ignored(st.lbx[0].data(), st.ubx[0].data(), shape.nbx);
+  return pairs.status();
 }
 
 }  // namespace mpcue::solver::detail

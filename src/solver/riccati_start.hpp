@@ -148,7 +148,7 @@ void Core<NX, NU>::write_solution(const StageData& st, Solution& out) const {
       out.lam_ug[k](i) = lk[off_ug + i];
     }
   }
-  out.objective = stages.objective(P, st, x, u);
+  out.objective = stages.objective(P, st.q, st.r, st.p, x, u);
 }
 
 template <int NX, int NU>

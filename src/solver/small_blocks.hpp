@@ -18,6 +18,15 @@ constexpr int storage(int max_rows, int max_cols) {
 template <int R, int C, int MR, int MC>
 using Mat = Eigen::Matrix<double, R, C, storage(MR, MC), MR, MC>;
 
+// Short copies and fills by plain loops: std::copy_n and std::fill_n on run-time lengths of
+// 1-8 doubles become calls to memcpy and memset, which cost more than the data they move.
+inline void copy_short(const double* from, Eigen::Index n, double* to) {
+  for (Eigen::Index i = 0; i < n; ++i) to[i] = from[i];
+}
+inline void zero_short(double* to, Eigen::Index n) {
+  for (Eigen::Index i = 0; i < n; ++i) to[i] = 0.0;
+}
+
 // Scalar loop on purpose: GCC 12 -Warray-bounds misreads Eigen's packet reductions on
 // fixed-capacity vectors as out-of-bounds reads.
 template <typename V>

@@ -74,16 +74,19 @@ class StageModels {
   }
 
   /// sum_k [1/2 x'Qx + x'Su + 1/2 u'Ru + q'x + r'u] + 1/2 x_N'P x_N + p'x_N, allocation-free.
-  template <typename VX, typename VU>
-  [[nodiscard]] double objective(const typename Bk::MatXX& P, const StageData& st,
-                                 const std::vector<VX>& x, const std::vector<VU>& u) const {
+  /// The linear terms q (k = 0..N-1), r and p are run-time-size vectors (StageData's) or the
+  /// core's fixed-size copies.
+  template <typename VQ, typename VR, typename VP, typename VX, typename VU>
+  [[nodiscard]] double objective(const typename Bk::MatXX& P, const std::vector<VQ>& q,
+                                 const std::vector<VR>& r, const VP& p, const std::vector<VX>& x,
+                                 const std::vector<VU>& u) const {
     // The linear terms by a scalar loop: Eigen's vectorised dot product of a heap vector peels
     // according to its address, which with AVX (32-byte packets, 16-byte heap alignment) would
     // make the objective of identical problems differ in the last bits.
-    auto dot = [](const Eigen::VectorXd& a, const auto& b) {
-      double r = 0.0;
-      for (Eigen::Index i = 0; i < a.size(); ++i) r += a(i) * b(i);
-      return r;
+    auto dot = [](const auto& a, const auto& b) {
+      double v = 0.0;
+      for (Eigen::Index i = 0; i < a.size(); ++i) v += a(i) * b(i);
+      return v;
     };
     const int N = static_cast<int>(u.size());
     double J = 0.0;
@@ -91,10 +94,10 @@ class StageModels {
       const auto ku = static_cast<std::size_t>(k);
       const Model& sm = at(k);
       J += 0.5 * x[ku].dot(sm.Q.lazyProduct(x[ku])) + x[ku].dot(sm.S.lazyProduct(u[ku])) +
-           0.5 * u[ku].dot(sm.R.lazyProduct(u[ku])) + dot(st.q[ku], x[ku]) + dot(st.r[ku], u[ku]);
+           0.5 * u[ku].dot(sm.R.lazyProduct(u[ku])) + dot(q[ku], x[ku]) + dot(r[ku], u[ku]);
     }
     const auto uN = static_cast<std::size_t>(N);
-    J += 0.5 * x[uN].dot(P.lazyProduct(x[uN])) + dot(st.p, x[uN]);
+    J += 0.5 * x[uN].dot(P.lazyProduct(x[uN])) + dot(p, x[uN]);
     return J;
   }
 
