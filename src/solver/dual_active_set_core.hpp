@@ -94,13 +94,15 @@ class DualActiveSetCore final : public CoreBase {
   // Warm start: the working set of the last solved QP (rows, sides).
   std::vector<int> warm_row, warm_side;
   int warm_size = 0;
+  bool factor_is_warm_set = false;  // ws (and its factor) is the warm set: no shift since
 
   void factorise();
   void pass(const VecX& x0, bool affine, bool costates);
   void row_values(Eigen::VectorXd& out) const;
   void copy_data(const StageData& st, Info& info);
   Status check_copied_data(const Eigen::VectorXd& x0, const StageData& st) const;
-  void fold_multipliers();
+  void fold_multipliers(bool with_working_set);
+  [[nodiscard]] bool warm_bounds_finite() const;
   double bound_of(int p) const;
   void solve_working_set();
   int most_violated(double tol) const;

@@ -221,16 +221,26 @@ Status DualActiveSetCore<NX, NU>::check_copied_data(const Eigen::VectorXd& x0,
   return pairs.status();
 }
 
-// The linear terms of the problem minus sum_i mu_i (row i's normal): its unconstrained optimum
-// is the QP's optimum for the multipliers mu (stationarity of the Lagrangian).
+// Whether every row of the working set still has a finite bound on its side.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::fold_multipliers() {
+bool DualActiveSetCore<NX, NU>::warm_bounds_finite() const {
+  bool finite = true;
+  for (int p = 0; p < ws.size(); ++p) finite &= std::isfinite(bound_of(p));
+  return finite;
+}
+
+// The linear terms of the problem minus sum_i mu_i (row i's normal): its unconstrained optimum
+// is the QP's optimum for the multipliers mu (stationarity of the Lagrangian). Without the
+// working set: the problem's own linear terms.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::fold_multipliers(bool with_working_set) {
   for (int k = 0; k < N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     gq[ku] = q_lin[ku];
     gr[ku] = r_lin[ku];
   }
   gq[static_cast<std::size_t>(N)] = q_lin[static_cast<std::size_t>(N)];
+  if (!with_working_set) return;
   for (int p = 0; p < ws.size(); ++p) {
     const int r = ws.row(p), k = r / nr, i = r % nr;
     const double mr = mu(r);
@@ -373,15 +383,17 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   }
 
   // Unconstrained optimum and its row values.
-  ws.clear();
-  fold_multipliers();  // with no working set: the problem's own linear terms
+  fold_multipliers(false);  // the problem's own linear terms
   const VecX x0v = x0;
   pass(x0v, true, false);
   row_values(v0);
 
   // Start: the previous working set, where its bounds are still finite and its rows still
-  // independent; multipliers of the wrong sign dropped.
-  if (cfg.warm_start && have_warm) {
+  // independent; multipliers of the wrong sign dropped. G is constant, so while the set has not
+  // been shifted since the last solve ended on it, its factor is still that of G_WW.
+  const bool keep = cfg.warm_start && have_warm && factor_is_warm_set && warm_bounds_finite();
+  if (!keep) ws.clear();
+  if (cfg.warm_start && have_warm && !keep) {
     for (int p = 0; p < warm_size; ++p) {
       const int r = warm_row[static_cast<std::size_t>(p)];
       const int side = warm_side[static_cast<std::size_t>(p)];
@@ -414,7 +426,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   // The primal solution for these multipliers (with no row in the working set: the first pass's,
   // but for the costates).
   if (ws.size() > 0) {
-    fold_multipliers();
+    fold_multipliers(true);
     pass(x0v, true, true);
     row_values(v);
   } else {
@@ -445,12 +457,14 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   } else {
     have_warm = false;
   }
+  factor_is_warm_set = have_warm;
   return finish(status);
 }
 
 // Receding horizon: row r of stage k becomes row r - nr of stage k - 1; stage 0's rows leave.
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
+  factor_is_warm_set = false;
   if (!have_warm) return;
   int kept = 0;
   for (int p = 0; p < warm_size; ++p) {

@@ -88,32 +88,50 @@ TEST(DualActiveSet, StageModelsSolveAsTheSharedOnes) {
   EXPECT_LT(rel_diff(sa.u, sb.u), 1e-12);
 }
 
+// The same problem solved cold and warm-started, each into its own solution.
+struct ColdAndWarm {
+  QpSolver cold, warm;
+  Solution sc, sw;
+  ColdAndWarm(const LqProblemData& d, int N)
+      : cold(d, N, active_set()),
+        warm(d, N, warm_started()),
+        sc(make_solution(d, N)),
+        sw(make_solution(d, N)) {}
+  static Settings warm_started() {
+    Settings s = active_set();
+    s.warm_start = true;
+    return s;
+  }
+};
+
+// Stages [first, first + N) of one long problem as a window: inputs within +-2, the first bounded
+// state within +-position and the others within +-rate, the terminal weight 5 q.
+void fill_window(StageData& window, const QpDump& longqp, int first, double position, double rate) {
+  const int N = static_cast<int>(window.q.size());
+  for (int k = 0; k < N; ++k) {
+    window.q[k] = longqp.stage.q[first + k];
+    window.r[k] = longqp.stage.r[first + k];
+    window.lbu[k].setConstant(-2.0);
+    window.ubu[k].setConstant(2.0);
+  }
+  for (int k = 1; k <= N; ++k) {
+    for (int i = 0; i < longqp.data.nbx(); ++i) {
+      window.lbx[k](i) = i == 0 ? -position : -rate;
+      window.ubx[k](i) = i == 0 ? position : rate;
+    }
+  }
+  window.p = longqp.stage.q[first + N] * 5.0;
+}
+
 // One long problem, a window of N stages sliding by one per tick; the plant is the model.
 TEST(DualActiveSet, WarmStartIsExactAndNeedsFewerChanges) {
   std::mt19937 rng(43);
   const int N = 40, ticks = 120;
   const QpDump longqp = make_random_qp(rng, {8, 2, N + ticks + 1, BoundMix::kStates});
   StageData window = make_stage_data(longqp.data, N);
-  const auto fill = [&](int tick) {
-    for (int k = 0; k < N; ++k) {
-      window.q[k] = longqp.stage.q[tick + k];
-      window.r[k] = longqp.stage.r[tick + k];
-      window.lbu[k].setConstant(-2.0);
-      window.ubu[k].setConstant(2.0);
-    }
-    for (int k = 1; k <= N; ++k) {
-      for (int i = 0; i < longqp.data.nbx(); ++i) {
-        window.lbx[k](i) = i == 0 ? -0.3 : -1.0;
-        window.ubx[k](i) = i == 0 ? 0.3 : 1.0;
-      }
-    }
-    window.p = longqp.stage.q[tick + N] * 5.0;
-  };
-  Settings s = active_set();
-  QpSolver cold(longqp.data, N, s);
-  s.warm_start = true;
-  QpSolver warm(longqp.data, N, s);
-  Solution sc = make_solution(longqp.data, N), sw = sc;
+  const auto fill = [&](int tick) { fill_window(window, longqp, tick, 0.3, 1.0); };
+  ColdAndWarm both(longqp.data, N);
+  auto& [cold, warm, sc, sw] = both;
   Eigen::VectorXd x0 = Eigen::VectorXd::Zero(longqp.data.nx());
   long changes_cold = 0, changes_warm = 0;
   int active = 0;
@@ -133,6 +151,45 @@ TEST(DualActiveSet, WarmStartIsExactAndNeedsFewerChanges) {
               active, ticks);
   EXPECT_GT(active, ticks / 4) << "the sequence must exercise the constraints";
   EXPECT_LT(changes_warm * 2, changes_cold);
+}
+
+// The MPC's pattern with move blocking: the stage data shift once a block, and in between the
+// solves start from the working set the last one ended on, its factor kept (docs/solver.md,
+// "Warm start"). x0 moves within a block, and on some ticks the state bounds are lifted (a
+// kept row's bound turns infinite: the factor must be rebuilt without it).
+TEST(DualActiveSet, KeptFactorBetweenShiftsIsExact) {
+  std::mt19937 rng(44);
+  const int N = 20, block = 5, ticks = 150;
+  const QpDump longqp = make_random_qp(rng, {8, 2, N + ticks / block + 1, BoundMix::kStates});
+  StageData window = make_stage_data(longqp.data, N);
+  const auto fill = [&](int stage, bool lifted) {
+    fill_window(window, longqp, stage, lifted ? kInf : 0.1, lifted ? kInf : 0.4);
+  };
+  ColdAndWarm both(longqp.data, N);
+  auto& [cold, warm, sc, sw] = both;
+  Eigen::VectorXd x0 = Eigen::VectorXd::Zero(longqp.data.nx());
+  int kept_with_rows = 0;  // ticks between shifts with rows active (the cold solve needs changes)
+  int lifts = 0, last_lift = -100;
+  bool state_rows_active = false;
+  for (int tick = 0; tick < ticks; ++tick) {
+    // Lifted right after a solve that ended with a state bound active, between shifts.
+    const bool lifted = tick % block != 0 && state_rows_active && tick - last_lift > 15;
+    if (lifted) ++lifts, last_lift = tick;
+    fill(tick / block, lifted);
+    if (tick > 0 && tick % block == 0) warm.shift_warm_start();
+    ASSERT_EQ(cold.solve(x0, window, sc), Status::kSolved) << "tick " << tick;
+    ASSERT_EQ(warm.solve(x0, window, sw), Status::kSolved) << "tick " << tick;
+    EXPECT_LT(rel_diff(sw.u, sc.u), 1e-9) << "tick " << tick;
+    EXPECT_LT(rel_diff(sw.x, sc.x), 1e-9) << "tick " << tick;
+    kept_with_rows += tick % block != 0 && !lifted && cold.info().iterations > 0 ? 1 : 0;
+    state_rows_active = false;
+    for (int k = 1; k <= N; ++k)
+      state_rows_active |= sc.lam_lbx[k].cwiseMax(sc.lam_ubx[k]).maxCoeff() > 0.0;
+    if (!lifted) x0 += 0.2 * (sc.x[1] - x0);  // a fifth of a stage
+  }
+  EXPECT_GT(kept_with_rows, ticks / 3) << "the sequence must keep active rows between shifts";
+  EXPECT_GE(lifts, 4) << "kept rows must lose their bounds on some ticks; lifts " << lifts
+                      << " kept " << kept_with_rows;
 }
 
 TEST(DualActiveSet, SolveDoesNotAllocate) {
