@@ -105,6 +105,7 @@ class DualActiveSetCore final : public CoreBase {
   [[nodiscard]] bool warm_bounds_finite() const;
   double bound_of(int p) const;
   void solve_working_set();
+  void add_gram_columns(const double* c);
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);

@@ -282,11 +282,22 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
     ws.remove(worst);
   }
   mu.setZero();
+  for (int p = 0; p < ws.size(); ++p) mu(ws.row(p)) = dir(p);
   v = v0;
-  for (int p = 0; p < ws.size(); ++p) {
-    mu(ws.row(p)) = dir(p);
-    v.noalias() += dir(p) * gram.col(ws.row(p));
+  add_gram_columns(dir.data());
+}
+
+// v += sum_p c[p] G(:, W_p): four columns per sweep over v, which is read and written once per
+// sweep instead of once per column.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::add_gram_columns(const double* c) {
+  const int q = ws.size();
+  int p = 0;
+  for (; p + 4 <= q; p += 4) {
+    v.noalias() += c[p] * gram.col(ws.row(p)) + c[p + 1] * gram.col(ws.row(p + 1)) +
+                   c[p + 2] * gram.col(ws.row(p + 2)) + c[p + 3] * gram.col(ws.row(p + 3));
   }
+  for (; p < q; ++p) v.noalias() += c[p] * gram.col(ws.row(p));
 }
 
 // The row outside the working set that violates its bounds most (by more than tol), or -1.
@@ -342,10 +353,10 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
       mu(j) += sj * t;
       v.noalias() += (sj * t) * gram.col(j);
       for (int p = 0; p < q; ++p) {
-        const int r = ws.row(p);
-        mu(r) -= sj * t * dir(p);
-        v.noalias() -= (sj * t * dir(p)) * gram.col(r);
+        rhs(p) = -sj * t * dir(p);
+        mu(ws.row(p)) += rhs(p);
       }
+      add_gram_columns(rhs.data());
     }
     ++changes;
     if (block >= 0 && t_dual < t_full) {
