@@ -203,6 +203,14 @@ def parse_drives(specs, corpus_dir=None, manifest=None):
 # ----------------------------------------------------------------------------- the runner
 
 
+def mean_gap_closed(part):
+    """The tracking gap closed over SUMMARY_CHANNELS of a bound object (the whole drive's or a
+    part's), None where no channel has one."""
+    gaps = [part["tracking"][c]["gap_closed"] for c in SUMMARY_CHANNELS
+            if part.get("tracking", {}).get(c, {}).get("gap_closed") is not None]
+    return sum(gaps) / len(gaps) if gaps else None
+
+
 def summarise(metrics):
     """One flat row of a metrics.json: every number under channels, workspace_use, solver,
     bound (tracking and fidelity), the counts, and the summary columns."""
@@ -226,17 +234,13 @@ def summarise(metrics):
             for ch, m in bound.get(target, {}).items():
                 for k in ("nothing_rmse", "bound_rmse", "run_rmse", "gap_closed"):
                     row[f"bound.{target}.{ch}.{k}"] = m.get(k)
-        gaps = [bound["tracking"][c]["gap_closed"] for c in SUMMARY_CHANNELS
-                if bound.get("tracking", {}).get(c, {}).get("gap_closed") is not None]
-        row["gap_closed"] = sum(gaps) / len(gaps) if gaps else None
+        row["gap_closed"] = mean_gap_closed(bound)
         # A drive that laps: what a lap memory previews (docs/bound.md, "Per lap").
         part = bound.get("from_second_lap")
         if part:
             for ch, m in part.get("tracking", {}).items():
                 row[f"bound.from_second_lap.tracking.{ch}.gap_closed"] = m.get("gap_closed")
-            lap_gaps = [part["tracking"][c]["gap_closed"] for c in SUMMARY_CHANNELS
-                        if part.get("tracking", {}).get(c, {}).get("gap_closed") is not None]
-            row["gap_closed_from_lap_2"] = sum(lap_gaps) / len(lap_gaps) if lap_gaps else None
+            row["gap_closed_from_lap_2"] = mean_gap_closed(part)
     shares = [metrics["channels"][c]["false_cue_share"] for c in SUMMARY_CHANNELS
               if c in metrics.get("channels", {})]
     row["false_cue_share"] = sum(shares) / len(shares) if shares else None

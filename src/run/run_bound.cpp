@@ -74,8 +74,8 @@ RunBound run_bound(const RunResult& run, const AchievableBound& bound) {
       out.laps.push_back({l, {}});
       if (&l != &laps.front()) after_first += l.length;
     }
-    // Not for the last second of a one-lap log (a TORCS log ends past its grid point): from
-    // lap 2 needs at least a least-lap-length of driving to say anything.
+    // Not for the last second of a one-lap log (a TORCS log ends past its grid point): the
+    // figure from lap 2 needs at least min_lap_length driven after lap 1.
     if (after_first >= memory.min_lap_length)
       out.from_second_lap = PartGaps{{laps[1].first, run.ticks.size(), false, after_first}, {}};
   }

@@ -94,7 +94,7 @@ class DualActiveSetCore final : public CoreBase {
   // Warm start: the working set of the last solved QP (rows, sides).
   std::vector<int> warm_row, warm_side;
   int warm_size = 0;
-  bool factor_is_warm_set = false;  // ws (and its factor) is the warm set: no shift since
+  bool factor_is_warm_set = false;  // ws and its factor are the warm set (no shift since)
 
   void factorise();
   void pass(const VecX& x0, bool affine, bool costates);
@@ -106,6 +106,7 @@ class DualActiveSetCore final : public CoreBase {
   double bound_of(int p) const;
   void solve_working_set();
   void add_gram_columns(const double* c);
+  [[nodiscard]] double max_violation() const;
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);

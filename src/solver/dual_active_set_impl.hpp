@@ -193,7 +193,7 @@ void DualActiveSetCore<NX, NU>::copy_data(const StageData& st, Info& info) {
     copy_short(st.r[ku].data(), size_u(), r_lin[ku].data());
   }
   copy_short(st.p.data(), size_x(), q_lin[static_cast<std::size_t>(N)].data());
-  int finite = 0;  // the bounds are not NaN (check_qp_input): |b| < inf is finiteness
+  int finite = 0;  // |b| < inf; a NaN bound (refused by the check that follows) counts as none
   for (int r = 0; r < m; ++r) {
     finite += static_cast<int>(std::abs(lo(r)) < kInfinity) +
               static_cast<int>(std::abs(hi(r)) < kInfinity);
@@ -300,12 +300,18 @@ void DualActiveSetCore<NX, NU>::add_gram_columns(const double* c) {
   for (; p < q; ++p) v.noalias() += c[p] * gram.col(ws.row(p));
 }
 
+// The largest bound violation of the row values v over all rows (0 if none), vectorised.
+template <int NX, int NU>
+double DualActiveSetCore<NX, NU>::max_violation() const {
+  return m > 0 ? std::max(0.0, (lo - v).cwiseMax(v - hi).maxCoeff()) : 0.0;
+}
+
 // The row outside the working set that violates its bounds most (by more than tol), or -1.
-// Working-set rows sit at their bounds (to round-off, far below tol), so a vectorised maximum
-// over all rows answers the common case, nothing violated, without the per-row test.
+// Working-set rows sit at their bounds (to round-off, far below tol), so the maximum over all
+// rows answers the common case, nothing violated, without the per-row test.
 template <int NX, int NU>
 int DualActiveSetCore<NX, NU>::most_violated(double tol) const {
-  if (m == 0 || (lo - v).cwiseMax(v - hi).maxCoeff() <= tol) return -1;
+  if (max_violation() <= tol) return -1;
   int best = -1;
   double worst = tol;
   for (int r = 0; r < m; ++r) {
@@ -402,10 +408,10 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   // Start: the previous working set, where its bounds are still finite and its rows still
   // independent; multipliers of the wrong sign dropped. G is constant, so while the set has not
   // been shifted since the last solve ended on it, its factor is still that of G_WW.
-  const bool keep = cfg.warm_start && have_warm && factor_is_warm_set && warm_bounds_finite();
-  if (!keep) ws.clear();
-  if (cfg.warm_start && have_warm && !keep) {
-    for (int p = 0; p < warm_size; ++p) {
+  const bool warm = cfg.warm_start && have_warm;
+  if (!(warm && factor_is_warm_set && warm_bounds_finite())) {
+    ws.clear();
+    for (int p = 0; warm && p < warm_size; ++p) {
       const int r = warm_row[static_cast<std::size_t>(p)];
       const int side = warm_side[static_cast<std::size_t>(p)];
       if (!std::isfinite(side > 0 ? lo(r) : hi(r)) || ws.full()) continue;
@@ -448,7 +454,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     }
     v = v0;
   }
-  const double violation = m > 0 ? std::max(0.0, (lo - v).cwiseMax(v - hi).maxCoeff()) : 0.0;
+  const double violation = max_violation();
   info.res_primal = violation;
   info.res_dual = 0.0;
   info.res_comp = 0.0;

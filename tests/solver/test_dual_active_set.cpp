@@ -155,8 +155,10 @@ TEST(DualActiveSet, WarmStartIsExactAndNeedsFewerChanges) {
 
 // The MPC's pattern with move blocking: the stage data shift once a block, and in between the
 // solves start from the working set the last one ended on, its factor kept (docs/solver.md,
-// "Warm start"). x0 moves within a block, and on some ticks the state bounds are lifted (a
-// kept row's bound turns infinite: the factor must be rebuilt without it).
+// "Warm start"). x0 moves within a block, and on some ticks the state bounds are lifted right
+// after a solve that ended with one active, so a kept row's bound turns infinite. (The answer
+// would come out exact even without the rebuild the solver does then: the infinite bound gives
+// the row a multiplier of the wrong sign and the start drops it. The check is exactness.)
 TEST(DualActiveSet, KeptFactorBetweenShiftsIsExact) {
   std::mt19937 rng(44);
   const int N = 20, block = 5, ticks = 150;
