@@ -56,6 +56,7 @@
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/input_validation.hpp"
 #include "mpcue/cueing/leg_constraints.hpp"
+#include "mpcue/cueing/linear_guess.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/cueing/mpc_model.hpp"

@@ -290,7 +290,11 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                  .unit = "s"}});
   b.push_back({"mpc", "prediction", &m.prediction,
                "reference over the horizon: \"hold\", \"decay\", \"vehicle\", \"track\" (lap "
-               "memory) or \"oracle\" (offline upper bound)"});
+               "memory), \"linear\" (the linear guess, no memory) or \"oracle\" (offline upper "
+               "bound)"});
+  b.push_back({"mpc", "live_guess", &m.live_guess,
+               "\"track\" prediction's guess where the lap memory has nothing: \"linear\" (fitted "
+               "on the corpus) or \"decay\""});
   b.push_back({"mpc", "decay_time", &m.decay_time, "time constant of the \"decay\" prediction, s",
                R{.min = 0.0, .max = 100.0, .min_open = true, .warn_min = 0.02, .unit = "s"}});
   b.push_back({"mpc", "transient_time", &m.transient_time,
@@ -369,7 +373,7 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "the time warp (current / remembered speed) is kept within 1/this .. this",
                R{.min = 1.0, .max = 10.0, .unit = ""}});
   b.push_back({"mpc.track_preview", "blend_time", &tp.blend_time,
-               "seconds to blend between the memory and the decay guess", kSeconds});
+               "seconds to blend between the memory and the live guess", kSeconds});
   b.push_back({"mpc.track_preview", "settle_time", &tp.settle_time,
                "seconds over which the current reference's offset from the memory fades",
                kSeconds});
@@ -670,7 +674,7 @@ RunConfiguration parse_configuration(std::string_view text, std::string_view sou
           } else if (auto* rp = std::get_if<ReferencePrediction*>(&target)) {
             const auto v = node.value<std::string>();
             constexpr const char* kPredictions =
-                "\"hold\", \"decay\", \"vehicle\", \"track\" or \"oracle\"";
+                "\"hold\", \"decay\", \"vehicle\", \"track\", \"linear\" or \"oracle\"";
             if (!v) throw wrong(kPredictions);
             try {
               **rp = reference_prediction_from_string(*v);

@@ -18,18 +18,33 @@ MotionCueingChain::MotionCueingChain(const InputLimits& input_limits,
   prediction_.resize(algorithm_->prediction_length());
   if (const TrackPreviewSettings* track = algorithm_->track_preview_settings())
     track_.emplace(*track, sample_time);
+  // The linear guess is fitted on side-slip references; in the other modes the guess is decay.
+  if (algorithm_->wants_linear_guess() && preprocessing.mode == PreprocessingMode::kSideSlip) {
+    linear_.emplace(sample_time, algorithm_->live_decay_time());
+    if (track_) live_.resize(prediction_.size());
+  } else if (algorithm_->wants_linear_guess() && !track_) {
+    throw std::invalid_argument(
+        "[mpc] prediction = \"linear\" needs the side-slip pre-processing (its fit); use "
+        "\"decay\" or \"track\" with the others");
+  }
 }
 
 const ChainTick& MotionCueingChain::tick(const VehicleSample& sample) noexcept {
   last_.vehicle = validator_.step(sample);
   last_.reference = preprocessor_.step(last_.vehicle);
+  if (linear_) {
+    linear_->observe(last_.reference, last_.vehicle, preprocessor_.plausible_side_slip());
+    linear_->predict(track_ ? std::span<CueingReference>(live_) : prediction_);
+  }
   if (track_) {
     // Where the vehicle is (not validated: the memory refuses what does not fit its line).
     const Eigen::Vector2d position =
         sample.has_position ? sample.position.head<2>().eval()
                             : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
     track_->observe(position, last_.reference);
-    track_->predict(prediction_);
+    track_->predict(prediction_, live_);
+    algorithm_->preview(prediction_);
+  } else if (linear_) {
     algorithm_->preview(prediction_);
   } else if (!prediction_.empty()) {
     preprocessor_.predict(prediction_, algorithm_->prediction_transient_time());
@@ -48,6 +63,7 @@ void MotionCueingChain::reset() noexcept {
   algorithm_->reset();
   limiter_.reset();
   if (track_) track_->reset();
+  if (linear_) linear_->reset();
   last_ = ChainTick{};
 }
 

@@ -27,6 +27,8 @@ std::string_view to_string(ReferencePrediction p) noexcept {
       return "vehicle";
     case ReferencePrediction::kTrack:
       return "track";
+    case ReferencePrediction::kLinear:
+      return "linear";
   }
   return "?";
 }
@@ -37,8 +39,9 @@ ReferencePrediction reference_prediction_from_string(std::string_view name) {
   if (name == "oracle") return ReferencePrediction::kOracle;
   if (name == "vehicle") return ReferencePrediction::kVehicle;
   if (name == "track") return ReferencePrediction::kTrack;
+  if (name == "linear") return ReferencePrediction::kLinear;
   throw std::invalid_argument("unknown reference prediction '" + std::string(name) +
-                              "' (known: hold, decay, vehicle, track, oracle)");
+                              "' (known: hold, decay, vehicle, track, linear, oracle)");
 }
 
 namespace {
@@ -284,7 +287,10 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
                                 p.workspace + "\")");
   layout_ = mpc_stage_layout(p, sample_time);
   if (!(p.decay_time > 0.0)) throw std::invalid_argument("mpc: decay_time must be positive");
-  // The track preview's live guess is this MPC's own `decay`.
+  if (p.live_guess != "linear" && p.live_guess != "decay")
+    throw std::invalid_argument("[mpc] live_guess must be \"linear\" or \"decay\" (got \"" +
+                                p.live_guess + "\")");
+  // With the decay live guess, the track preview's is this MPC's own `decay`.
   parameters_.track_preview.fallback_decay_time = p.decay_time;
   if (p.prediction == ReferencePrediction::kTrack) validate(parameters_.track_preview);
   if (!(p.transient_time >= 0.0)) throw std::invalid_argument("mpc: transient_time must be >= 0");
@@ -559,6 +565,7 @@ void MpcCueing::predict_reference(const CueingReference& now) noexcept {
       case ReferencePrediction::kOracle:
       case ReferencePrediction::kVehicle:
       case ReferencePrediction::kTrack:
+      case ReferencePrediction::kLinear:
         // The previewed future (true or predicted) where it is known, then held.
         reference_[k] = k - 1 < preview_.size() ? as_vector(preview_[k - 1]) : reference_[k - 1];
         break;

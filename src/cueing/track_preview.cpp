@@ -244,7 +244,8 @@ TrackPreview::Vector6 TrackPreview::memory_at(std::size_t index, double fraction
   return (1.0 - fraction) * memory_[index].reference + fraction * memory_[next(index)].reference;
 }
 
-void TrackPreview::predict(std::span<CueingReference> future) const noexcept {
+void TrackPreview::predict(std::span<CueingReference> future,
+                           std::span<const CueingReference> live) const noexcept {
   const double T = sample_time_;
   const bool use_memory = closed_ && confidence_ > 0.0 && count_ >= 2;
   std::size_t i = index_;
@@ -253,7 +254,11 @@ void TrackPreview::predict(std::span<CueingReference> future) const noexcept {
   if (use_memory) offset = now_ - memory_at(i, f);
   for (std::size_t k = 0; k < future.size(); ++k) {
     const double tau = static_cast<double>(k + 1) * T;
-    Vector6 r = now_ * std::exp(-tau / settings_.fallback_decay_time);
+    Vector6 r;
+    if (k < live.size())
+      r << live[k].specific_force, live[k].angular_velocity;
+    else
+      r = now_ * std::exp(-tau / settings_.fallback_decay_time);
     if (use_memory) {
       // Along the memory for T more seconds, each segment at its remembered speed times rho.
       double remaining = T;

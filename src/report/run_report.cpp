@@ -140,7 +140,8 @@ CsvTable trajectory_table(const RunResult& run) {
   names.insert(names.end(),
                {"limited", "vehicle_v_x", "vehicle_v_y", "vehicle_side_slip_angle",
                 "vehicle_side_slip_rate", "vehicle_course_rate",
-                "vehicle_direct_lateral_acceleration", "vehicle_centrifugal_acceleration"});
+                "vehicle_direct_lateral_acceleration", "vehicle_centrifugal_acceleration",
+                "cued_direct_lateral_acceleration", "cued_side_slip_rate"});
   for (const char* c : kChannelNames)
     for (const char* kind : {"vehicle", "reference", "platform", "perceived_vehicle",
                              "perceived_reference", "perceived_platform"})
@@ -168,6 +169,8 @@ CsvTable trajectory_table(const RunResult& run) {
     row.push_back(t.side_slip.course_rate);
     row.push_back(t.side_slip.direct_lateral_acceleration);
     row.push_back(t.side_slip.centrifugal_acceleration);
+    row.push_back(t.cued_side_slip.direct_lateral_acceleration);
+    row.push_back(t.cued_side_slip.side_slip_rate);
     for (int c = 0; c < kChannels; ++c) {
       row.push_back(channel(t.vehicle_at_head, c));
       row.push_back(channel(t.chain.reference, c));

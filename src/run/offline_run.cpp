@@ -132,6 +132,7 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
       }
     }
     r.side_slip = chain.preprocessor().side_slip();
+    r.cued_side_slip = chain.preprocessor().plausible_side_slip();
     const ActuatorCommand& a = output.tick(&r.chain.command, r.chain.limited);
     r.platform = a.pose;
     if (output.has_hexapod()) {

@@ -80,10 +80,11 @@ TEST(Examples, SimulatorLoopCuesALeftTurnToTheLeftInsideTheLimits) {
         EXPECT_LT(r.roll, 0.0);
       }
     }
-    // Four seconds of straight road after the turn: washed back near neutral (15 % of the box;
-    // the default 3 s horizon sees no need to hurry back: 10.7 %, with 1 s 9 %).
-    EXPECT_LT(number_after(o.output, "largest offset from neutral at the end: "), 0.0375)
-        << o.output;
+    // Four seconds of straight road after the turn: washed back near neutral (20 % of the box).
+    // The default 3 s horizon sees no need to hurry back, and the default linear guess, whose
+    // vehicle signals wash out over 10 s, still expects a little of the turn's end: 16.8 %
+    // (with the decay guess 10.7 %, with a 1 s horizon 9 %).
+    EXPECT_LT(number_after(o.output, "largest offset from neutral at the end: "), 0.05) << o.output;
   }
 }
 

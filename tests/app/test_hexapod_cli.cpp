@@ -103,11 +103,14 @@ INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod
 // The MPC over double-s on a hexapod, planning inside the legs ("legs", the default) or inside
 // the Cartesian box only ("box"), into DIR/out (empty on failure).
 fs::path mpc_double_s(const std::string& platform, const std::string& workspace,
-                      const std::string& input = "--scenario double-s") {
-  const fs::path dir = fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace);
+                      const std::string& input = "--scenario double-s",
+                      const std::string& live_guess = "linear") {
+  const fs::path dir =
+      fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace + "_" + live_guess);
   fs::create_directories(dir);
   const fs::path config = dir / "workspace.toml";
-  std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\n";
+  std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\nlive_guess = \""
+                        << live_guess << "\"\n";
   const Outcome o =
       run("run --no-plots " + input + " --algorithm mpc --preprocess side-slip --platform " +
           platform + " --quiet --config " + config.string() + " --out " + (dir / "out").string());
@@ -146,8 +149,11 @@ TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
 class MpcLegs : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MpcLegs, OnDoubleSTheEnvelopeRarelyActsAndTheForcesTrackBetter) {
-  const fs::path legs = mpc_double_s(GetParam(), "legs");
-  const fs::path box = mpc_double_s(GetParam(), "box");
+  // With the decay guess, as issue 14's figures were measured: this compares the workspaces.
+  // With the default linear guess the box MPC's f_y on generic-hexapod improves to 1.44 m/s^2
+  // and passes the legs' 1.50 (docs/mpc.md, "The linear guess").
+  const fs::path legs = mpc_double_s(GetParam(), "legs", "--scenario double-s", "decay");
+  const fs::path box = mpc_double_s(GetParam(), "box", "--scenario double-s", "decay");
   ASSERT_FALSE(legs.empty());
   ASSERT_FALSE(box.empty());
   const auto cols = read_csv(legs / "trajectory.csv");

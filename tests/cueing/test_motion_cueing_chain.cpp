@@ -10,9 +10,13 @@
 #include <cstdint>
 #include <numbers>
 #include <random>
+#include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mpcue/cueing/classical_washout.hpp"
+#include "mpcue/cueing/linear_guess.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/presets.hpp"
@@ -111,9 +115,11 @@ TEST(MotionCueingChain, AtRestTheCommandIsNeutral) {
   EXPECT_EQ(chain.limit_hits().ticks, 0u);
 }
 
-MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformLimits& limits) {
+MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformLimits& limits,
+                                 const std::string& live_guess = "linear") {
   MpcParameters m;
   m.prediction = prediction;
+  m.live_guess = live_guess;
   return MotionCueingChain(InputLimits{}, PreprocessingParameters::side_slip(),
                            std::make_unique<MpcCueing>(m, limits, kDt), limits, kDt);
 }
@@ -164,19 +170,63 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
   EXPECT_LT(track_error, 0.1 * decay_error);  // the memory is not
 }
 
-TEST(MotionCueingChain, TrackPreviewWithoutPositionsIsTheDecayGuess) {
+TEST(MotionCueingChain, TrackPreviewWithoutPositionsIsTheLiveGuess) {
+  // Three laps, no position sent: the memory never has anything, so the track preview is its live
+  // guess exactly, `decay` or `linear` (the default) as [mpc] live_guess says.
   const PlatformLimits limits = platform_preset("generic-mid");
-  MotionCueingChain track = make_mpc_chain(ReferencePrediction::kTrack, limits);
-  MotionCueingChain decay = make_mpc_chain(ReferencePrediction::kDecay, limits);
-  for (int n = 0; n < 9000; ++n) {  // three laps, no position sent
-    const VehicleSample s = test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, false);
-    const ChainTick& a = track.tick(s);
-    const ChainTick& b = decay.tick(s);
-    for (int i = 0; i < kAxes; ++i)
-      ASSERT_NEAR(a.command.axes[i].position, b.command.axes[i].position, 1e-12) << n;
+  for (const char* live : {"decay", "linear"}) {
+    SCOPED_TRACE(live);
+    MotionCueingChain track = make_mpc_chain(ReferencePrediction::kTrack, limits, live);
+    MotionCueingChain guess = make_mpc_chain(
+        std::string(live) == "decay" ? ReferencePrediction::kDecay : ReferencePrediction::kLinear,
+        limits);
+    for (int n = 0; n < 9000; ++n) {
+      const VehicleSample s = test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, false);
+      const ChainTick& a = track.tick(s);
+      const ChainTick& b = guess.tick(s);
+      for (int i = 0; i < kAxes; ++i)
+        ASSERT_NEAR(a.command.axes[i].position, b.command.axes[i].position, 1e-12) << n;
+    }
+    EXPECT_EQ(track.track_preview()->memory_points(), 0u);
+    EXPECT_FALSE(track.track_preview()->has_lap());
   }
-  EXPECT_EQ(track.track_preview()->memory_points(), 0u);
-  EXPECT_FALSE(track.track_preview()->has_lap());
+}
+
+TEST(MotionCueingChain, TheLinearGuessIsWhatTheMpcIsShownAndOnlyWithSideSlip) {
+  // The chain hands the MPC exactly LinearGuess's prediction from the tick's validated vehicle,
+  // reference and cued side slip.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kLinear, limits);
+  LinearGuess guess(kDt, MpcParameters{}.decay_time);
+  std::vector<CueingReference> want(chain.prediction().size());
+  ASSERT_EQ(want.size(), 300u);  // the default 3 s horizon
+  for (int n = 0; n < 3000; ++n) {
+    const ChainTick& t =
+        chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true));
+    guess.observe(t.reference, t.vehicle, chain.preprocessor().plausible_side_slip());
+    guess.predict(want);
+    const std::span<const CueingReference> got = chain.prediction();
+    for (std::size_t k = 0; k < want.size(); k += 7) {
+      ASSERT_EQ(got[k].specific_force, want[k].specific_force) << n << " " << k;
+      ASSERT_EQ(got[k].angular_velocity, want[k].angular_velocity) << n << " " << k;
+    }
+  }
+  // Fitted on side-slip references: asked for with another pre-processing, a clear error.
+  MpcParameters m;
+  m.prediction = ReferencePrediction::kLinear;
+  try {
+    MotionCueingChain(InputLimits{}, PreprocessingParameters::baseline(),
+                      std::make_unique<MpcCueing>(m, limits, kDt), limits, kDt);
+    ADD_FAILURE() << "no error";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("[mpc] prediction = \"linear\" needs the side-slip"),
+              std::string::npos)
+        << e.what();
+  }
+  // The track preview's default live guess there is `decay`: it runs.
+  m.prediction = ReferencePrediction::kTrack;
+  EXPECT_NO_THROW(MotionCueingChain(InputLimits{}, PreprocessingParameters::baseline(),
+                                    std::make_unique<MpcCueing>(m, limits, kDt), limits, kDt));
 }
 
 }  // namespace

@@ -42,6 +42,12 @@ class CueingAlgorithm {
   /// pre-processing every tick (0: none), and the decay time of the side-slip transients in that
   /// prediction (Preprocessor::predict). They arrive through preview() before step().
   [[nodiscard]] virtual std::size_t prediction_length() const noexcept { return 0; }
+  /// Those references come from the chain's LinearGuess (linear_guess.hpp): as they are, or, with
+  /// a track preview, as its live guess wherever the memory has nothing.
+  [[nodiscard]] virtual bool wants_linear_guess() const noexcept { return false; }
+  /// The decay time of the guess the linear guess blends back to where the side slip is
+  /// implausible, s.
+  [[nodiscard]] virtual double live_decay_time() const noexcept { return 0.5; }
   [[nodiscard]] virtual double prediction_transient_time() const noexcept { return 0.0; }
   /// The settings of a track preview (lap memory) the algorithm wants its prediction_length()
   /// references from instead (the chain keeps the memory, track_preview.hpp); nullptr: none.

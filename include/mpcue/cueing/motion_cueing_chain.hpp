@@ -11,6 +11,7 @@
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
 #include "mpcue/cueing/input_validation.hpp"
+#include "mpcue/cueing/linear_guess.hpp"
 #include "mpcue/cueing/preprocessing.hpp"
 #include "mpcue/cueing/track_preview.hpp"
 #include "mpcue/platform/final_limiter.hpp"
@@ -65,6 +66,8 @@ class MotionCueingChain {
   FinalLimiter limiter_;
   std::vector<CueingReference> prediction_;  ///< sized at set-up: no allocation in tick()
   std::optional<TrackPreview> track_;        ///< the lap memory of a track-preview prediction
+  std::optional<LinearGuess> linear_;        ///< the linear guess, when the algorithm wants it
+  std::vector<CueingReference> live_;        ///< its guess under a track preview (set-up sized)
   ChainTick last_;
 };
 

@@ -34,12 +34,18 @@ enum class ReferencePrediction {
   /// through the pre-processing filters, the side-slip transients decay (Preprocessor::predict).
   kVehicle,
   /// Track preview (live): from the second lap on, what the reference did at the same place on
-  /// the last lap, time-warped to the current speed; `decay` where nothing is remembered (the
-  /// first lap, another line, no position). The chain keeps the lap memory (track_preview.hpp).
+  /// the last lap, time-warped to the current speed; the live guess (`live_guess`) where nothing
+  /// is remembered (the first lap, another line, no position). The chain keeps the lap memory
+  /// (track_preview.hpp).
   kTrack,
+  /// The linear guess (live, no memory): the corpus-fitted least-squares predictor from the
+  /// reference's recent history, the side-slip signals and the speed (linear_guess.hpp). The
+  /// chain computes it.
+  kLinear,
 };
 [[nodiscard]] std::string_view to_string(ReferencePrediction p) noexcept;
-/// "hold", "decay", "vehicle", "track" or "oracle"; throws std::invalid_argument otherwise.
+/// "hold", "decay", "vehicle", "track", "linear" or "oracle"; throws std::invalid_argument
+/// otherwise.
 [[nodiscard]] ReferencePrediction reference_prediction_from_string(std::string_view name);
 
 /// Weights of one subsystem's cost (SI units squared in the denominators).
@@ -72,11 +78,14 @@ struct MpcParameters {
   /// 1 s cost. Clear it to give horizon_time and block_time.
   std::vector<double> block_times = {0.01, 0.02, 0.03, 0.04, 0.05, 0.05, 0.05, 0.05, 0.1, 0.1,
                                      0.1,  0.15, 0.15, 0.2,  0.2,  0.25, 0.3,  0.35, 0.4, 0.4};
-  /// kTrack, the lap memory, is the decay guess wherever no position comes in.
+  /// kTrack, the lap memory, is the live guess wherever no position comes in.
   ReferencePrediction prediction = ReferencePrediction::kTrack;
+  /// kTrack's guess where the memory has nothing: "linear" (LinearGuess, chosen on the corpus:
+  /// docs/mpc.md, "The linear guess") or "decay" (the reference decaying with decay_time).
+  std::string live_guess = "linear";
   double decay_time = 0.5;      ///< s, for kDecay
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
-  /// The lap memory of kTrack ([mpc.track_preview]); its live guess is `decay` with decay_time.
+  /// The lap memory of kTrack ([mpc.track_preview]); its live guess is `live_guess`.
   TrackPreviewSettings track_preview;
   std::string vestibular_model = "telban-cardullo";
   MpcWeights longitudinal{.perceived_force = 1.0,
@@ -195,14 +204,21 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   [[nodiscard]] std::string_view name() const noexcept override { return "mpc"; }
   [[nodiscard]] std::size_t prediction_length() const noexcept override {
     return parameters_.prediction == ReferencePrediction::kVehicle ||
-                   parameters_.prediction == ReferencePrediction::kTrack
+                   parameters_.prediction == ReferencePrediction::kTrack ||
+                   parameters_.prediction == ReferencePrediction::kLinear
                ? static_cast<std::size_t>(layout_.horizon_periods)
                : 0;
+  }
+  [[nodiscard]] bool wants_linear_guess() const noexcept override {
+    return parameters_.prediction == ReferencePrediction::kLinear ||
+           (parameters_.prediction == ReferencePrediction::kTrack &&
+            parameters_.live_guess == "linear");
   }
   [[nodiscard]] const TrackPreviewSettings* track_preview_settings() const noexcept override {
     return parameters_.prediction == ReferencePrediction::kTrack ? &parameters_.track_preview
                                                                  : nullptr;
   }
+  [[nodiscard]] double live_decay_time() const noexcept override { return parameters_.decay_time; }
   [[nodiscard]] double prediction_transient_time() const noexcept override {
     return parameters_.transient_time;
   }

@@ -60,8 +60,11 @@ class TrackPreview {
   /// One control period: the vehicle's world position (x, y, m) and the reference now.
   /// Real-time: no allocation, no exceptions.
   void observe(const Eigen::Vector2d& position, const CueingReference& reference) noexcept;
-  /// The reference of the ticks after the last observed one: future[k] at t + (k + 1) T.
-  void predict(std::span<CueingReference> future) const noexcept;
+  /// The reference of the ticks after the last observed one: future[k] at t + (k + 1) T. Where
+  /// the memory has nothing it is the live guess: `live` (as long as future) when given, else
+  /// the reference decaying with fallback_decay_time.
+  void predict(std::span<CueingReference> future,
+               std::span<const CueingReference> live = {}) const noexcept;
   /// Drops the memory (a new drive).
   void reset() noexcept;
 

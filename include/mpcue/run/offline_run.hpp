@@ -51,7 +51,8 @@ struct TickRecord {
   VehicleSample input;  ///< as read, before validation
   ChainTick chain;
   SideSlipSignals side_slip;
-  HeadMotion vehicle_at_head;  ///< unscaled vehicle, at the driver's head
+  PlausibleSideSlip cued_side_slip;  ///< the share of v_y' and beta' the pre-processing cues
+  HeadMotion vehicle_at_head;        ///< unscaled vehicle, at the driver's head
   /// The platform's motion, the one definition every output uses (trajectory.csv's platform_*
   /// columns, platform_at_head and so the perceived platform signals, workspace_use, the plots):
   /// the final command for a Cartesian platform; for a hexapod the pose the envelope's legs give
