@@ -231,15 +231,15 @@ def coefficients_include(out, drives, sample_time):
              "// \"The linear guess\"): fitted on the corpus's training drives "
              f"({', '.join(train)}),",
              f"// side-slip pre-processing, {sample_time:g} s. Do not edit.",
-             "// kLinearGuessCoefficients[channel][lead node][feature], features as in linear_guess.hpp.",
+             "// kLinearGuessCoefficients[channel][feature][lead node], features as in linear_guess.hpp.",
              "// clang-format off"]
-    lines.append(f"inline constexpr double kLinearGuessCoefficients[6][{NODES}][13] = {{")
+    lines.append(f"inline constexpr double kLinearGuessCoefficients[6][13][{NODES}] = {{")
     for c in CHANNELS:
         coefficients = fit([load_trajectory(os.path.join(out, "decay", n, "trajectory.csv"), c)
                             for n in train], lags, leads, sample_time, allowed(c, lags))
         lines.append(f"  {{  // {c}")
-        for k in range(NODES):
-            lines.append("    {" + ", ".join(f"{x:.17g}" for x in coefficients[:, k]) + "},")
+        for f in range(coefficients.shape[0]):
+            lines.append("    {" + ", ".join(f"{x:.17g}" for x in coefficients[f]) + "},")
         lines.append("  },")
     lines += ["};", "// clang-format on", ""]
     return "\n".join(lines)

@@ -70,39 +70,48 @@ void LinearGuess::predict(std::span<CueingReference> future) const noexcept {
     for (std::size_t k = 0; k < future.size(); ++k) future[k] = CueingReference{};
     return;
   }
-  // The guess at each node, per channel (what the corpus fit says the reference will be).
-  std::array<Vector6, kNodes> node;
+  // The guess at each node, per channel (what the corpus fit says the reference will be); the
+  // coefficients run along the nodes, so the inner loop is a contiguous multiply-add.
+  std::array<std::array<double, kNodes>, 6> node{};
   const Vector6& now = ago(0);
-  for (int c = 0; c < 6; ++c) {
+  for (std::size_t c = 0; c < 6; ++c) {
     std::array<double, kFeatures> x{};
-    for (std::size_t j = 0; j < kLags.size(); ++j) x[j] = ago(lag_samples_[j])(c);
-    x[4] = speed_ * now(c);
+    for (std::size_t j = 0; j < kLags.size(); ++j) x[j] = ago(lag_samples_[j])(static_cast<int>(c));
+    x[4] = speed_ * now(static_cast<int>(c));
     std::copy(context_.begin(), context_.end(), x.begin() + 5);
+    std::array<double, kNodes>& out = node[c];
+    for (std::size_t f = 0; f < x.size(); ++f) {
+      const double* a = kLinearGuessCoefficients[c][f];
+      for (std::size_t k = 0; k < out.size(); ++k) out[k] += a[k] * x[f];
+    }
     // A fit extrapolates: never beyond the largest |reference| the guess has just seen.
     double bound = 0.0;
     for (std::size_t j = 0; j < kLags.size(); ++j) bound = std::max(bound, std::abs(x[j]));
-    for (int k = 0; k < kNodes; ++k) {
-      const double* a = kLinearGuessCoefficients[c][k];
-      double sum = 0.0;
-      for (int f = 0; f < kFeatures; ++f) sum += a[f] * x[static_cast<std::size_t>(f)];
-      node[static_cast<std::size_t>(k)](c) = std::clamp(sum, -bound, bound);
-    }
+    for (double& v : out) v = std::clamp(v, -bound, bound);
   }
+  // Implausible side slip (PlausibleSideSlip::weight < 1): back towards the decay guess,
+  // exp(-tau / decay_time) built up a factor per tick.
+  const double decay_step = std::exp(-sample_time_ / decay_time_);
+  double decayed = 1.0;
   for (std::size_t k = 0; k < future.size(); ++k) {
     const double tau = static_cast<double>(k + 1) * sample_time_;
     const double s = tau / kNodeStep;  // node k sits at s = k + 1
     Vector6 r;
-    if (s >= kNodes) {
-      r = node.back();
-    } else if (s < 1.0) {
-      r = (1.0 - s) * now + s * node[0];
-    } else {
-      const auto i = static_cast<std::size_t>(s) - 1;
-      const double f = s - std::floor(s);
-      r = (1.0 - f) * node[i] + f * node[std::min(i + 1, node.size() - 1)];
+    for (std::size_t c = 0; c < 6; ++c) {
+      const std::array<double, kNodes>& n = node[c];
+      const double now_c = now(static_cast<int>(c));
+      if (s >= kNodes) {
+        r(static_cast<int>(c)) = n.back();
+      } else if (s < 1.0) {
+        r(static_cast<int>(c)) = (1.0 - s) * now_c + s * n[0];
+      } else {
+        const auto i = static_cast<std::size_t>(s) - 1;
+        const double f = s - static_cast<double>(i + 1);
+        r(static_cast<int>(c)) = (1.0 - f) * n[i] + f * n[std::min(i + 1, n.size() - 1)];
+      }
     }
-    // Implausible side slip (PlausibleSideSlip::weight < 1): back towards the decay guess.
-    r = plausible_ * r + (1.0 - plausible_) * std::exp(-tau / decay_time_) * now;
+    decayed *= decay_step;
+    if (plausible_ < 1.0) r = plausible_ * r + (1.0 - plausible_) * decayed * now;
     CueingReference& out = future[k];
     out.t = t_ + tau;
     out.paused = paused_;
