@@ -15,7 +15,7 @@
 #     --mpcue BIN      the mpcue binary (default build/mpcue)
 # Every drive on generic-mid at 10 ms with the default configuration, each run with --bound:
 # the washout and the MPC (default prediction) in side-slip and in vehicle pre-processing, and
-# the MPC in side-slip with each other prediction (decay, hold, vehicle, oracle).
+# the MPC in side-slip with each other prediction (decay, linear, hold, vehicle, oracle).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 only="" record=0 jobs=2 out=$root/out/cue-quality doc=$root/docs/cue-quality.md
@@ -81,12 +81,12 @@ done
 
 # One configuration per MPC prediction other than the default; everything else default.
 mkdir -p "$out/config"
-for p in decay hold vehicle oracle; do printf '[mpc]\nprediction = "%s"\n' "$p" >"$out/config/$p.toml"; done
+for p in decay linear hold vehicle oracle; do printf '[mpc]\nprediction = "%s"\n' "$p" >"$out/config/$p.toml"; done
 
 # One job = one mpcue run into its own folder; "base" is four runs with two bounds.
 job_list=$out/.jobs
 : >"$job_list"
-for d in "${present[@]}"; do for k in base decay hold vehicle oracle; do echo "$d $k" >>"$job_list"; done; done
+for d in "${present[@]}"; do for k in base decay linear hold vehicle oracle; do echo "$d $k" >>"$job_list"; done; done
 total=$(wc -l <"$job_list")
 : >"$out/.done"
 run_job() {
@@ -125,7 +125,7 @@ mkdir -p "$(dirname "$doc")"
   --doc "$doc" --drives "${present[*]}" --skipped "${skipped[*]}" --command "$command_line" \
   --seconds "$seconds" --cpu "$cpu" --commit "$commit" --jobs "$jobs"
 failed=0
-for d in "${present[@]}"; do for k in base decay hold vehicle oracle; do
+for d in "${present[@]}"; do for k in base decay linear hold vehicle oracle; do
   [ -f "$out/$d/$k/ok" ] || failed=$((failed + 1))
 done; done
 if [ $failed = 0 ]; then echo "wrote $doc in $seconds s"; else echo "wrote $doc in $seconds s; $failed runs failed" >&2; fi

@@ -2,7 +2,7 @@
 """Tables of docs/cue-quality.md from the runs of scripts/cue-quality-report.sh.
 
 Reads OUT/DRIVE/base/{washout,mpc}-{side-slip,vehicle}/metrics.json and
-OUT/DRIVE/{decay,hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
+OUT/DRIVE/{decay,linear,hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
 split; writes the report. Standard library only.
 """
 import argparse
@@ -17,6 +17,7 @@ RUNS = [
     ("washout", "washout", "side-slip", "base/washout-side-slip"),
     ("default", "MPC track", "side-slip", "base/mpc-side-slip"),
     ("decay", "MPC decay", "side-slip", "decay"),
+    ("linear", "MPC linear", "side-slip", "linear"),
     ("hold", "MPC hold", "side-slip", "hold"),
     ("vehicle", "MPC vehicle-pred.", "side-slip", "vehicle"),
     ("oracle", "MPC oracle", "side-slip", "oracle"),
@@ -138,6 +139,34 @@ def lap_gap(m, ch):
     return None if part is None else part["tracking"][ch]["gap_closed"]
 
 
+def first_lap_gap(m, ch):
+    """Tracking gap closed over the first lap (bound.laps[0]) of a drive that laps, or None."""
+    laps = (m or {}).get("bound", {}).get("laps") or []
+    return laps[0]["tracking"][ch]["gap_closed"] if len(laps) > 1 else None
+
+
+def first_lap(drives, all_runs):
+    """Per drive: the first lap's tracking gap closed by the memory-less guesses, the default
+    (whose first lap is its live guess) and the true future, f_x, f_y, ω_z; then the verdicts."""
+    keys = ("decay", "linear", "default", "oracle")
+    head = ["drive"] + [f"{SYMBOL[c]}: decay / linear / track / oracle" for c in MAIN]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for d in drives:
+        row = [d] + [" / ".join(gap_text(first_lap_gap(all_runs[d][k], c)) for k in keys)
+                     for c in MAIN]
+        lines.append("| " + " | ".join(row) + " |")
+    lines.append("")
+    for c in MAIN:
+        checks = [(d, first_lap_gap(all_runs[d]["default"], c) >= 0.6) for d in drives
+                  if first_lap_gap(all_runs[d]["default"], c) is not None]
+        failed = sorted(d for d, ok in checks if not ok)
+        lines.append(f"- default MPC closes ≥ 0.6 of the tracking gap on {SYMBOL[c]} on the "
+                     f"first lap: {'**met**' if checks and not failed else '**not met**'} "
+                     f"({len(checks) - len(failed)} of {len(checks)}"
+                     + (f"; not on {', '.join(failed)}" if failed else "") + ")")
+    return lines
+
+
 def from_second_lap(drives, all_runs):
     """Per run: median / worst tracking gap closed from lap 2, f_x, f_y, ω_z (side-slip runs)."""
     head = ["run"] + [f"{SYMBOL[c]} from lap 2" for c in MAIN]
@@ -255,8 +284,9 @@ def main():
         doc.append(f"- **skipped, no log** (scripts/record-corpus.sh records them): {', '.join(skipped)}")
     doc += ["",
             "Runs: the washout and the MPC with each prediction (`[mpc] prediction`: `track`, the "
-            "lap memory, is the default and is `decay` on each drive's first lap; `decay`, `hold`, "
-            "`vehicle` (vehicle-pred.), and `oracle`, the true future, an offline upper bound), all "
+            "lap memory, is the default and is the linear guess on each drive's first lap; "
+            "`decay`, `linear` (the linear guess everywhere), `hold`, `vehicle` (vehicle-pred.), "
+            "and `oracle`, the true future, an offline upper bound), all "
             "with the default horizon (`[mpc] block_times`: 20 stages over 3 s, docs/mpc.md), in "
             "the paper's `side-slip` pre-processing (the default), and the washout and "
             "the default MPC in the `vehicle` pre-processing (docs/preprocessing.md), marked (veh). "
@@ -297,7 +327,7 @@ def main():
     doc += ["## From the second lap on", "",
             "What the lap memory previews: the tracking gap closed over the ticks from each "
             "drive's second lap to its end (`bound.from_second_lap`, docs/bound.md, \"Per lap\"; "
-            "the first lap of `track` is the decay guess). Issue 12's target for the default "
+            "the first lap of `track` is the linear guess). Issue 12's target for the default "
             "from lap 2 is ≥ 0.75 on each channel.", ""]
     for name, group in [("validation", validation), ("training", train)]:
         with_laps = [d for d in group if lap_gap(all_runs[d]["default"], "f_x") is not None]
@@ -315,7 +345,14 @@ def main():
                        f"({len(checks) - len(failed)} of {len(checks)}"
                        + (f"; not on {', '.join(failed)}" if failed else "") + ")")
         doc.append("")
-    doc += ["## Per drive", ""]
+    laps = [d for d in validation if first_lap_gap(all_runs[d]["default"], "f_x") is not None]
+    doc += ["## The first lap (no memory)", "",
+            "The tracking gap closed over each validation drive's first lap (`bound.laps`, "
+            "docs/bound.md), where no lap memory exists: the default's first lap is its live "
+            "guess (`[mpc] live_guess`, the linear guess). Issue 12's target without a memory "
+            "is ≥ 0.6 on each channel.", ""]
+    doc += first_lap(laps, all_runs) if laps else ["no validation drive laps"]
+    doc += ["", "## Per drive", ""]
     for d in drives:
         doc += drive_tables(d, split.get(d, "?"), all_runs[d])
     with open(a.doc, "w") as f:

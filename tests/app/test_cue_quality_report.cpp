@@ -71,15 +71,20 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
     if (drive == "b") mpc["solver"]["fallbacks"] = 1;
     // From lap 2 the memory closes 0.8 of every gap on a and c, 0.7 on b's f_y; drive t does
     // not lap (no from_second_lap: left out of that section).
+    // Its first lap closes 0.65 on a and c, 0.55 on b's omega_z.
     if (drive != "t")
-      for (const char* c : kChannels)
+      for (const char* c : kChannels) {
         mpc["bound"]["from_second_lap"]["tracking"][c]["gap_closed"] =
             drive == "b" && std::string(c) == "f_y" ? 0.7 : 0.8;
+        for (int lap = 0; lap < 2; ++lap)
+          mpc["bound"]["laps"][lap]["tracking"][c]["gap_closed"] =
+              drive == "b" && std::string(c) == "omega_z" ? 0.55 : 0.65;
+      }
     write_run(out, drive, "base/mpc-side-slip", mpc);
     write_run(out, drive, "base/washout-side-slip", fake_metrics(0.1, 0.10, 0));
     write_run(out, drive, "base/mpc-vehicle", fake_metrics(0.35, 0.05, 0));
     write_run(out, drive, "base/washout-vehicle", fake_metrics(0.05, 0.10, 0));
-    for (const char* k : {"decay", "hold", "vehicle", "oracle"})
+    for (const char* k : {"decay", "linear", "hold", "vehicle", "oracle"})
       write_run(out, drive, k, fake_metrics(0.5, 0.05, 0));
   }
   const fs::path doc = dir / "report.md";
@@ -118,6 +123,12 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
       << text;
   EXPECT_NE(text.find("on ω_z from lap 2: **met** (3 of 3)"), std::string::npos) << text;
   EXPECT_NE(text.find("Over the 0 training drives that lap"), std::string::npos) << text;
+  // The first lap: the default's verdicts and b's row (the other runs have no laps).
+  EXPECT_NE(text.find("| MPC linear (side-slip) | 0.50 / 0.50 |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| b | – / – / 0.65 / – |"), std::string::npos) << text;
+  EXPECT_NE(text.find("on f_x on the first lap: **met** (3 of 3)"), std::string::npos) << text;
+  EXPECT_NE(text.find("on ω_z on the first lap: **not met** (2 of 3; not on b)"), std::string::npos)
+      << text;
 }
 
 TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
@@ -130,7 +141,7 @@ TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
                            "' --doc '" + doc.string() + "' --mpcue '" MPCUE_CLI_PATH "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("skipping dirt-1_berniw_5: no log"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("[5/5] double-s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[6/6] double-s"), std::string::npos) << r.output;
   const std::string text = read_text(doc);
   EXPECT_NE(text.find("**skipped, no log**"), std::string::npos);
   EXPECT_NE(text.find("### double-s (built-in, 1001 samples)"), std::string::npos);
