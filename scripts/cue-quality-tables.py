@@ -156,12 +156,20 @@ def first_lap(drives, all_runs):
                      for c in MAIN]
         lines.append("| " + " | ".join(row) + " |")
     lines.append("")
+    lines += part_verdicts(drives, all_runs, first_lap_gap, 0.6, "on the first lap")
+    return lines
+
+
+def part_verdicts(drives, all_runs, part_gap, threshold, where):
+    """One line per main channel: does the default close ≥ threshold of the gap over the part of
+    each drive that part_gap(metrics, channel) measures (None: the drive has no such part)?"""
+    lines = []
     for c in MAIN:
-        checks = [(d, first_lap_gap(all_runs[d]["default"], c) >= 0.6) for d in drives
-                  if first_lap_gap(all_runs[d]["default"], c) is not None]
+        checks = [(d, part_gap(all_runs[d]["default"], c) >= threshold) for d in drives
+                  if part_gap(all_runs[d]["default"], c) is not None]
         failed = sorted(d for d, ok in checks if not ok)
-        lines.append(f"- default MPC closes ≥ 0.6 of the tracking gap on {SYMBOL[c]} on the "
-                     f"first lap: {'**met**' if checks and not failed else '**not met**'} "
+        lines.append(f"- default MPC closes ≥ {threshold:g} of the tracking gap on {SYMBOL[c]} "
+                     f"{where}: {'**met**' if checks and not failed else '**not met**'} "
                      f"({len(checks) - len(failed)} of {len(checks)}"
                      + (f"; not on {', '.join(failed)}" if failed else "") + ")")
     return lines
@@ -336,14 +344,7 @@ def main():
         doc.append("")
         if name != "validation" or not with_laps:
             continue
-        for c in MAIN:
-            checks = [(d, lap_gap(all_runs[d]["default"], c) >= 0.75) for d in with_laps
-                      if lap_gap(all_runs[d]["default"], c) is not None]
-            failed = sorted(d for d, ok in checks if not ok)
-            doc.append(f"- default MPC closes ≥ 0.75 of the tracking gap on {SYMBOL[c]} from "
-                       f"lap 2: {'**met**' if checks and not failed else '**not met**'} "
-                       f"({len(checks) - len(failed)} of {len(checks)}"
-                       + (f"; not on {', '.join(failed)}" if failed else "") + ")")
+        doc += part_verdicts(with_laps, all_runs, lap_gap, 0.75, "from lap 2")
         doc.append("")
     laps = [d for d in validation if first_lap_gap(all_runs[d]["default"], "f_x") is not None]
     doc += ["## The first lap (no memory)", "",
