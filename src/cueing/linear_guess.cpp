@@ -35,11 +35,7 @@ const LinearGuess::Vector6& LinearGuess::ago(int samples) const noexcept {
 
 void LinearGuess::observe(const CueingReference& reference, const VehicleSample& vehicle,
                           const PlausibleSideSlip& cued) noexcept {
-  Vector6 r;
-  for (int i = 0; i < 3; ++i) {
-    r(i) = finite_or_zero(reference.specific_force[i]);
-    r(3 + i) = finite_or_zero(reference.angular_velocity[i]);
-  }
+  const Vector6 r = finite_channels(reference);
   const bool first = observed_ == 0;
   newest_ = first ? 0 : (newest_ + 1) % history_.size();
   history_[newest_] = r;

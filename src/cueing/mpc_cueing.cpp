@@ -185,9 +185,6 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   }
   return P;
 }
-
-double finite_or_zero(double v) { return std::isfinite(v) ? v : 0.0; }
-
 std::string weights_section(MpcSubsystemKind kind) {
   switch (kind) {
     case MpcSubsystemKind::kLongitudinalPitch:
@@ -544,13 +541,7 @@ void MpcCueing::reset() noexcept {
 
 void MpcCueing::predict_reference(const CueingReference& now) noexcept {
   const auto as_vector = [](const CueingReference& r) {
-    Eigen::Matrix<double, 6, 1> v;
-    if (r.paused) return Eigen::Matrix<double, 6, 1>::Zero().eval();
-    for (int i = 0; i < 3; ++i) {
-      v(i) = finite_or_zero(r.specific_force[i]);
-      v(3 + i) = finite_or_zero(r.angular_velocity[i]);
-    }
-    return v;
+    return r.paused ? Eigen::Matrix<double, 6, 1>::Zero().eval() : finite_channels(r);
   };
   const std::size_t n = reference_.size();
   reference_[0] = as_vector(now);

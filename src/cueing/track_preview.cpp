@@ -16,8 +16,6 @@ constexpr double kJumpSlack = 10.0;           // m
 constexpr double kSpeedSmoothing = 0.1;       // s, first-order filter of the position-derived speed
 constexpr double kGlobalSearchPeriod = 0.1;   // s between whole-memory searches while lost
 
-double finite_or_zero(double v) noexcept { return std::isfinite(v) ? v : 0.0; }
-
 }  // namespace
 
 void validate(const TrackPreviewSettings& s) {
@@ -167,10 +165,7 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
                            const CueingReference& reference) noexcept {
   t_ = reference.t;
   paused_ = reference.paused;
-  for (int i = 0; i < 3; ++i) {
-    now_(i) = finite_or_zero(reference.specific_force[i]);
-    now_(3 + i) = finite_or_zero(reference.angular_velocity[i]);
-  }
+  now_ = finite_channels(reference);
   double target = 0.0;
   if (position.allFinite()) {
     double step = 0.0;

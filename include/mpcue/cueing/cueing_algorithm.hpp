@@ -2,6 +2,7 @@
 // The interface every motion cueing algorithm implements: one tick in, one platform command out.
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstddef>
 #include <span>
 #include <string_view>
@@ -20,6 +21,16 @@ struct CueingReference {
   /// The simulator is paused: wash out to neutral.
   bool paused = false;
 };
+
+/// The reference as one vector (f_x, f_y, f_z, omega_x, omega_y, omega_z), a non-finite entry
+/// read as 0: what the predictions of the reference (decay, lap memory, linear guess) start from.
+[[nodiscard]] inline Eigen::Matrix<double, 6, 1> finite_channels(
+    const CueingReference& r) noexcept {
+  Eigen::Matrix<double, 6, 1> v;
+  v << r.specific_force, r.angular_velocity;
+  for (int i = 0; i < 6; ++i) v(i) = std::isfinite(v(i)) ? v(i) : 0.0;
+  return v;
+}
 
 class SolverDiagnostics;      // solver_diagnostics.hpp
 struct TrackPreviewSettings;  // track_preview.hpp
