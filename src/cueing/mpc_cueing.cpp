@@ -185,6 +185,7 @@ Eigen::MatrixXd solve_dare(const Eigen::MatrixXd& A, const Eigen::MatrixXd& B,
   }
   return P;
 }
+
 std::string weights_section(MpcSubsystemKind kind) {
   switch (kind) {
     case MpcSubsystemKind::kLongitudinalPitch:
