@@ -48,6 +48,7 @@
 #include "mpcue/solver/qp_solution.hpp"
 #include "mpcue/solver/qp_solver.hpp"
 #include "mpcue/solver/riccati_qp.hpp"
+#include "mpcue/solver/stage_vectors.hpp"
 
 // cueing: input validation, pre-processing (eqs. 12-14), classical washout, the MPC and its leg
 // constraints, the chain

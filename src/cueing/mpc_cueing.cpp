@@ -212,11 +212,11 @@ struct MpcCueing::Subsystem {
   // limits without the margin, then those limits widened to what the hardest braking from the
   // current state reaches (write_braking_bounds). Swapped into `stage` for the retry (no
   // allocation). full_lbx/full_ubx: the unmargined limits.
-  std::vector<Eigen::VectorXd> lbx_unmargined, ubx_unmargined, lbx_braking, ubx_braking;
+  solver::StageVectors lbx_unmargined, ubx_unmargined, lbx_braking, ubx_braking;
   Eigen::VectorXd full_lbx, full_ubx;
   // The retry's bounds swapped into `stage` (null: its own). They stay there until the next
   // tick, so that last_qp() shows the bounds the QP was solved with (--dump-qp).
-  std::vector<Eigen::VectorXd>*swapped_lower = nullptr, *swapped_upper = nullptr;
+  solver::StageVectors *swapped_lower = nullptr, *swapped_upper = nullptr;
   void restore_bounds() noexcept {
     if (!swapped_lower) return;
     stage.lbx.swap(*swapped_lower);
@@ -477,11 +477,11 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
         sub.stage.ubu[static_cast<std::size_t>(k)] = bounds.ubu;
       }
     }
-    const auto stage_count = static_cast<std::size_t>(N) + 1;
-    sub.lbx_unmargined.assign(stage_count, full.lbx);
-    sub.ubx_unmargined.assign(stage_count, full.ubx);
-    sub.lbx_braking.assign(stage_count, full.lbx);
-    sub.ubx_braking.assign(stage_count, full.ubx);
+    const Eigen::Index stage_count = N + 1;
+    sub.lbx_unmargined = solver::StageVectors::repeat(stage_count, full.lbx);
+    sub.ubx_unmargined = solver::StageVectors::repeat(stage_count, full.ubx);
+    sub.lbx_braking = solver::StageVectors::repeat(stage_count, full.lbx);
+    sub.ubx_braking = solver::StageVectors::repeat(stage_count, full.ubx);
     sub.full_lbx = full.lbx;
     sub.full_ubx = full.ubx;
 
@@ -604,7 +604,7 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     // weight (1 for uniform stages).
     for (int k = 0; k <= N; ++k) {
       const auto ku = static_cast<std::size_t>(k);
-      Eigen::VectorXd& q = k < N ? s.stage.q[ku] : s.stage.p;
+      Eigen::Map<Eigen::VectorXd> q = s.stage.state_linear_term(ku);
       const int first = window_first_[ku], last = window_last_[ku];
       double force = 0.0, rate = 0.0;
       for (int j = first; j <= last; ++j) {
@@ -745,7 +745,8 @@ void MpcCueing::linearise_legs() noexcept {
     for (const Subsystem& s : subsystems_) {
       const MpcSubsystemModel& m = s.model;
       const bool planned = s.has_plan && s.plan_offset == 0;
-      const Eigen::VectorXd& x = planned ? s.solution.x[from] : s.x;
+      const Eigen::Map<const Eigen::VectorXd> x(planned ? s.solution.x[from].data() : s.x.data(),
+                                                s.x.size());
       const auto predict = [&](Axis axis, int position, int velocity, int input) {
         const auto a = static_cast<int>(axis);
         const double acceleration = planned ? s.solution.u[from](input) : 0.0;
@@ -768,8 +769,8 @@ void MpcCueing::write_leg_bounds(const LegConstraints& legs, const LegRoom& room
     const PoseBox rates = legs.rate_box(leg_at_[ku], leg_rate_[ku], room.rate);
     for (Subsystem& s : subsystems_) {
       const MpcSubsystemModel& m = s.model;
-      Eigen::VectorXd& lower = unmargined ? s.lbx_unmargined[ku] : s.stage.lbx[ku];
-      Eigen::VectorXd& upper = unmargined ? s.ubx_unmargined[ku] : s.stage.ubx[ku];
+      auto lower = unmargined ? s.lbx_unmargined[ku] : s.stage.lbx[ku];  // views
+      auto upper = unmargined ? s.ubx_unmargined[ku] : s.stage.ubx[ku];
       const auto bound = [&](Axis axis, int pose_bound, int rate_bound) {
         const auto a = static_cast<int>(axis);
         lower(pose_bound) = poses.lower[a];

@@ -111,7 +111,7 @@ ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
   qp.stage = solver::make_stage_data(d, qp.horizon);
   for (int k = 0; k <= qp.horizon; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    (k < qp.horizon ? qp.stage.q[i] : qp.stage.p) = -target[i] * C.transpose();
+    qp.stage.state_linear_term(i) = -target[i] * C.transpose();
     qp.stage.lbx[i] = bounds.lbx;
     qp.stage.ubx[i] = bounds.ubx;
     if (k < qp.horizon) {
@@ -141,7 +141,7 @@ ChannelBound channel_bound(int channel, std::span<const double> target, const Bo
                              solver::to_string(out.status) + ")");
   out.trajectory.assign(target.size(), PlatformCommand{});
   for (std::size_t k = 0; k < target.size(); ++k) {
-    const Eigen::VectorXd& x = solution.x[k];
+    const auto x = solution.x[k];
     PlatformCommand& c = out.trajectory[k];
     const bool has_input = k < solution.u.size();
     if (m.position >= 0)

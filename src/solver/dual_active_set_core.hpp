@@ -19,8 +19,10 @@
 // A warm start factorises the previous working set (shifted by a stage) and drops rows whose
 // multiplier comes out of sign, so a receding-horizon solve typically needs 0-2 changes.
 //
-// Constraint rows, stage k = 0..N-1 occupies [k nr, (k+1) nr), nr = nu + ng + nbx:
-//   u_k(i) (i < nu),  Cg x_k + Dg u_k (ng rows),  x_{k+1}(idxbx(i)) (nbx rows).
+// Constraint rows, by kind and within a kind by stage k = 0..N-1 (the order of StageData's runs,
+// so that the bounds are three copies and the row values of the inputs one):
+//   u_k(i) at k nu + i;  (Cg x_k + Dg u_k)(i) at N nu + k ng + i;
+//   x_{k+1}(idxbx(i)) at N (nu + ng) + k nbx + i.
 
 #include <chrono>
 #include <stdexcept>
@@ -62,6 +64,24 @@ class DualActiveSetCore final : public CoreBase {
 
  private:
   int N, nx, nu, nbx, ng, nr, m, n;
+  int first_g, first_x;  // the first general row and the first state row
+  // A row's kind, stage and index within its stage.
+  enum class Kind { kInput, kGeneral, kState };
+  struct RowAt {
+    Kind kind;
+    int k, i;
+  };
+  [[nodiscard]] RowAt row_at(int r) const {
+    if (r < first_g) return {Kind::kInput, r / nu, r % nu};
+    if (r < first_x) return {Kind::kGeneral, (r - first_g) / ng, (r - first_g) % ng};
+    return {Kind::kState, (r - first_x) / nbx, (r - first_x) % nbx};
+  }
+  // The same row one stage earlier (the receding horizon's shift), or -1 for a stage-0 row.
+  [[nodiscard]] int row_a_stage_earlier(int r) const {
+    const RowAt a = row_at(r);
+    if (a.k == 0) return -1;
+    return r - (a.kind == Kind::kInput ? nu : a.kind == Kind::kGeneral ? ng : nbx);
+  }
   // nx and nu as compile-time constants in the fixed-size cores: loops over them unroll.
   [[nodiscard]] int size_x() const { return NX == Eigen::Dynamic ? nx : NX; }
   [[nodiscard]] int size_u() const { return NU == Eigen::Dynamic ? nu : NU; }

@@ -22,6 +22,8 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   ng = d.ng();
   nr = nu + ng + nbx;
   m = N * nr;
+  first_g = N * nu;
+  first_x = N * (nu + ng);
   n = N * nu;
   P = d.P;
   c = d.c;
@@ -66,14 +68,15 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   // normal as the gradient is -H^{-1} a_j; its row values are -G(:, j).
   gram.resize(m, m);
   for (int j = 0; j < m; ++j) {
-    const int k = j / nr, i = j % nr;
-    if (i < nu) {
-      gr[static_cast<std::size_t>(k)](i) = 1.0;
-    } else if (i < nu + ng) {
-      gq[static_cast<std::size_t>(k)] = Cg.row(i - nu).transpose();
-      gr[static_cast<std::size_t>(k)] = Dg.row(i - nu).transpose();
+    const auto [kind, k, i] = row_at(j);
+    const auto ku = static_cast<std::size_t>(k);
+    if (kind == Kind::kInput) {
+      gr[ku](i) = 1.0;
+    } else if (kind == Kind::kGeneral) {
+      gq[ku] = Cg.row(i).transpose();
+      gr[ku] = Dg.row(i).transpose();
     } else {
-      gq[static_cast<std::size_t>(k) + 1](idxbx[static_cast<std::size_t>(i - nu - ng)]) = 1.0;
+      gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) = 1.0;
     }
     pass(zero_x, false, false);
     row_values(v);
@@ -159,38 +162,51 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates)
 
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::row_values(Eigen::VectorXd& out) const {
-  VecG g(ng);
-  const int* bx = idxbx.data();
   double* o = out.data();
-  for (int k = 0; k < N; ++k, o += nr) {
-    const auto ku = static_cast<std::size_t>(k);
-    const double* uk = u[ku].data();
-    for (int i = 0; i < size_u(); ++i) o[i] = uk[i];
-    if (ng > 0) {
+  if constexpr (Bk::kFixed) {  // the inputs lie back to back: one run
+    std::copy_n(u[0].data(), static_cast<std::size_t>(N) * NU, o);
+  } else {
+    for (int k = 0; k < N; ++k) copy_short(u[static_cast<std::size_t>(k)].data(), nu, o + k * nu);
+  }
+  if (ng > 0) {
+    VecG g(ng);
+    for (int k = 0; k < N; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
       g.noalias() = Cg.lazyProduct(x[ku]);
       g.noalias() += Dg.lazyProduct(u[ku]);
-      for (int i = 0; i < ng; ++i) o[nu + i] = g(i);
+      for (int i = 0; i < ng; ++i) o[first_g + k * ng + i] = g(i);
     }
-    const double* xk = x[ku + 1].data();
-    for (int i = 0; i < nbx; ++i) o[nu + ng + i] = xk[bx[i]];
+  }
+  const int* bx = idxbx.data();
+  o += first_x;
+  for (int k = 0; k < N; ++k, o += nbx) {
+    const double* xk = x[static_cast<std::size_t>(k) + 1].data();
+    for (int i = 0; i < nbx; ++i) o[i] = xk[bx[i]];
   }
 }
 
 // The row bounds, flat in row order, and the linear terms as fixed-size copies (read once from
-// the caller's run-time-size vectors: the dual iterations, the passes and the objective use them).
+// the caller's runs: the dual iterations, the passes and the objective use them).
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::copy_data(const StageData& st, Info& info) {
-  double *l = lo.data(), *h = hi.data();
-  for (int k = 0; k < N; ++k, l += nr, h += nr) {
-    const auto ku = static_cast<std::size_t>(k);
-    copy_short(st.lbu[ku].data(), size_u(), l);
-    copy_short(st.ubu[ku].data(), size_u(), h);
-    copy_short(st.lg[ku].data(), ng, l + nu);
-    copy_short(st.ug[ku].data(), ng, h + nu);
-    copy_short(st.lbx[ku + 1].data(), nbx, l + nu + ng);
-    copy_short(st.ubx[ku + 1].data(), nbx, h + nu + ng);
-    copy_short(st.q[ku].data(), size_x(), q_lin[ku].data());
-    copy_short(st.r[ku].data(), size_u(), r_lin[ku].data());
+  const auto copy = [](const double* from, int count, double* to) {
+    std::copy_n(from, static_cast<std::size_t>(count), to);
+  };
+  copy(st.lbu.data(), N * nu, lo.data());
+  copy(st.ubu.data(), N * nu, hi.data());
+  copy(st.lg.data(), N * ng, lo.data() + first_g);
+  copy(st.ug.data(), N * ng, hi.data() + first_g);
+  copy(st.lbx.data() + nbx, N * nbx, lo.data() + first_x);  // from x_1
+  copy(st.ubx.data() + nbx, N * nbx, hi.data() + first_x);
+  if constexpr (Bk::kFixed) {  // fixed-size blocks lie back to back: one run each
+    std::copy_n(st.q.data(), static_cast<std::size_t>(N) * NX, q_lin[0].data());
+    std::copy_n(st.r.data(), static_cast<std::size_t>(N) * NU, r_lin[0].data());
+  } else {
+    for (int k = 0; k < N; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      copy_short(st.q.data() + k * nx, nx, q_lin[ku].data());
+      copy_short(st.r.data() + k * nu, nu, r_lin[ku].data());
+    }
   }
   copy_short(st.p.data(), size_x(), q_lin[static_cast<std::size_t>(N)].data());
   int finite = 0;  // |b| < inf; a NaN bound (refused by the check that follows) counts as none
@@ -242,16 +258,17 @@ void DualActiveSetCore<NX, NU>::fold_multipliers(bool with_working_set) {
   gq[static_cast<std::size_t>(N)] = q_lin[static_cast<std::size_t>(N)];
   if (!with_working_set) return;
   for (int p = 0; p < ws.size(); ++p) {
-    const int r = ws.row(p), k = r / nr, i = r % nr;
+    const int r = ws.row(p);
+    const auto [kind, k, i] = row_at(r);
     const double mr = mu(r);
     const auto ku = static_cast<std::size_t>(k);
-    if (i < nu) {
+    if (kind == Kind::kInput) {
       gr[ku](i) -= mr;
-    } else if (i < nu + ng) {
-      gq[ku].noalias() -= mr * Cg.row(i - nu).transpose();
-      gr[ku].noalias() -= mr * Dg.row(i - nu).transpose();
+    } else if (kind == Kind::kGeneral) {
+      gq[ku].noalias() -= mr * Cg.row(i).transpose();
+      gr[ku].noalias() -= mr * Dg.row(i).transpose();
     } else {
-      gq[ku + 1](idxbx[static_cast<std::size_t>(i - nu - ng)]) -= mr;
+      gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) -= mr;
     }
   }
 }
@@ -478,16 +495,16 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   return finish(status);
 }
 
-// Receding horizon: row r of stage k becomes row r - nr of stage k - 1; stage 0's rows leave.
+// Receding horizon: a row of stage k becomes the same row of stage k - 1; stage 0's rows leave.
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
   factor_is_warm_set = false;
   if (!have_warm) return;
   int kept = 0;
   for (int p = 0; p < warm_size; ++p) {
-    const int r = warm_row[static_cast<std::size_t>(p)];
-    if (r < nr) continue;
-    warm_row[static_cast<std::size_t>(kept)] = r - nr;
+    const int r = row_a_stage_earlier(warm_row[static_cast<std::size_t>(p)]);
+    if (r < 0) continue;
+    warm_row[static_cast<std::size_t>(kept)] = r;
     warm_side[static_cast<std::size_t>(kept)] = warm_side[static_cast<std::size_t>(p)];
     ++kept;
   }
@@ -496,33 +513,36 @@ void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
 
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::write_solution(Solution& out) const {
-  for (int k = 0; k <= N; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    copy_short(x[ku].data(), size_x(), out.x[ku].data());
-    copy_short(pi[ku].data(), size_x(), out.pi[ku].data());
-    zero_short(out.lam_lbx[ku].data(), nbx);
-    zero_short(out.lam_ubx[ku].data(), nbx);
-    if (k < N) {
-      copy_short(u[ku].data(), size_u(), out.u[ku].data());
-      zero_short(out.lam_lbu[ku].data(), size_u());
-      zero_short(out.lam_ubu[ku].data(), size_u());
-      zero_short(out.lam_lg[ku].data(), ng);
-      zero_short(out.lam_ug[ku].data(), ng);
+  if constexpr (Bk::kFixed) {  // fixed-size blocks lie back to back: one run each
+    std::copy_n(x[0].data(), static_cast<std::size_t>(N + 1) * NX, out.x.data());
+    std::copy_n(pi[0].data(), static_cast<std::size_t>(N + 1) * NX, out.pi.data());
+    std::copy_n(u[0].data(), static_cast<std::size_t>(N) * NU, out.u.data());
+  } else {
+    for (int k = 0; k <= N; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      copy_short(x[ku].data(), nx, out.x.data() + k * nx);
+      copy_short(pi[ku].data(), nx, out.pi.data() + k * nx);
+      if (k < N) copy_short(u[ku].data(), nu, out.u.data() + k * nu);
     }
   }
+  for (StageVectors* lam :
+       {&out.lam_lbx, &out.lam_ubx, &out.lam_lbu, &out.lam_ubu, &out.lam_lg, &out.lam_ug}) {
+    lam->set_zero();
+  }
   for (int p = 0; p < ws.size(); ++p) {
-    const int r = ws.row(p), k = r / nr, i = r % nr;
+    const int r = ws.row(p);
+    const auto [kind, k, i] = row_at(r);
     const auto ku = static_cast<std::size_t>(k);
     const double lower = std::max(mu(r), 0.0), upper = std::max(-mu(r), 0.0);
-    if (i < nu) {
+    if (kind == Kind::kInput) {
       out.lam_lbu[ku](i) = lower;
       out.lam_ubu[ku](i) = upper;
-    } else if (i < nu + ng) {
-      out.lam_lg[ku](i - nu) = lower;
-      out.lam_ug[ku](i - nu) = upper;
+    } else if (kind == Kind::kGeneral) {
+      out.lam_lg[ku](i) = lower;
+      out.lam_ug[ku](i) = upper;
     } else {
-      out.lam_lbx[ku + 1](i - nu - ng) = lower;
-      out.lam_ubx[ku + 1](i - nu - ng) = upper;
+      out.lam_lbx[ku + 1](i) = lower;
+      out.lam_ubx[ku + 1](i) = upper;
     }
   }
 }

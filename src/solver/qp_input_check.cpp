@@ -6,24 +6,13 @@ namespace mpcue::solver::detail {
 
 namespace {
 
-// `count` entries, each of size n. Unrolled by four: the sizes sit 16 bytes apart, one load and
-// one compare each.
-bool sizes(const std::vector<Eigen::VectorXd>& v, std::size_t count, Eigen::Index n) {
-  if (v.size() != count) return false;
-  Eigen::Index bad = 0;
-  std::size_t k = 0;
-  for (; k + 4 <= count; k += 4) {
-    bad |=
-        (v[k].size() ^ n) | (v[k + 1].size() ^ n) | (v[k + 2].size() ^ n) | (v[k + 3].size() ^ n);
-  }
-  for (; k < count; ++k) bad |= v[k].size() ^ n;
-  return bad == 0;
+// `count` entries of size n: the shape only, since the entries cannot be resized one by one.
+bool sizes(const StageVectors& v, std::size_t count, Eigen::Index n) {
+  return v.size() == count && v.entry_size() == n;
 }
 
-bool finite(const std::vector<Eigen::VectorXd>& v) {
-  bool ok = true;
-  for (const Eigen::VectorXd& e : v) ok &= all_finite(e.data(), e.size());
-  return ok;
+bool finite(const StageVectors& v) {
+  return all_finite(v.data(), static_cast<Eigen::Index>(v.size()) * v.entry_size());
 }
 
 }  // namespace
@@ -48,13 +37,13 @@ Status check_qp_input(const QpShape& shape, const Eigen::VectorXd& x0, const Sta
       !finite(st.r)) {
     return Status::kInvalidInput;
   }
+  // Whole runs: u and the general rows over k = 0..N-1, the state bounds over k = 1..N.
+  [[maybe_unused]] const auto [N, nx, nu, nbx, ng] = shape;
   BoundPairs pairs;
-  for (int k = 0; k < shape.N; ++k) {
-    pairs.add(st.lbu[k].data(), st.ubu[k].data(), shape.nu);
-    pairs.add(st.lg[k].data(), st.ug[k].data(), shape.ng);
-    pairs.add(st.lbx[k + 1].data(), st.ubx[k + 1].data(), shape.nbx);
-  }
-  pairs.add_ignored(st.lbx[0].data(), st.ubx[0].data(), shape.nbx);
+  pairs.add(st.lbu.data(), st.ubu.data(), static_cast<Eigen::Index>(N) * nu);
+  pairs.add(st.lg.data(), st.ug.data(), static_cast<Eigen::Index>(N) * ng);
+  pairs.add(st.lbx.data() + nbx, st.ubx.data() + nbx, static_cast<Eigen::Index>(N) * nbx);
+  pairs.add_ignored(st.lbx.data(), st.ubx.data(), nbx);
   return pairs.status();
 }
 

@@ -83,21 +83,20 @@ StageData make_stage_data(const LqProblemData& data, int horizon) {
   if (horizon < 1) throw std::invalid_argument("make_stage_data: horizon must be >= 1");
   const int n = data.nx(), m = data.nu(), nb = data.nbx(), ng = data.ng();
   StageData s;
-  s.q.assign(horizon, Eigen::VectorXd::Zero(n));
-  s.r.assign(horizon, Eigen::VectorXd::Zero(m));
+  s.q = StageVectors(horizon, n);
+  s.r = StageVectors(horizon, m);
   s.p = Eigen::VectorXd::Zero(n);
-  s.lbu.assign(horizon, Eigen::VectorXd::Constant(m, -kInf));
-  s.ubu.assign(horizon, Eigen::VectorXd::Constant(m, kInf));
-  s.lbx.assign(horizon + 1, Eigen::VectorXd::Constant(nb, -kInf));
-  s.ubx.assign(horizon + 1, Eigen::VectorXd::Constant(nb, kInf));
-  s.lg.assign(horizon, Eigen::VectorXd::Constant(ng, -kInf));
-  s.ug.assign(horizon, Eigen::VectorXd::Constant(ng, kInf));
+  s.lbu = StageVectors(horizon, m, -kInf);
+  s.ubu = StageVectors(horizon, m, kInf);
+  s.lbx = StageVectors(horizon + 1, nb, -kInf);
+  s.ubx = StageVectors(horizon + 1, nb, kInf);
+  s.lg = StageVectors(horizon, ng, -kInf);
+  s.ug = StageVectors(horizon, ng, kInf);
   return s;
 }
 
-double evaluate_objective(const LqProblemData& d, const StageData& s,
-                          const std::vector<Eigen::VectorXd>& x,
-                          const std::vector<Eigen::VectorXd>& u) {
+double evaluate_objective(const LqProblemData& d, const StageData& s, const StageVectors& x,
+                          const StageVectors& u) {
   const int horizon = static_cast<int>(u.size());
   double J = 0.0;
   for (int k = 0; k < horizon; ++k) {

@@ -74,12 +74,11 @@ class StageModels {
   }
 
   /// sum_k [1/2 x'Qx + x'Su + 1/2 u'Ru + q'x + r'u] + 1/2 x_N'P x_N + p'x_N, allocation-free.
-  /// The linear terms q (k = 0..N-1), r and p are run-time-size vectors (StageData's) or the
-  /// core's fixed-size copies.
-  template <typename VQ, typename VR, typename VP, typename VX, typename VU>
-  [[nodiscard]] double objective(const typename Bk::MatXX& P, const std::vector<VQ>& q,
-                                 const std::vector<VR>& r, const VP& p, const std::vector<VX>& x,
-                                 const std::vector<VU>& u) const {
+  /// The stage-wise arguments are StageData's StageVectors or the core's std::vectors of
+  /// fixed-size copies: anything indexed by stage whose entries are vectors.
+  template <typename CQ, typename CR, typename VP, typename CX, typename CU>
+  [[nodiscard]] double objective(const typename Bk::MatXX& P, const CQ& q, const CR& r, const VP& p,
+                                 const CX& x, const CU& u) const {
     // The linear terms by a scalar loop: Eigen's vectorised dot product of a heap vector peels
     // according to its address, which with AVX (32-byte packets, 16-byte heap alignment) would
     // make the objective of identical problems differ in the last bits.

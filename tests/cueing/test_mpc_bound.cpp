@@ -49,8 +49,10 @@ LateralReference lateral_reference(const std::vector<VehicleSample>& drive) {
   return out;
 }
 
-// RMS of (perceived platform f_y - perceived reference f_y) of a lateral/roll input sequence.
-double model_rmse(const MpcSubsystemModel& m, const std::vector<Eigen::VectorXd>& inputs,
+// RMS of (perceived platform f_y - perceived reference f_y) of a lateral/roll input sequence
+// (a Solution's StageVectors or a std::vector of inputs).
+template <typename Inputs>
+double model_rmse(const MpcSubsystemModel& m, const Inputs& inputs,
                   const std::vector<double>& perceived_reference) {
   Eigen::VectorXd x = Eigen::VectorXd::Zero(m.states());
   double sum = 0.0;
@@ -89,8 +91,7 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
   const AxisLimits& roll = limits[Axis::kRoll];
   for (int k = 0; k <= N; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    Eigen::VectorXd& q = k < N ? stage.q[i] : stage.p;
-    q = -ref.perceived_force[i] * m.perceived_force.transpose();
+    stage.state_linear_term(i) = -ref.perceived_force[i] * m.perceived_force.transpose();
     stage.lbx[i] << keep * sway.min_position, -keep * sway.max_velocity, keep * roll.min_position,
         -keep * defaults.max_tilt_rate;
     stage.ubx[i] << keep * sway.max_position, keep * sway.max_velocity, keep * roll.max_position,
@@ -119,7 +120,7 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
   EXPECT_NEAR(product.bound_rmse, bound, 1e-6 * bound) << name;
 
   // Doing nothing scores the reference's own RMS; the bound must be below it.
-  const double nothing = model_rmse(m, {}, ref.perceived_force);
+  const double nothing = model_rmse(m, std::vector<Eigen::VectorXd>{}, ref.perceived_force);
 
   // The live MPC (decay prediction) and the oracle, measured the same way: their planned
   // lateral inputs replayed through the same model. Both >= the bound.

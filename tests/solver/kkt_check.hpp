@@ -12,8 +12,9 @@
 namespace mpcue::solver::testing {
 
 /// Largest |a_k - b_k| over a trajectory, relative to max(1, largest |b_k|) (b: the reference).
-inline double rel_diff(const std::vector<Eigen::VectorXd>& a,
-                       const std::vector<Eigen::VectorXd>& b) {
+/// (StageVectors or std::vectors of Eigen vectors, in any mix.)
+template <typename A, typename B>
+double rel_diff(const A& a, const B& b) {
   double diff = 0.0, scale = 1.0;
   for (std::size_t k = 0; k < a.size(); ++k) {
     diff = std::max(diff, (a[k] - b[k]).cwiseAbs().maxCoeff());
@@ -101,8 +102,7 @@ inline KktReport check_kkt(const QpDump& qp, const Solution& s) {
 
 /// Unconstrained optimum (bounds ignored) by one dense KKT solve over
 /// w = [u_0, x_1, u_1, x_2, ..., u_{N-1}, x_N] with the dynamics as equality constraints.
-inline void dense_unconstrained(const QpDump& qp, std::vector<Eigen::VectorXd>& x,
-                                std::vector<Eigen::VectorXd>& u) {
+inline void dense_unconstrained(const QpDump& qp, StageVectors& x, StageVectors& u) {
   const LqProblemData& d = qp.data;
   const StageData& st = qp.stage;
   const int N = qp.horizon, nx = d.nx(), nu = d.nu();
@@ -141,8 +141,8 @@ inline void dense_unconstrained(const QpDump& qp, std::vector<Eigen::VectorXd>& 
   Eigen::VectorXd rhs(nw + ne);
   rhs << -f, e;
   const Eigen::VectorXd sol = K.partialPivLu().solve(rhs);
-  x.assign(N + 1, Eigen::VectorXd::Zero(nx));
-  u.assign(N, Eigen::VectorXd::Zero(nu));
+  x = StageVectors(N + 1, nx);
+  u = StageVectors(N, nu);
   x[0] = qp.x0;
   for (int k = 0; k < N; ++k) {
     u[k] = sol.segment(ui(k), nu);

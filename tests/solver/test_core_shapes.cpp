@@ -44,7 +44,8 @@ QpDump with_extra_state(const QpDump& qp) {
   }
   big.x0 = Eigen::VectorXd::Zero(n + 1);
   big.x0.head(n) = qp.x0;
-  for (auto& q : big.stage.q) q.conservativeResize(n + 1), q(n) = 0.0;
+  big.stage.q = StageVectors(qp.horizon, n + 1);  // the extra state's linear term 0
+  for (int k = 0; k < qp.horizon; ++k) big.stage.q[k].head(n) = qp.stage.q[k];
   big.stage.p.conservativeResize(n + 1);
   big.stage.p(n) = 0.0;
   return big;

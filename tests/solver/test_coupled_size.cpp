@@ -51,8 +51,7 @@ struct Active {
 };
 Active active_rows(const Solution& s) {
   Active a;
-  const auto count = [](const std::vector<Eigen::VectorXd>& lo,
-                        const std::vector<Eigen::VectorXd>& hi) {
+  const auto count = [](const StageVectors& lo, const StageVectors& hi) {
     int n = 0;
     for (std::size_t k = 0; k < lo.size(); ++k)
       n += static_cast<int>((lo[k].array() > 0.0).count() + (hi[k].array() > 0.0).count());

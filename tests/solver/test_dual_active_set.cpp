@@ -250,8 +250,8 @@ TEST(DualActiveSet, BadInputsAndContradictoryBounds) {
   EXPECT_EQ(solver.solve(qp.x0, crossed, sol), Status::kInfeasible);
   // Reachable only by violating another bound: position pinned above what the input allows.
   StageData unreachable = make_stage_data(qp.data, qp.horizon);
-  for (auto& b : unreachable.lbu) b.setConstant(-1e-3);
-  for (auto& b : unreachable.ubu) b.setConstant(1e-3);
+  unreachable.lbu.set_constant(-1e-3);
+  unreachable.ubu.set_constant(1e-3);
   unreachable.lbx[1](0) = 10.0;
   EXPECT_EQ(solver.solve(Eigen::VectorXd::Zero(qp.data.nx()), unreachable, sol),
             Status::kInfeasible);

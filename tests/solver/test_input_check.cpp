@@ -28,6 +28,14 @@ struct Corruption {
   std::function<void(Eigen::VectorXd& x0, StageData& st, Solution& out)> apply;
 };
 
+// A stage fewer, or every entry `by` longer: StageVectors are reshaped whole, never entry by entry.
+void drop_stage(StageVectors& v) {
+  v = StageVectors(static_cast<Eigen::Index>(v.size()) - 1, v.entry_size());
+}
+void widen(StageVectors& v, Eigen::Index by) {
+  v = StageVectors(static_cast<Eigen::Index>(v.size()), v.entry_size() + by);
+}
+
 std::vector<Corruption> corruptions(int N) {
   const auto k = static_cast<std::size_t>(N / 2), last = static_cast<std::size_t>(N - 1);
   using V = Eigen::VectorXd;
@@ -74,18 +82,17 @@ std::vector<Corruption> corruptions(int N) {
        }},
       {"x0 too short", Status::kInvalidInput, [](V& x0, S&, O&) { x0.resize(x0.size() - 1); }},
       {"p too long", Status::kInvalidInput, [](V&, S& s, O&) { s.p.resize(s.p.size() + 1); }},
-      {"a stage of q missing", Status::kInvalidInput, [](V&, S& s, O&) { s.q.pop_back(); }},
-      {"r of one stage too long", Status::kInvalidInput,
-       [k](V&, S& s, O&) { s.r[k].resize(s.r[k].size() + 1); }},
-      {"ubu of the last stage too long", Status::kInvalidInput,
-       [last](V&, S& s, O&) { s.ubu[last].resize(s.ubu[last].size() + 1); }},
-      {"lbx one stage short", Status::kInvalidInput, [](V&, S& s, O&) { s.lbx.pop_back(); }},
-      {"ug of one stage empty", Status::kInvalidInput, [k](V&, S& s, O&) { s.ug[k].resize(0); }},
-      {"solution x one stage short", Status::kInvalidInput, [](V&, S&, O& o) { o.x.pop_back(); }},
-      {"solution lam_lg of one stage too long", Status::kInvalidInput,
-       [k](V&, S&, O& o) { o.lam_lg[k].resize(o.lam_lg[k].size() + 1); }},
-      {"solution pi of the last stage too short", Status::kInvalidInput,
-       [](V&, S&, O& o) { o.pi.back().resize(o.pi.back().size() - 1); }},
+      {"a stage of q missing", Status::kInvalidInput, [](V&, S& s, O&) { drop_stage(s.q); }},
+      {"r entries too long", Status::kInvalidInput, [](V&, S& s, O&) { widen(s.r, 1); }},
+      {"ubu entries too long", Status::kInvalidInput, [](V&, S& s, O&) { widen(s.ubu, 1); }},
+      {"lbx one stage short", Status::kInvalidInput, [](V&, S& s, O&) { drop_stage(s.lbx); }},
+      {"ug entries empty", Status::kInvalidInput,
+       [](V&, S& s, O&) { widen(s.ug, -s.ug.entry_size()); }},
+      {"solution x one stage short", Status::kInvalidInput, [](V&, S&, O& o) { drop_stage(o.x); }},
+      {"solution lam_lg entries too long", Status::kInvalidInput,
+       [](V&, S&, O& o) { widen(o.lam_lg, 1); }},
+      {"solution pi entries too short", Status::kInvalidInput,
+       [](V&, S&, O& o) { widen(o.pi, -1); }},
   };
 }
 

@@ -44,7 +44,7 @@ TEST(RiccatiQp, UnconstrainedEqualsDenseKktSolution) {
     Solution sol = make_solution(qp.data, qp.horizon);
     ASSERT_EQ(solver.solve(qp.x0, qp.stage, sol), Status::kSolved);
     EXPECT_EQ(solver.info().iterations, 1);
-    std::vector<Eigen::VectorXd> x, u;
+    StageVectors x, u;
     testing::dense_unconstrained(qp, x, u);
     EXPECT_LT(rel_diff(sol.u, u), 1e-9) << qp.name;
     EXPECT_LT(rel_diff(sol.x, x), 1e-9) << qp.name;
@@ -60,7 +60,7 @@ TEST(RiccatiQp, InactiveBoundsGiveUnconstrainedSolutionInOneStep) {
   for (int trial = 0; trial < 10; ++trial) {
     RandomQpShape shape{4 + trial % 4, 1 + trial % 2, 40, BoundMix::kNone};
     QpDump qp = make_random_qp(rng, shape);
-    std::vector<Eigen::VectorXd> x, u;
+    StageVectors x, u;
     testing::dense_unconstrained(qp, x, u);
     // Finite bounds just outside the unconstrained optimum: inactive but present.
     for (int k = 0; k < qp.horizon; ++k) {
@@ -205,7 +205,7 @@ TEST(RiccatiQp, NonFiniteDataIsInvalidInput) {
   bad.x0(1) = kInf;
   EXPECT_EQ(solver.solve(bad.x0, bad.stage, sol), Status::kInvalidInput);
   bad = qp;
-  bad.stage.q.pop_back();
+  bad.stage.q = StageVectors(qp.horizon - 1, qp.data.nx());  // a stage missing
   EXPECT_EQ(solver.solve(bad.x0, bad.stage, sol), Status::kInvalidInput);
   // The solver recovers on good data afterwards.
   EXPECT_EQ(solver.solve(qp.x0, qp.stage, sol), Status::kSolved);
@@ -365,8 +365,8 @@ TEST(RiccatiQp, StalledWarmStartRestartsColdAndStillSolves) {
   for (int trial = 0; trial < 10; ++trial) {
     QpDump qp = make_random_qp(rng, {6 + trial % 3, 1 + trial % 2, 40, BoundMix::kMixed});
     StageData other = qp.stage;
-    for (auto& q : other.q) q *= -50.0;
-    for (auto& r : other.r) r *= -50.0;
+    other.q.flat() *= -50.0;
+    other.r.flat() *= -50.0;
     other.p *= -50.0;
     Settings s = tight();
     RiccatiQpSolver cold(qp.data, qp.horizon, s);

@@ -14,6 +14,8 @@
 #include <Eigen/Dense>
 #include <vector>
 
+#include "mpcue/solver/stage_vectors.hpp"
+
 namespace mpcue::solver {
 
 /// Capacities of the fixed-capacity blocks of the solver's generic core (Eigen matrices of
@@ -63,23 +65,29 @@ struct LqProblemData {
   void validate(int horizon) const;
 };
 
-/// The time-varying part, stage-wise arrays. Build it with make_stage_data() (correct sizes, zero
-/// linear terms, infinite bounds) and overwrite in place every tick: solve() never resizes.
+/// The time-varying part, stage-wise arrays (each one run of values: stage_vectors.hpp). Build it
+/// with make_stage_data() (correct sizes, zero linear terms, infinite bounds) and overwrite in
+/// place every tick: solve() never resizes.
 struct StageData {
-  std::vector<Eigen::VectorXd> q;         ///< q_k, k = 0..N-1 (size nx; q_0 is irrelevant)
-  std::vector<Eigen::VectorXd> r;         ///< r_k, k = 0..N-1 (size nu)
-  Eigen::VectorXd p;                      ///< terminal linear term (size nx)
-  std::vector<Eigen::VectorXd> lbu, ubu;  ///< k = 0..N-1 (size nu)
-  std::vector<Eigen::VectorXd> lbx, ubx;  ///< k = 0..N (size nbx); entry 0 is ignored (x_0 given)
-  std::vector<Eigen::VectorXd> lg, ug;    ///< k = 0..N-1 (size ng)
+  StageVectors q;         ///< q_k, k = 0..N-1 (size nx; q_0 is irrelevant)
+  StageVectors r;         ///< r_k, k = 0..N-1 (size nu)
+  Eigen::VectorXd p;      ///< terminal linear term (size nx)
+  StageVectors lbu, ubu;  ///< k = 0..N-1 (size nu)
+  StageVectors lbx, ubx;  ///< k = 0..N (size nbx); entry 0 is ignored (x_0 given)
+  StageVectors lg, ug;    ///< k = 0..N-1 (size ng)
+
+  /// The state's linear term at stage k = 0..N: q_k, and p at k = N, as one view. (A
+  /// conditional `k < N ? q[k] : p` would be a copy of p or of q_k: writing to it is lost.)
+  [[nodiscard]] Eigen::Map<Eigen::VectorXd> state_linear_term(std::size_t k) {
+    return {k < q.size() ? q[k].data() : p.data(), p.size()};
+  }
 };
 
 /// Sized StageData for a problem: zero linear terms, all bounds +-infinity.
 StageData make_stage_data(const LqProblemData& data, int horizon);
 
 /// Objective of a trajectory (x: N+1 entries, u: N entries), evaluated directly from the data.
-double evaluate_objective(const LqProblemData& data, const StageData& stage,
-                          const std::vector<Eigen::VectorXd>& x,
-                          const std::vector<Eigen::VectorXd>& u);
+double evaluate_objective(const LqProblemData& data, const StageData& stage, const StageVectors& x,
+                          const StageVectors& u);
 
 }  // namespace mpcue::solver

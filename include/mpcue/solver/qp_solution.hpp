@@ -8,17 +8,17 @@
 
 namespace mpcue::solver {
 
-/// Primal-dual solution. Multipliers are >= 0 (lam_lb* for lower, lam_ub* for upper bounds).
-/// pi[k] (k = 1..N) multiplies the dynamics x_k = A x_{k-1} + B u_{k-1} + c in the Lagrangian
-/// L = J + sum pi_{k+1}' (A x_k + B u_k + c - x_{k+1}) - sum lam' (constraint - bound) ...;
-/// pi[0] is unused (zero).
+/// Primal-dual solution, stage-wise arrays (stage_vectors.hpp). Multipliers are >= 0 (lam_lb* for
+/// lower, lam_ub* for upper bounds). pi[k] (k = 1..N) multiplies the dynamics x_k = A x_{k-1} + B
+/// u_{k-1} + c in the Lagrangian L = J + sum pi_{k+1}' (A x_k + B u_k + c - x_{k+1}) - sum lam'
+/// (constraint - bound) ...; pi[0] is unused (zero).
 struct Solution {
-  std::vector<Eigen::VectorXd> x;  ///< k = 0..N
-  std::vector<Eigen::VectorXd> u;  ///< k = 0..N-1
-  std::vector<Eigen::VectorXd> pi;
-  std::vector<Eigen::VectorXd> lam_lbu, lam_ubu;  ///< k = 0..N-1
-  std::vector<Eigen::VectorXd> lam_lbx, lam_ubx;  ///< k = 0..N (entry 0 zero)
-  std::vector<Eigen::VectorXd> lam_lg, lam_ug;    ///< k = 0..N-1
+  StageVectors x;                 ///< k = 0..N
+  StageVectors u;                 ///< k = 0..N-1
+  StageVectors pi;                ///< k = 0..N
+  StageVectors lam_lbu, lam_ubu;  ///< k = 0..N-1
+  StageVectors lam_lbx, lam_ubx;  ///< k = 0..N (entry 0 zero)
+  StageVectors lam_lg, lam_ug;    ///< k = 0..N-1
   double objective = 0.0;
 };
 
