@@ -98,6 +98,12 @@ class DualActiveSetCore final : public CoreBase {
   std::vector<MatXX> Pk;
   std::vector<MatUX> K;
   std::vector<MatUU> Linv;
+  // The pass in closed-loop form (pass()): A_k + B_k K_k and its transpose, K_k', Ruu_k^{-1}
+  // and Ruu_k^{-1} B_k'. Each recursion then has one nx x nx product on its critical path.
+  std::vector<MatXX> Acl, AclT;
+  std::vector<MatXU> Kt;
+  std::vector<MatUU> Rinv;
+  std::vector<MatUX> RinvBt;
   std::vector<VecX> Pc;  // P_k c, the affine term's share of the backward pass
   bool has_affine = false;
 

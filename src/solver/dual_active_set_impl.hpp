@@ -44,6 +44,11 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   Pk.assign(static_cast<std::size_t>(N) + 1, MatXX::Zero(nx, nx));
   K.assign(static_cast<std::size_t>(N), MatUX::Zero(nu, nx));
   Linv.assign(static_cast<std::size_t>(N), MatUU::Identity(nu, nu));
+  Acl.assign(static_cast<std::size_t>(N), MatXX::Zero(nx, nx));
+  AclT.assign(static_cast<std::size_t>(N), MatXX::Zero(nx, nx));
+  Kt.assign(static_cast<std::size_t>(N), MatXU::Zero(nx, nu));
+  Rinv.assign(static_cast<std::size_t>(N), MatUU::Zero(nu, nu));
+  RinvBt.assign(static_cast<std::size_t>(N), MatUX::Zero(nu, nx));
   sized(gq, N + 1, nx);
   sized(q_lin, N + 1, nx);
   sized(r_lin, N, nu);
@@ -112,32 +117,38 @@ void DualActiveSetCore<NX, NU>::factorise() {
     Pn = H.bottomRightCorner(nx, nx);
     Pn.noalias() -= Y.transpose().lazyProduct(Y);
     Pk[ku] = 0.5 * (Pn + Pn.transpose());
+    Acl[ku] = sm.A;
+    Acl[ku].noalias() += sm.B * K[ku];
+    AclT[ku] = Acl[ku].transpose();
+    Kt[ku] = K[ku].transpose();
+    Rinv[ku].noalias() = Linv[ku].transpose() * Linv[ku];
+    RinvBt[ku].noalias() = Rinv[ku] * sm.Bt;
   }
 }
 
 // One Riccati pass for the gradient (gq, gr): backward s_N = gq_N, w = s_{k+1} + P_{k+1} b,
 // ru = gr_k + B'w, kff_k = -Ruu^{-1} ru, s_k = gq_k + A'w + K_k' ru; forward u_k = K_k x_k +
 // kff_k, x_{k+1} = A x_k + B u_k + b, pi_{k+1} = s_{k+1} + P_{k+1} x_{k+1}. b = c if `affine`.
+// Computed in closed-loop form, the same values regrouped: s_k = (gq_k + K_k' gr_k) +
+// (A + B K_k)' w and x_{k+1} = (A + B K_k) x_k + (B kff_k + b), so that the product carried
+// from stage to stage is one nx x nx matrix-vector product and the rest is off that chain.
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates) {
   affine = affine && has_affine;
   const auto uN = static_cast<std::size_t>(N);
   s[uN] = gq[uN];
-  VecX w(nx);
-  VecU ru(nu), y(nu);
+  VecX w(nx), off_chain(nx);
   for (int k = N - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
     w = s[ku + 1];
     if (affine) w += Pc[ku + 1];
-    const StageModel& sm = at(k);
-    ru = gr[ku];
-    ru.noalias() += sm.Bt.lazyProduct(w);
-    y.noalias() = Linv[ku].lazyProduct(ru);
-    kff[ku].noalias() = -Linv[ku].transpose().lazyProduct(y);
+    kff[ku].noalias() = -Rinv[ku].lazyProduct(gr[ku]);
+    kff[ku].noalias() -= RinvBt[ku].lazyProduct(w);
     if (k == 0) break;
-    s[ku] = gq[ku];
-    s[ku].noalias() += sm.At.lazyProduct(w);
-    s[ku].noalias() += K[ku].transpose().lazyProduct(ru);
+    off_chain = gq[ku];
+    off_chain.noalias() += Kt[ku].lazyProduct(gr[ku]);
+    s[ku] = off_chain;
+    s[ku].noalias() += AclT[ku].lazyProduct(w);
   }
   x[0] = x0;
   pi[0].setZero();
@@ -147,12 +158,13 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates)
     u[ku] = kff[ku];
     u[ku].noalias() += K[ku].lazyProduct(x[ku]);
     if (affine) {
-      x[ku + 1] = c;
+      off_chain = c;
     } else {
-      x[ku + 1].setZero();
+      off_chain.setZero();
     }
-    x[ku + 1].noalias() += sm.A.lazyProduct(x[ku]);
-    x[ku + 1].noalias() += sm.B.lazyProduct(u[ku]);
+    off_chain.noalias() += sm.B.lazyProduct(kff[ku]);
+    x[ku + 1] = off_chain;
+    x[ku + 1].noalias() += Acl[ku].lazyProduct(x[ku]);
     if (costates) {
       pi[ku + 1] = s[ku + 1];
       pi[ku + 1].noalias() += Pk[ku + 1].lazyProduct(x[ku + 1]);
