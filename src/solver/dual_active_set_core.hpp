@@ -108,6 +108,15 @@ class DualActiveSetCore final : public CoreBase {
   bool has_affine = false;
 
   Eigen::MatrixXd gram;  // m x m, column j: the row values' response to a unit multiplier on j
+  // The primal response to a unit multiplier, column j: x_1..x_N, pi_1..pi_N, u_0..u_{N-1} of
+  // the pass that built G(:, j), with the sign of the fold (-). Kept in the fixed-size cores
+  // while it fits kResponseBytes: the final solution is then the first pass's plus a few of
+  // these columns instead of a second pass (use_response()).
+  static constexpr double kResponseBytes = 2.0 * 1024 * 1024;
+  Eigen::MatrixXd response;
+  [[nodiscard]] bool use_response() const;
+  void add_response();
+  void costates_of_first_pass();
   WorkingSet ws;
 
   // Work space.
@@ -123,11 +132,14 @@ class DualActiveSetCore final : public CoreBase {
   bool factor_is_warm_set = false;  // ws and its factor are the warm set (no shift since)
 
   void factorise();
-  void pass(const VecX& x0, bool affine, bool costates);
+  // A pass for the linear terms lin_q (N + 1 stages), lin_r (N): the problem's own (q_lin,
+  // r_lin) or with the multipliers folded in (gq, gr).
+  void pass(const VecX& x0, const std::vector<VecX>& lin_q, const std::vector<VecU>& lin_r,
+            bool affine, bool costates);
   void row_values(Eigen::VectorXd& out) const;
   void copy_data(const StageData& st, Info& info);
   Status check_copied_data(const Eigen::VectorXd& x0, const StageData& st) const;
-  void fold_multipliers(bool with_working_set);
+  void fold_multipliers();
   [[nodiscard]] bool warm_bounds_finite() const;
   double bound_of(int p) const;
   void solve_working_set();

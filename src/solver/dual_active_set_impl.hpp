@@ -72,6 +72,10 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   // The Gram matrix, column by column: the LQ response (x0 = 0, no affine term) to the row's
   // normal as the gradient is -H^{-1} a_j; its row values are -G(:, j).
   gram.resize(m, m);
+  const Eigen::Index response_rows = 2LL * N * nx + static_cast<Eigen::Index>(N) * nu;
+  const bool keep_response =
+      Bk::kFixed && 8.0 * static_cast<double>(response_rows) * m <= kResponseBytes;
+  if (keep_response) response.resize(response_rows, m);
   for (int j = 0; j < m; ++j) {
     const auto [kind, k, i] = row_at(j);
     const auto ku = static_cast<std::size_t>(k);
@@ -83,9 +87,18 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
     } else {
       gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) = 1.0;
     }
-    pass(zero_x, false, false);
+    pass(zero_x, gq, gr, false, keep_response);
     row_values(v);
     gram.col(j) = -v;
+    if (keep_response) {
+      const Eigen::Index lx = static_cast<Eigen::Index>(N) * nx;
+      for (int kk = 1; kk <= N; ++kk) {
+        const auto kku = static_cast<std::size_t>(kk);
+        response.col(j).segment((kk - 1) * nx, nx) = -x[kku];
+        response.col(j).segment(lx + (kk - 1) * nx, nx) = -pi[kku];
+        response.col(j).segment(2 * lx + (kk - 1) * nu, nu) = -u[kku - 1];
+      }
+    }
     for (auto& e : gq) e.setZero();
     for (auto& e : gr) e.setZero();
   }
@@ -126,29 +139,30 @@ void DualActiveSetCore<NX, NU>::factorise() {
   }
 }
 
-// One Riccati pass for the gradient (gq, gr): backward s_N = gq_N, w = s_{k+1} + P_{k+1} b,
-// ru = gr_k + B'w, kff_k = -Ruu^{-1} ru, s_k = gq_k + A'w + K_k' ru; forward u_k = K_k x_k +
+// One Riccati pass for the gradient (q, r): backward s_N = q_N, w = s_{k+1} + P_{k+1} b,
+// ru = r_k + B'w, kff_k = -Ruu^{-1} ru, s_k = q_k + A'w + K_k' ru; forward u_k = K_k x_k +
 // kff_k, x_{k+1} = A x_k + B u_k + b, pi_{k+1} = s_{k+1} + P_{k+1} x_{k+1}. b = c if `affine`.
-// Computed in closed-loop form, the same values regrouped: s_k = (gq_k + K_k' gr_k) +
+// Computed in closed-loop form, the same values regrouped: s_k = (q_k + K_k' r_k) +
 // (A + B K_k)' w and x_{k+1} = (A + B K_k) x_k + (B kff_k + b), so that the product carried
 // from stage to stage is one nx x nx matrix-vector product and the rest is off that chain.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates) {
+void DualActiveSetCore<NX, NU>::pass(const VecX& x0, const std::vector<VecX>& lin_q,
+                                     const std::vector<VecU>& lin_r, bool affine, bool costates) {
   affine = affine && has_affine;
   const auto uN = static_cast<std::size_t>(N);
-  s[uN] = gq[uN];
+  s[uN] = lin_q[uN];
   VecX w(nx), off_chain(nx);
   for (int k = N - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
     w = s[ku + 1];
     if (affine) w += Pc[ku + 1];
-    kff[ku].noalias() = -Rinv[ku].lazyProduct(gr[ku]);
+    kff[ku].noalias() = -Rinv[ku].lazyProduct(lin_r[ku]);
     kff[ku].noalias() -= RinvBt[ku].lazyProduct(w);
     if (k == 0) break;
-    off_chain = gq[ku];
-    off_chain.noalias() += Kt[ku].lazyProduct(gr[ku]);
+    off_chain = lin_q[ku];
+    off_chain.noalias() += Kt[ku].lazyProduct(lin_r[ku]);
     s[ku] = off_chain;
-    s[ku].noalias() += AclT[ku].lazyProduct(w);
+    add_product_split(s[ku], AclT[ku], w);
   }
   x[0] = x0;
   pi[0].setZero();
@@ -164,7 +178,7 @@ void DualActiveSetCore<NX, NU>::pass(const VecX& x0, bool affine, bool costates)
     }
     off_chain.noalias() += sm.B.lazyProduct(kff[ku]);
     x[ku + 1] = off_chain;
-    x[ku + 1].noalias() += Acl[ku].lazyProduct(x[ku]);
+    add_product_split(x[ku + 1], Acl[ku], x[ku]);
     if (costates) {
       pi[ku + 1] = s[ku + 1];
       pi[ku + 1].noalias() += Pk[ku + 1].lazyProduct(x[ku + 1]);
@@ -258,17 +272,15 @@ bool DualActiveSetCore<NX, NU>::warm_bounds_finite() const {
 }
 
 // The linear terms of the problem minus sum_i mu_i (row i's normal): its unconstrained optimum
-// is the QP's optimum for the multipliers mu (stationarity of the Lagrangian). Without the
-// working set: the problem's own linear terms.
+// is the QP's optimum for the multipliers mu (stationarity of the Lagrangian), into gq, gr.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::fold_multipliers(bool with_working_set) {
+void DualActiveSetCore<NX, NU>::fold_multipliers() {
   for (int k = 0; k < N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     gq[ku] = q_lin[ku];
     gr[ku] = r_lin[ku];
   }
   gq[static_cast<std::size_t>(N)] = q_lin[static_cast<std::size_t>(N)];
-  if (!with_working_set) return;
   for (int p = 0; p < ws.size(); ++p) {
     const int r = ws.row(p);
     const auto [kind, k, i] = row_at(r);
@@ -282,6 +294,42 @@ void DualActiveSetCore<NX, NU>::fold_multipliers(bool with_working_set) {
     } else {
       gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) -= mr;
     }
+  }
+}
+
+// The costates of the first pass's solution: pi_k = s_k + P_k x_k.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::costates_of_first_pass() {
+  for (int k = 1; k <= N; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    pi[ku] = s[ku];
+    pi[ku].noalias() += Pk[ku].lazyProduct(x[ku]);
+  }
+}
+
+// Whether the final solution is the first pass's plus the working set's response columns: when
+// the table is kept and those columns cost less than a second pass (which costs about two
+// nx x nx products per stage, each on a latency chain).
+template <int NX, int NU>
+bool DualActiveSetCore<NX, NU>::use_response() const {
+  return response.cols() > 0 && static_cast<Eigen::Index>(ws.size()) * response.rows() <=
+                                    static_cast<Eigen::Index>(4) * N * size_x() * size_x();
+}
+
+// x, pi, u += sum_p mu_p (response column of W_p): the pass with the multipliers folded in is
+// linear in them (fixed-size cores: x_1..x_N, pi_1..pi_N and u lie back to back).
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::add_response() {
+  const Eigen::Index lx = static_cast<Eigen::Index>(N) * size_x();
+  const Eigen::Index lu = static_cast<Eigen::Index>(N) * size_u();
+  Eigen::Map<Eigen::VectorXd> xs(x[1].data(), lx), ps(pi[1].data(), lx), us(u[0].data(), lu);
+  for (int p = 0; p < ws.size(); ++p) {
+    const int r = ws.row(p);
+    const double m_r = mu(r);
+    const double* col = response.col(r).data();
+    xs.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col, lx);
+    ps.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col + lx, lx);
+    us.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col + 2 * lx, lu);
   }
 }
 
@@ -429,9 +477,8 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   }
 
   // Unconstrained optimum and its row values.
-  fold_multipliers(false);  // the problem's own linear terms
   const VecX x0v = x0;
-  pass(x0v, true, false);
+  pass(x0v, q_lin, r_lin, true, false);  // the problem's own linear terms
   row_values(v0);
 
   // Start: the previous working set, where its bounds are still finite and its rows still
@@ -471,16 +518,16 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
 
   // The primal solution for these multipliers (with no row in the working set: the first pass's,
   // but for the costates).
-  if (ws.size() > 0) {
-    fold_multipliers(true);
-    pass(x0v, true, true);
+  if (ws.size() > 0 && use_response()) {
+    costates_of_first_pass();
+    add_response();
+    row_values(v);
+  } else if (ws.size() > 0) {
+    fold_multipliers();
+    pass(x0v, gq, gr, true, true);
     row_values(v);
   } else {
-    for (int k = 1; k <= N; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      pi[ku] = s[ku];
-      pi[ku].noalias() += Pk[ku].lazyProduct(x[ku]);
-    }
+    costates_of_first_pass();
     v = v0;
   }
   const double violation = max_violation();

@@ -27,6 +27,21 @@ inline void zero_short(double* to, Eigen::Index n) {
   for (Eigen::Index i = 0; i < n; ++i) to[i] = 0.0;
 }
 
+// out += M v for a square block. With a compile-time even size the inner sum runs as two
+// independent chains of half the length: in a recursion carried from stage to stage (the
+// Riccati pass) the product's latency, not its count of multiply-adds, is the cost.
+template <typename Out, typename M, typename V>
+EIGEN_STRONG_INLINE void add_product_split(Out& out, const M& m, const V& v) {
+  constexpr int n = M::ColsAtCompileTime;
+  if constexpr (n != Eigen::Dynamic && n >= 4 && n % 2 == 0) {
+    constexpr int h = n / 2;
+    out.noalias() += m.template leftCols<h>().lazyProduct(v.template head<h>()) +
+                     m.template rightCols<h>().lazyProduct(v.template tail<h>());
+  } else {
+    out.noalias() += m.lazyProduct(v);
+  }
+}
+
 // Scalar loop on purpose: GCC 12 -Warray-bounds misreads Eigen's packet reductions on
 // fixed-capacity vectors as out-of-bounds reads.
 template <typename V>
