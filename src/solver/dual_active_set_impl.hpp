@@ -323,13 +323,24 @@ void DualActiveSetCore<NX, NU>::add_response() {
   const Eigen::Index lx = static_cast<Eigen::Index>(N) * size_x();
   const Eigen::Index lu = static_cast<Eigen::Index>(N) * size_u();
   Eigen::Map<Eigen::VectorXd> xs(x[1].data(), lx), ps(pi[1].data(), lx), us(u[0].data(), lu);
-  for (int p = 0; p < ws.size(); ++p) {
+  using Column = Eigen::Map<const Eigen::VectorXd>;
+  // Two columns per sweep: x, pi and u are read and written once per pair.
+  int p = 0;
+  for (; p + 2 <= ws.size(); p += 2) {
+    const int r = ws.row(p), t = ws.row(p + 1);
+    const double m_r = mu(r), m_t = mu(t);
+    const double *a = response.col(r).data(), *b = response.col(t).data();
+    xs.noalias() += m_r * Column(a, lx) + m_t * Column(b, lx);
+    ps.noalias() += m_r * Column(a + lx, lx) + m_t * Column(b + lx, lx);
+    us.noalias() += m_r * Column(a + 2 * lx, lu) + m_t * Column(b + 2 * lx, lu);
+  }
+  if (p < ws.size()) {
     const int r = ws.row(p);
     const double m_r = mu(r);
-    const double* col = response.col(r).data();
-    xs.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col, lx);
-    ps.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col + lx, lx);
-    us.noalias() += m_r * Eigen::Map<const Eigen::VectorXd>(col + 2 * lx, lu);
+    const double* a = response.col(r).data();
+    xs.noalias() += m_r * Column(a, lx);
+    ps.noalias() += m_r * Column(a + lx, lx);
+    us.noalias() += m_r * Column(a + 2 * lx, lu);
   }
 }
 

@@ -40,6 +40,14 @@ class BoundPairs {
   /// Pairs that must be met.
   void add(const double* lo, const double* hi, Eigen::Index n) noexcept {
     constexpr double kInf = std::numeric_limits<double>::infinity();
+    // One screening pass: !(lo <= hi) holds for lo > hi and for a NaN on either side; only
+    // then are the pairs told apart (the common case, nothing wrong, costs three compares).
+    int suspect = 0;
+    for (Eigen::Index i = 0; i < n; ++i) {
+      suspect |= static_cast<int>(!(lo[i] <= hi[i])) | static_cast<int>(lo[i] == kInf) |
+                 static_cast<int>(hi[i] == -kInf);
+    }
+    if (suspect == 0) return;
     int nan = 0, unmet = 0;
     for (Eigen::Index i = 0; i < n; ++i) {
       nan |= static_cast<int>(lo[i] != lo[i]) | static_cast<int>(hi[i] != hi[i]);
