@@ -53,6 +53,7 @@ Settings mpc_settings(Method method) {
   s.tol_primal = s.tol_dual = 1e-6;
   s.tol_comp = 1e-7;
   s.max_correctors = 2;
+  s.costates = false;  // MpcCueing turns them off: it reads x and u
   return s;
 }
 

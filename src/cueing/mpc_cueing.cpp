@@ -363,6 +363,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   settings.time_limit_s = p.time_budget_s;
   settings.max_correctors = p.correctors;
   settings.warm_restart_iterations = p.warm_restart_iterations;
+  settings.costates = false;  // the MPC reads the plan (x, u), never the costates
 
   subsystems_.reserve(kMpcSubsystems);
   for (int s = 0; s < kMpcSubsystems; ++s) {

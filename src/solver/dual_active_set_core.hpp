@@ -115,7 +115,7 @@ class DualActiveSetCore final : public CoreBase {
   static constexpr double kResponseBytes = 2.0 * 1024 * 1024;
   Eigen::MatrixXd response;
   [[nodiscard]] bool use_response() const;
-  void add_response();
+  void add_response(bool costates);
   void costates_of_first_pass();
   WorkingSet ws;
 
@@ -148,7 +148,7 @@ class DualActiveSetCore final : public CoreBase {
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);
-  void write_solution(Solution& out) const;
+  void write_solution(Solution& out, bool costates) const;
 };
 
 }  // namespace mpcue::solver::detail

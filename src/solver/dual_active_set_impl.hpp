@@ -319,7 +319,7 @@ bool DualActiveSetCore<NX, NU>::use_response() const {
 // x, pi, u += sum_p mu_p (response column of W_p): the pass with the multipliers folded in is
 // linear in them (fixed-size cores: x_1..x_N, pi_1..pi_N and u lie back to back).
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::add_response() {
+void DualActiveSetCore<NX, NU>::add_response(bool costates) {
   const Eigen::Index lx = static_cast<Eigen::Index>(N) * size_x();
   const Eigen::Index lu = static_cast<Eigen::Index>(N) * size_u();
   Eigen::Map<Eigen::VectorXd> xs(x[1].data(), lx), ps(pi[1].data(), lx), us(u[0].data(), lu);
@@ -331,7 +331,7 @@ void DualActiveSetCore<NX, NU>::add_response() {
     const double m_r = mu(r), m_t = mu(t);
     const double *a = response.col(r).data(), *b = response.col(t).data();
     xs.noalias() += m_r * Column(a, lx) + m_t * Column(b, lx);
-    ps.noalias() += m_r * Column(a + lx, lx) + m_t * Column(b + lx, lx);
+    if (costates) ps.noalias() += m_r * Column(a + lx, lx) + m_t * Column(b + lx, lx);
     us.noalias() += m_r * Column(a + 2 * lx, lu) + m_t * Column(b + 2 * lx, lu);
   }
   if (p < ws.size()) {
@@ -339,7 +339,7 @@ void DualActiveSetCore<NX, NU>::add_response() {
     const double m_r = mu(r);
     const double* a = response.col(r).data();
     xs.noalias() += m_r * Column(a, lx);
-    ps.noalias() += m_r * Column(a + lx, lx);
+    if (costates) ps.noalias() += m_r * Column(a + lx, lx);
     us.noalias() += m_r * Column(a + 2 * lx, lu);
   }
 }
@@ -530,15 +530,15 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   // The primal solution for these multipliers (with no row in the working set: the first pass's,
   // but for the costates).
   if (ws.size() > 0 && use_response()) {
-    costates_of_first_pass();
-    add_response();
+    if (cfg.costates) costates_of_first_pass();
+    add_response(cfg.costates);
     row_values(v);
   } else if (ws.size() > 0) {
     fold_multipliers();
-    pass(x0v, gq, gr, true, true);
+    pass(x0v, gq, gr, true, cfg.costates);
     row_values(v);
   } else {
-    costates_of_first_pass();
+    if (cfg.costates) costates_of_first_pass();
     v = v0;
   }
   const double violation = max_violation();
@@ -548,7 +548,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   if (status == Status::kSolved && violation > cfg.acceptable_factor * tol) {
     status = Status::kNumericalError;
   }
-  write_solution(out);
+  write_solution(out, cfg.costates);
   out.objective = stages.objective(P, q_lin, r_lin, q_lin[static_cast<std::size_t>(N)], x, u);
   info.objective = out.objective;
   if (status == Status::kSolved) {
@@ -582,19 +582,20 @@ void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
 }
 
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::write_solution(Solution& out) const {
+void DualActiveSetCore<NX, NU>::write_solution(Solution& out, bool costates) const {
   if constexpr (Bk::kFixed) {  // fixed-size blocks lie back to back: one run each
     std::copy_n(x[0].data(), static_cast<std::size_t>(N + 1) * NX, out.x.data());
-    std::copy_n(pi[0].data(), static_cast<std::size_t>(N + 1) * NX, out.pi.data());
+    if (costates) std::copy_n(pi[0].data(), static_cast<std::size_t>(N + 1) * NX, out.pi.data());
     std::copy_n(u[0].data(), static_cast<std::size_t>(N) * NU, out.u.data());
   } else {
     for (int k = 0; k <= N; ++k) {
       const auto ku = static_cast<std::size_t>(k);
       copy_short(x[ku].data(), nx, out.x.data() + k * nx);
-      copy_short(pi[ku].data(), nx, out.pi.data() + k * nx);
+      if (costates) copy_short(pi[ku].data(), nx, out.pi.data() + k * nx);
       if (k < N) copy_short(u[ku].data(), nu, out.u.data() + k * nu);
     }
   }
+  if (!costates) out.pi.set_zero();
   for (StageVectors* lam :
        {&out.lam_lbx, &out.lam_ubx, &out.lam_lbu, &out.lam_ubu, &out.lam_lg, &out.lam_ug}) {
     lam->set_zero();

@@ -42,9 +42,7 @@ class WorkingSet {
   double project(const double* gj, int j, double* l) const {
     double z = gj[j];
     for (int i = 0; i < q_; ++i) {
-      double v = gj[row(i)];
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * l[k];
-      l[i] = v / L_(i, i);
+      l[i] = (gj[row(i)] - dot_row(i, l)) / L_(i, i);
       z -= l[i] * l[i];
     }
     return z;
@@ -86,23 +84,26 @@ class WorkingSet {
   }
 
   /// y = L^{-T} l (back substitution): with l = L^{-1} b this completes y = G_WW^{-1} b.
+  /// By rows of L from the last (L' y = l column by column): each step subtracts a solved y_i
+  /// times row i from the entries still open, a contiguous, vectorised update.
   void back_substitute(const double* l, double* y) const {
+    Eigen::Map<Eigen::VectorXd> open(y, q_);
+    open = Eigen::Map<const Eigen::VectorXd>(l, q_);
     for (int i = q_ - 1; i >= 0; --i) {
-      double v = l[i];
-      for (int k = i + 1; k < q_; ++k) v -= L_(k, i) * y[k];
-      y[i] = v / L_(i, i);
+      y[i] /= L_(i, i);
+      open.head(i).noalias() -= y[i] * L_.row(i).head(i).transpose();
     }
   }
   /// l = L^{-1} b for a right-hand side b indexed by working-set position.
   void forward_substitute(const double* b, double* l) const {
-    for (int i = 0; i < q_; ++i) {
-      double v = b[i];
-      for (int k = 0; k < i; ++k) v -= L_(i, k) * l[k];
-      l[i] = v / L_(i, i);
-    }
+    for (int i = 0; i < q_; ++i) l[i] = (b[i] - dot_row(i, l)) / L_(i, i);
   }
 
  private:
+  // Row i of L left of the diagonal times l[0..i): Eigen's vectorised dot product.
+  [[nodiscard]] double dot_row(int i, const double* l) const {
+    return L_.row(i).head(i).dot(Eigen::Map<const Eigen::RowVectorXd>(l, i));
+  }
   // Lower triangular, leading q_ x q_ block in use; row-major: the substitutions run along rows.
   Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor> L_;
   std::vector<int> row_, side_, position_;

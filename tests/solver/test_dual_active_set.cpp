@@ -74,6 +74,37 @@ TEST(DualActiveSet, SolutionsSatisfyKktExactlyAndMatchTheInteriorPoint) {
   }
 }
 
+// Settings::costates off (the MPC's choice): the same x, u, multipliers and objective to the
+// last bit, pi zero. On the fixed-size cores (8x2, 4x1) at 20 stages, where the final solution
+// comes from the response columns, at 100, where it comes from a second pass, and on the generic
+// core.
+TEST(DualActiveSet, WithoutCostatesEverythingElseIsTheSameAndPiIsZero) {
+  std::mt19937 rng(43);
+  int with_rows = 0;
+  for (int trial = 0; trial < 36; ++trial) {
+    const int nx = trial % 3 == 0 ? 8 : trial % 3 == 1 ? 4 : 5, nu = nx == 8 ? 2 : 1;
+    const RandomQpShape shape{nx, nu, trial % 2 == 0 ? 20 : 100,
+                              trial % 4 < 2 ? BoundMix::kStates : BoundMix::kMixed};
+    const QpDump qp = make_random_qp(rng, shape);
+    Settings without = active_set();
+    without.costates = false;
+    QpSolver full(qp.data, qp.horizon, active_set()), lean(qp.data, qp.horizon, without);
+    Solution a = make_solution(qp.data, qp.horizon), b = a;
+    b.pi.set_constant(1.0);  // must come back zero
+    ASSERT_EQ(full.solve(qp.x0, qp.stage, a), Status::kSolved) << qp.name;
+    ASSERT_EQ(lean.solve(qp.x0, qp.stage, b), Status::kSolved) << qp.name;
+    EXPECT_EQ(rel_diff(a.x, b.x), 0.0) << qp.name;
+    EXPECT_EQ(rel_diff(a.u, b.u), 0.0) << qp.name;
+    EXPECT_EQ(rel_diff(a.lam_lbx, b.lam_lbx) + rel_diff(a.lam_ubx, b.lam_ubx), 0.0) << qp.name;
+    EXPECT_EQ(rel_diff(a.lam_lbu, b.lam_lbu) + rel_diff(a.lam_ubu, b.lam_ubu), 0.0) << qp.name;
+    EXPECT_EQ(a.objective, b.objective) << qp.name;
+    EXPECT_EQ(b.pi.flat().cwiseAbs().maxCoeff(), 0.0) << qp.name;
+    EXPECT_GT(a.pi.flat().cwiseAbs().maxCoeff(), 0.0) << qp.name;
+    with_rows += static_cast<int>(full.info().iterations > 0);
+  }
+  EXPECT_GT(with_rows, 18);  // most QPs end with rows in the working set
+}
+
 TEST(DualActiveSet, StageModelsSolveAsTheSharedOnes) {
   std::mt19937 rng(42);
   const QpDump qp = make_random_qp(rng, {8, 2, 40, BoundMix::kMixed});

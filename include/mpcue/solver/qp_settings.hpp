@@ -63,6 +63,10 @@ struct Settings {
   /// working set. Far below the interior point's tolerances: a position bound's violation
   /// enters the inputs divided by a stage's squared length (1e-6 m at 50 ms stages: 8e-4 m/s^2).
   double tol_violation = 1e-9;
+  /// Dual active set: compute the costates (Solution::pi). Off, pi is returned as zeros and
+  /// the solve skips one nx x nx product per stage (about 7 % of an MCA tick at 20 stages);
+  /// x, u, the multipliers and the objective are the same. The interior point always fills pi.
+  bool costates = true;
   /// Interior point: cap on Newton steps.
   int max_iterations = 30;
   double tol_primal = 1e-8;  ///< inf-norm of bound and dynamics residuals
