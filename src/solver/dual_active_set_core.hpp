@@ -20,7 +20,7 @@
 // multiplier comes out of sign, so a receding-horizon solve typically needs 0-2 changes.
 //
 // Constraint rows, by kind and within a kind by stage k = 0..N-1 (the order of StageData's runs,
-// so that the bounds are three copies and the row values of the inputs one):
+// so that the bounds are one copy per kind and side, the inputs' row values one):
 //   u_k(i) at k nu + i;  (Cg x_k + Dg u_k)(i) at N nu + k ng + i;
 //   x_{k+1}(idxbx(i)) at N (nu + ng) + k nbx + i.
 
@@ -63,7 +63,7 @@ class DualActiveSetCore final : public CoreBase {
   }
 
  private:
-  int N, nx, nu, nbx, ng, nr, m, n;
+  int N, nx, nu, nbx, ng, m, n;
   int first_g, first_x;  // the first general row and the first state row
   // A row's kind, stage and index within its stage.
   enum class Kind { kInput, kGeneral, kState };
@@ -97,7 +97,6 @@ class DualActiveSetCore final : public CoreBase {
   // Unconstrained Riccati factorisation (value function 1/2 x'P_k x + s_k'x).
   std::vector<MatXX> Pk;
   std::vector<MatUX> K;
-  std::vector<MatUU> Linv;
   // The pass in closed-loop form (pass()): A_k + B_k K_k and its transpose, K_k', Ruu_k^{-1}
   // and Ruu_k^{-1} B_k'. Each recursion then has one nx x nx product on its critical path.
   std::vector<MatXX> Acl, AclT;
@@ -140,6 +139,7 @@ class DualActiveSetCore final : public CoreBase {
   void copy_data(const StageData& st, Info& info);
   Status check_copied_data(const Eigen::VectorXd& x0, const StageData& st) const;
   void fold_multipliers();
+  void add_row_normal(int r, double alpha);
   [[nodiscard]] bool warm_bounds_finite() const;
   double bound_of(int p) const;
   void solve_working_set();

@@ -20,8 +20,7 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   }
   nbx = d.nbx();
   ng = d.ng();
-  nr = nu + ng + nbx;
-  m = N * nr;
+  m = N * (nu + ng + nbx);
   first_g = N * nu;
   first_x = N * (nu + ng);
   n = N * nu;
@@ -43,7 +42,6 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   };
   Pk.assign(static_cast<std::size_t>(N) + 1, MatXX::Zero(nx, nx));
   K.assign(static_cast<std::size_t>(N), MatUX::Zero(nu, nx));
-  Linv.assign(static_cast<std::size_t>(N), MatUU::Identity(nu, nu));
   Acl.assign(static_cast<std::size_t>(N), MatXX::Zero(nx, nx));
   AclT.assign(static_cast<std::size_t>(N), MatXX::Zero(nx, nx));
   Kt.assign(static_cast<std::size_t>(N), MatXU::Zero(nx, nu));
@@ -77,16 +75,7 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
       Bk::kFixed && 8.0 * static_cast<double>(response_rows) * m <= kResponseBytes;
   if (keep_response) response.resize(response_rows, m);
   for (int j = 0; j < m; ++j) {
-    const auto [kind, k, i] = row_at(j);
-    const auto ku = static_cast<std::size_t>(k);
-    if (kind == Kind::kInput) {
-      gr[ku](i) = 1.0;
-    } else if (kind == Kind::kGeneral) {
-      gq[ku] = Cg.row(i).transpose();
-      gr[ku] = Dg.row(i).transpose();
-    } else {
-      gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) = 1.0;
-    }
+    add_row_normal(j, 1.0);  // onto gq, gr all zero
     pass(zero_x, gq, gr, false, keep_response);
     row_values(v);
     gram.col(j) = -v;
@@ -115,6 +104,7 @@ void DualActiveSetCore<NX, NU>::factorise() {
   MatUU Ruu(nu, nu);
   MatUX Y(nu, nx);
   MatXX Pn(nx, nx);
+  MatUU Linv(nu, nu);
   for (int k = N - 1; k >= 0; --k) {
     const auto ku = static_cast<std::size_t>(k);
     const StageModel& sm = at(k);
@@ -122,11 +112,11 @@ void DualActiveSetCore<NX, NU>::factorise() {
     H = sm.Hcost;
     H.noalias() += sm.BAt.lazyProduct(M);
     Ruu = H.topLeftCorner(nu, nu);
-    if (!cholesky_inverse(Ruu, Linv[ku])) {
+    if (!cholesky_inverse(Ruu, Linv)) {
       throw std::invalid_argument("QpSolver: unconstrained Riccati recursion broke down");
     }
-    Y.noalias() = Linv[ku].lazyProduct(H.topRightCorner(nu, nx));
-    K[ku].noalias() = -Linv[ku].transpose().lazyProduct(Y);
+    Y.noalias() = Linv.lazyProduct(H.topRightCorner(nu, nx));
+    K[ku].noalias() = -Linv.transpose().lazyProduct(Y);
     Pn = H.bottomRightCorner(nx, nx);
     Pn.noalias() -= Y.transpose().lazyProduct(Y);
     Pk[ku] = 0.5 * (Pn + Pn.transpose());
@@ -134,7 +124,7 @@ void DualActiveSetCore<NX, NU>::factorise() {
     Acl[ku].noalias() += sm.B * K[ku];
     AclT[ku] = Acl[ku].transpose();
     Kt[ku] = K[ku].transpose();
-    Rinv[ku].noalias() = Linv[ku].transpose() * Linv[ku];
+    Rinv[ku].noalias() = Linv.transpose() * Linv;
     RinvBt[ku].noalias() = Rinv[ku] * sm.Bt;
   }
 }
@@ -281,19 +271,22 @@ void DualActiveSetCore<NX, NU>::fold_multipliers() {
     gr[ku] = r_lin[ku];
   }
   gq[static_cast<std::size_t>(N)] = q_lin[static_cast<std::size_t>(N)];
-  for (int p = 0; p < ws.size(); ++p) {
-    const int r = ws.row(p);
-    const auto [kind, k, i] = row_at(r);
-    const double mr = mu(r);
-    const auto ku = static_cast<std::size_t>(k);
-    if (kind == Kind::kInput) {
-      gr[ku](i) -= mr;
-    } else if (kind == Kind::kGeneral) {
-      gq[ku].noalias() -= mr * Cg.row(i).transpose();
-      gr[ku].noalias() -= mr * Dg.row(i).transpose();
-    } else {
-      gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) -= mr;
-    }
+  for (int p = 0; p < ws.size(); ++p) add_row_normal(ws.row(p), -mu(ws.row(p)));
+}
+
+// (gq, gr) += alpha (row r's normal): a unit on an input, (Cg_i, Dg_i) for a general row, a
+// unit on x_{k+1}(idxbx(i)) for a state row.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::add_row_normal(int r, double alpha) {
+  const auto [kind, k, i] = row_at(r);
+  const auto ku = static_cast<std::size_t>(k);
+  if (kind == Kind::kInput) {
+    gr[ku](i) += alpha;
+  } else if (kind == Kind::kGeneral) {
+    gq[ku].noalias() += alpha * Cg.row(i).transpose();
+    gr[ku].noalias() += alpha * Dg.row(i).transpose();
+  } else {
+    gq[ku + 1](idxbx[static_cast<std::size_t>(i)]) += alpha;
   }
 }
 

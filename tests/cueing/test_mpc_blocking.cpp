@@ -152,7 +152,7 @@ TEST(MpcBlocking, StageModelsAreTheContinuousSolutionAtTheStageEnds) {
     for (int k = 0; k < v.stages; ++k) {
       const double duration = periods[static_cast<std::size_t>(k)] * kDt;
       x = integrate(m.A, m.B, x, v.solution->u[static_cast<std::size_t>(k)], duration);
-      const Eigen::VectorXd& planned = v.solution->x[static_cast<std::size_t>(k) + 1];
+      const auto planned = v.solution->x[static_cast<std::size_t>(k) + 1];
       err = std::max(err, (x - planned).cwiseAbs().maxCoeff());
       size = std::max(size, planned.cwiseAbs().maxCoeff());
       x = planned;  // each stage from the planned state: the per-stage error, not its growth
@@ -210,10 +210,10 @@ TEST(MpcBlocking, NonUniformQpAgreesWithOctave) {
   }
   // The limits bind in the lateral QP (else this compares unconstrained solutions only).
   int active = 0;
-  for (const Eigen::VectorXd& l : ours[0].lam_ubx) active += (l.array() > 1e-6).count();
-  for (const Eigen::VectorXd& l : ours[0].lam_lbx) active += (l.array() > 1e-6).count();
-  for (const Eigen::VectorXd& l : ours[0].lam_ubu) active += (l.array() > 1e-6).count();
-  for (const Eigen::VectorXd& l : ours[0].lam_lbu) active += (l.array() > 1e-6).count();
+  for (const auto l : ours[0].lam_ubx) active += (l.array() > 1e-6).count();
+  for (const auto l : ours[0].lam_lbx) active += (l.array() > 1e-6).count();
+  for (const auto l : ours[0].lam_ubu) active += (l.array() > 1e-6).count();
+  for (const auto l : ours[0].lam_lbu) active += (l.array() > 1e-6).count();
   EXPECT_GT(active, 0);
 
   const test_support::OracleRun oracle = test_support::run_octave_oracle(dir);

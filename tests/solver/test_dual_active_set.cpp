@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <random>
@@ -100,9 +101,12 @@ TEST(DualActiveSet, WithoutCostatesEverythingElseIsTheSameAndPiIsZero) {
     EXPECT_EQ(a.objective, b.objective) << qp.name;
     EXPECT_EQ(b.pi.flat().cwiseAbs().maxCoeff(), 0.0) << qp.name;
     EXPECT_GT(a.pi.flat().cwiseAbs().maxCoeff(), 0.0) << qp.name;
-    with_rows += static_cast<int>(full.info().iterations > 0);
+    const double largest_multiplier =
+        std::max({a.lam_lbx.flat().maxCoeff(), a.lam_ubx.flat().maxCoeff(),
+                  a.lam_lbu.flat().maxCoeff(), a.lam_ubu.flat().maxCoeff()});
+    with_rows += static_cast<int>(largest_multiplier > 0.0);
   }
-  EXPECT_GT(with_rows, 18);  // most QPs end with rows in the working set
+  EXPECT_GT(with_rows, 18);  // most QPs end with rows in the working set: the paths above ran
 }
 
 TEST(DualActiveSet, StageModelsSolveAsTheSharedOnes) {
