@@ -13,9 +13,11 @@
 //   * the dual method keeps mu optimal on a working set W (G_WW mu_W = b_W - v0_W, b the active
 //     bounds, mu dual feasible) and adds the most violated row, stepping partially and dropping
 //     a row whose multiplier would change sign; each change costs O(q^2) in the Cholesky factor
-//     of G_WW (working_set.hpp) and O(m q) to update v;
-//   * the primal solution is one more Riccati pass with the multipliers folded into the linear
-//     terms: exact to round-off once the working set is right.
+//     of G_WW (working_set.hpp). Only v_j is needed between a join's partial steps, so v is
+//     brought up to date once per join: from G's columns, O(m q), or by a Riccati pass with the
+//     multipliers folded into the linear terms, O(N nx^2), whichever costs less (sync_values());
+//   * the primal solution is that pass (the last one, if it was for the final multipliers):
+//     exact to round-off once the working set is right.
 // A warm start factorises the previous working set (shifted by a stage) and drops rows whose
 // multiplier comes out of sign, so a receding-horizon solve typically needs 0-2 changes.
 //
@@ -114,8 +116,17 @@ class DualActiveSetCore final : public CoreBase {
   static constexpr double kResponseBytes = 2.0 * 1024 * 1024;
   Eigen::MatrixXd response;
   [[nodiscard]] bool use_response() const;
+  // v from G's columns costs m values per column; from a pass, about this many columns' worth
+  // per N nx^2 (values_by_pass(), measured on the MPC's QPs, docs/solver.md).
+  static constexpr int kPassColumns = 2;
+  // The drift guard's test of a pass's values: the working set's rows this share of
+  // tol_violation from their bounds at most.
+  static constexpr double kDriftShare = 0.01;
+  // A row whose Gram entry left after projecting out the working set is at most this share of
+  // its own depends linearly on the set.
+  static constexpr double kDependent = 1e-12;
   void add_response(bool costates);
-  void costates_of_first_pass();
+  void costates_of_last_pass();
   WorkingSet ws;
 
   // Work space.
@@ -129,6 +140,13 @@ class DualActiveSetCore final : public CoreBase {
   std::vector<int> warm_row, warm_side;
   int warm_size = 0;
   bool factor_is_warm_set = false;  // ws and its factor are the warm set (no shift since)
+  // The rows a join may change the multiplier of (W when it began, and j) and their multipliers
+  // then: v is brought up to date from these once the join is done.
+  std::vector<int> touched_row;
+  Eigen::VectorXd touched_mu;
+  // x, u (and s) are the pass for the current multipliers; first_pass_intact: they are still
+  // the first pass's (the multipliers zero).
+  bool primal_current = false, first_pass_intact = false;
 
   void factorise();
   // A pass for the linear terms lin_q (N + 1 stages), lin_r (N): the problem's own (q_lin,
@@ -143,7 +161,10 @@ class DualActiveSetCore final : public CoreBase {
   [[nodiscard]] bool warm_bounds_finite() const;
   double bound_of(int p) const;
   void solve_working_set();
-  void add_gram_columns(const double* c);
+  void add_gram_columns(const int* rows, const double* c, int count);
+  [[nodiscard]] bool values_by_pass(int columns) const;
+  void values_by_folded_pass();
+  [[nodiscard]] bool working_set_at_bounds(double tol) const;
   [[nodiscard]] double max_violation() const;
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,

@@ -61,6 +61,8 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   ws = WorkingSet(m, n);
   warm_row.assign(static_cast<std::size_t>(n), 0);
   warm_side.assign(static_cast<std::size_t>(n), 0);
+  touched_row.assign(static_cast<std::size_t>(n) + 1, 0);
+  touched_mu.setZero(n + 1);
   factorise();
   has_affine = !c.isZero(0.0);
   Pc.assign(static_cast<std::size_t>(N) + 1, VecX::Zero(nx));
@@ -290,9 +292,9 @@ void DualActiveSetCore<NX, NU>::add_row_normal(int r, double alpha) {
   }
 }
 
-// The costates of the first pass's solution: pi_k = s_k + P_k x_k.
+// The costates of the last pass's solution: pi_k = s_k + P_k x_k.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::costates_of_first_pass() {
+void DualActiveSetCore<NX, NU>::costates_of_last_pass() {
   for (int k = 1; k <= N; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     pi[ku] = s[ku];
@@ -364,21 +366,56 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
   }
   mu.setZero();
   for (int p = 0; p < ws.size(); ++p) mu(ws.row(p)) = dir(p);
-  v = v0;
-  add_gram_columns(dir.data());
+  if (ws.size() == 0) {
+    v = v0;
+    primal_current = first_pass_intact;
+  } else if (values_by_pass(ws.size())) {
+    values_by_folded_pass();
+  } else {
+    v = v0;
+    add_gram_columns(ws.rows(), dir.data(), ws.size());
+    primal_current = false;
+  }
 }
 
-// v += sum_p c[p] G(:, W_p): four columns per sweep over v, which is read and written once per
-// sweep instead of once per column.
+// v += sum_p c[p] G(:, rows[p]): four columns per sweep over v, which is read and written once
+// per sweep instead of once per column.
 template <int NX, int NU>
-void DualActiveSetCore<NX, NU>::add_gram_columns(const double* c) {
-  const int q = ws.size();
+void DualActiveSetCore<NX, NU>::add_gram_columns(const int* rows, const double* c, int count) {
   int p = 0;
-  for (; p + 4 <= q; p += 4) {
-    v.noalias() += c[p] * gram.col(ws.row(p)) + c[p + 1] * gram.col(ws.row(p + 1)) +
-                   c[p + 2] * gram.col(ws.row(p + 2)) + c[p + 3] * gram.col(ws.row(p + 3));
+  for (; p + 4 <= count; p += 4) {
+    v.noalias() += c[p] * gram.col(rows[p]) + c[p + 1] * gram.col(rows[p + 1]) +
+                   c[p + 2] * gram.col(rows[p + 2]) + c[p + 3] * gram.col(rows[p + 3]);
   }
-  for (; p < q; ++p) v.noalias() += c[p] * gram.col(ws.row(p));
+  for (; p < count; ++p) v.noalias() += c[p] * gram.col(rows[p]);
+}
+
+// Whether bringing v up to date from `columns` columns of G (m values each, read from a matrix
+// that at long horizons no longer fits the cache) costs more than a pass with the multipliers
+// folded in (about two nx x nx products per stage on a latency chain).
+template <int NX, int NU>
+bool DualActiveSetCore<NX, NU>::values_by_pass(int columns) const {
+  return static_cast<long long>(columns) * m >
+         static_cast<long long>(kPassColumns) * N * size_x() * size_x();
+}
+
+// v from a pass with the multipliers folded in: exact for mu, whatever the updates before; and
+// x, u are then the primal solution for mu.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::values_by_folded_pass() {
+  fold_multipliers();
+  pass(x[0], gq, gr, true, false);
+  row_values(v);
+  primal_current = true;
+  first_pass_intact = false;
+}
+
+// Whether every working-set row's value is within `tol` of the bound it is held at.
+template <int NX, int NU>
+bool DualActiveSetCore<NX, NU>::working_set_at_bounds(double tol) const {
+  bool at = true;
+  for (int p = 0; p < ws.size(); ++p) at &= std::abs(v(ws.row(p)) - bound_of(p)) <= tol;
+  return at;
 }
 
 // The largest bound violation of the row values v over all rows (0 if none), vectorised.
@@ -411,18 +448,32 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
   const int sj = v(j) < lo(j) ? 1 : -1;
   const double target = sj > 0 ? lo(j) : hi(j);
   const double* gj = gram.col(j).data();
-  const double dependent = 1e-12 * std::max(gram(j, j), 1e-300);
+  const double dependent = kDependent * std::max(gram(j, j), 1e-300);
+  // The rows whose multipliers this join may change, and their multipliers now (mu_j = 0).
+  const int q0 = ws.size();
+  for (int p = 0; p < q0; ++p) {
+    touched_row[static_cast<std::size_t>(p)] = ws.row(p);
+    touched_mu(p) = mu(ws.row(p));
+  }
+  touched_row[static_cast<std::size_t>(q0)] = j;
+  touched_mu(q0) = 0.0;
+  Status status = Status::kSolved;
   for (;;) {
-    if (changes >= cap) return Status::kMaxIterations;
+    if (changes >= cap) {
+      status = Status::kMaxIterations;
+      break;
+    }
     if (cfg.time_limit_s > 0.0 &&
         std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() >
             cfg.time_limit_s) {
-      return Status::kTimeLimit;
+      status = Status::kTimeLimit;
+      break;
     }
     const int q = ws.size();
     const double z = ws.project(gj, j, l.data());
     ws.back_substitute(l.data(), dir.data());  // G_WW^{-1} G_Wj
-    // Per unit step t: mu_j += sj, mu_W -= sj dir; v_j moves by sj z towards the bound.
+    // Per unit step t: mu_j += sj, mu_W -= sj dir; v_j moves by sj z towards the bound
+    // (z = G_jj - G_jW G_WW^{-1} G_Wj), the other rows' values by sj (G_j - G_W dir).
     const double gap = std::abs(target - v(j));
     const double t_full = z > dependent ? gap / z : kInfinity;
     double t_dual = kInfinity;
@@ -434,16 +485,15 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
         if (t < t_dual) t_dual = t, block = p;
       }
     }
-    if (block < 0 && t_full == kInfinity) return Status::kInfeasible;
+    if (block < 0 && t_full == kInfinity) {
+      status = Status::kInfeasible;
+      break;
+    }
     const double t = std::min(t_full, std::max(t_dual, 0.0));
     if (t > 0.0) {
       mu(j) += sj * t;
-      v.noalias() += (sj * t) * gram.col(j);
-      for (int p = 0; p < q; ++p) {
-        rhs(p) = -sj * t * dir(p);
-        mu(ws.row(p)) += rhs(p);
-      }
-      add_gram_columns(rhs.data());
+      v(j) += sj * t * z;
+      for (int p = 0; p < q; ++p) mu(ws.row(p)) -= sj * t * dir(p);
     }
     ++changes;
     if (block >= 0 && t_dual < t_full) {
@@ -451,11 +501,25 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
       ws.remove(block);
       continue;
     }
-    if (ws.full()) return Status::kNumericalError;
+    if (ws.full()) {
+      status = Status::kNumericalError;
+      break;
+    }
     ws.append(j, sj, l.data(), z);
-    v(j) = target;
-    return Status::kSolved;
+    break;
   }
+  // The other rows' values, for the multipliers' change over the join: by a pass, whose v_j is
+  // what the drift guard checks, or from G's columns (v_j as tracked, then set to its bound).
+  if (values_by_pass(q0 + 1)) {
+    values_by_folded_pass();
+  } else {
+    for (int p = 0; p <= q0; ++p)
+      touched_mu(p) = mu(touched_row[static_cast<std::size_t>(p)]) - touched_mu(p);
+    add_gram_columns(touched_row.data(), touched_mu.data(), q0 + 1);
+    if (status == Status::kSolved) v(j) = target;
+    primal_current = false;
+  }
+  return status;
 }
 
 template <int NX, int NU>
@@ -484,19 +548,31 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   const VecX x0v = x0;
   pass(x0v, q_lin, r_lin, true, false);  // the problem's own linear terms
   row_values(v0);
+  primal_current = first_pass_intact = true;
 
   // Start: the previous working set, where its bounds are still finite and its rows still
   // independent; multipliers of the wrong sign dropped. G is constant, so while the set has not
   // been shifted since the last solve ended on it, its factor is still that of G_WW.
   const bool warm = cfg.warm_start && have_warm;
   if (!(warm && factor_is_warm_set && warm_bounds_finite())) {
-    ws.clear();
+    // The rows whose bound is still finite, factorised at once; if one depends on the others,
+    // row by row, skipping it.
+    int count = 0;
     for (int p = 0; warm && p < warm_size; ++p) {
-      const int r = warm_row[static_cast<std::size_t>(p)];
-      const int side = warm_side[static_cast<std::size_t>(p)];
-      if (!std::isfinite(side > 0 ? lo(r) : hi(r)) || ws.full()) continue;
-      const double z = ws.project(gram.col(r).data(), r, l.data());
-      if (z > 1e-12 * gram(r, r)) ws.append(r, side, l.data(), z);
+      const auto pu = static_cast<std::size_t>(p);
+      const int r = warm_row[pu];
+      if (!std::isfinite(warm_side[pu] > 0 ? lo(r) : hi(r))) continue;
+      warm_row[static_cast<std::size_t>(count)] = r;
+      warm_side[static_cast<std::size_t>(count)] = warm_side[pu];
+      ++count;
+    }
+    if (!ws.factorise(gram, warm_row.data(), warm_side.data(), count, kDependent)) {
+      for (int p = 0; p < count && !ws.full(); ++p) {
+        const auto pu = static_cast<std::size_t>(p);
+        const int r = warm_row[pu];
+        const double z = ws.project(gram.col(r).data(), r, l.data());
+        if (z > kDependent * gram(r, r)) ws.append(r, warm_side[pu], l.data(), z);
+      }
     }
   }
   solve_working_set();
@@ -510,8 +586,11 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     for (int j = most_violated(tol); j >= 0 && status == Status::kSolved; j = most_violated(tol)) {
       status = add(j, cfg, changes, cap, start);
     }
-    // With no change in this round the values are still the factor's own: nothing drifted.
+    // With no change in this round the values are still the factor's own: nothing drifted. Nor
+    // if the values are a pass's for these multipliers and the working set's rows are at their
+    // bounds: the multipliers then satisfy the KKT conditions as they are.
     if (status != Status::kSolved || changes == changes_before || refinement == 2) break;
+    if (primal_current && working_set_at_bounds(kDriftShare * tol)) break;
     // Against drift in the incremental updates: the multipliers and values afresh from the
     // factor; done when nothing is violated any more.
     const int q_before = ws.size();
@@ -520,19 +599,19 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   }
   info.iterations = changes;
 
-  // The primal solution for these multipliers (with no row in the working set: the first pass's,
-  // but for the costates).
-  if (ws.size() > 0 && use_response()) {
-    if (cfg.costates) costates_of_first_pass();
+  // The primal solution for these multipliers: the last pass's if it was for them (with no row
+  // in the working set: the first pass's), else the first pass's plus the working set's
+  // response columns, else one more pass.
+  if (primal_current) {
+    if (cfg.costates) costates_of_last_pass();
+  } else if (first_pass_intact && use_response()) {
+    if (cfg.costates) costates_of_last_pass();
     add_response(cfg.costates);
     row_values(v);
-  } else if (ws.size() > 0) {
+  } else {
     fold_multipliers();
     pass(x0v, gq, gr, true, cfg.costates);
     row_values(v);
-  } else {
-    if (cfg.costates) costates_of_first_pass();
-    v = v0;
   }
   const double violation = max_violation();
   info.res_primal = violation;

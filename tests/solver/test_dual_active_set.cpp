@@ -355,5 +355,82 @@ TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
   }
 }
 
+// A whole set factorised at once (the warm start's path) against a dense Cholesky and the
+// row-by-row appends; a row that depends on the others is refused with the set left empty, and
+// the factor goes on taking appends and removals.
+TEST(WorkingSet, FactoriseAtOnceMatchesDenseCholeskyAndRefusesADependentRow) {
+  std::mt19937 rng(51);
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int rows = 60, dim = 41;
+  Eigen::MatrixXd A(rows, dim);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < dim; ++j) A(i, j) = g(rng);
+  A.row(7) = 0.5 * A.row(3) - 2.0 * A.row(12);  // row 7 depends on rows 3 and 12
+  const Eigen::MatrixXd G = A * A.transpose();
+  std::vector<double> l(dim), y(dim), b(dim);
+  // Solves G_WW y = b through the factor and compares with a dense solve.
+  const auto check = [&](const detail::WorkingSet& ws, const char* what) {
+    const int q = ws.size();
+    Eigen::MatrixXd Gw(q, q);
+    Eigen::VectorXd bw(q);
+    for (int p = 0; p < q; ++p) {
+      EXPECT_EQ(ws.position(ws.row(p)), p) << what;
+      bw(p) = b[static_cast<std::size_t>(p)] = g(rng);
+      for (int r = 0; r < q; ++r) Gw(p, r) = G(ws.row(p), ws.row(r));
+    }
+    ws.forward_substitute(b.data(), l.data());
+    ws.back_substitute(l.data(), y.data());
+    const Eigen::VectorXd truth = Gw.llt().solve(bw);
+    for (int p = 0; p < q; ++p)
+      EXPECT_NEAR(y[static_cast<std::size_t>(p)], truth(p), 1e-8 * (1.0 + truth.norm())) << what;
+  };
+  // Every set size a panel of 4 can leave: 1..4 columns in the last panel.
+  for (int count : {1, 2, 3, 4, 5, 9, 22, 37, 40}) {
+    std::vector<int> set, sides;
+    for (int r = 0; static_cast<int>(set.size()) < count; r = (r + 7) % rows) {
+      if (r == 7 || std::find(set.begin(), set.end(), r) != set.end()) continue;
+      set.push_back(r);
+      sides.push_back(r % 2 == 0 ? 1 : -1);
+    }
+    detail::WorkingSet at_once(rows, dim), by_rows(rows, dim);
+    ASSERT_TRUE(at_once.factorise(G, set.data(), sides.data(), count, 1e-12)) << count;
+    for (int p = 0; p < count; ++p) {
+      const int r = set[static_cast<std::size_t>(p)];
+      const double z = by_rows.project(G.col(r).data(), r, l.data());
+      by_rows.append(r, sides[static_cast<std::size_t>(p)], l.data(), z);
+    }
+    ASSERT_EQ(at_once.size(), count);
+    for (int p = 0; p < count; ++p) {
+      EXPECT_EQ(at_once.row(p), set[static_cast<std::size_t>(p)]);
+      EXPECT_EQ(at_once.side(p), sides[static_cast<std::size_t>(p)]);
+    }
+    check(at_once, "factorised");
+    // The same projection of a new row through both factors.
+    std::vector<double> l2(dim);
+    const double z1 = at_once.project(G.col(59).data(), 59, l.data());
+    const double z2 = by_rows.project(G.col(59).data(), 59, l2.data());
+    EXPECT_NEAR(z1, z2, 1e-9 * G(59, 59)) << count;
+    if (count > 2) {
+      at_once.remove(1);
+      check(at_once, "after a removal");
+    }
+  }
+  // Row 7 after rows 3 and 12: refused, the set empty; without them it factorises.
+  const std::vector<int> dependent{3, 12, 20, 7, 30}, sides(5, 1);
+  detail::WorkingSet ws(rows, dim);
+  EXPECT_FALSE(ws.factorise(G, dependent.data(), sides.data(), 5, 1e-12));
+  EXPECT_EQ(ws.size(), 0);
+  EXPECT_EQ(ws.position(3), -1);
+  const std::vector<int> independent{20, 7, 30};
+  EXPECT_TRUE(ws.factorise(G, independent.data(), sides.data(), 3, 1e-12));
+  check(ws, "without the rows it depends on");
+  // More rows than the capacity: refused.
+  std::vector<int> many(dim + 1);
+  for (int i = 0; i <= dim; ++i) many[static_cast<std::size_t>(i)] = i + 8;
+  const std::vector<int> many_sides(dim + 1, 1);
+  EXPECT_FALSE(ws.factorise(G, many.data(), many_sides.data(), dim + 1, 1e-12));
+  EXPECT_EQ(ws.size(), 0);
+}
+
 }  // namespace
 }  // namespace mpcue::solver
