@@ -118,7 +118,7 @@ class DualActiveSetCore final : public CoreBase {
   [[nodiscard]] bool use_response() const;
   // v from G's columns costs m values per column; from a pass, about this many columns' worth
   // per N nx^2 (values_by_pass(), measured on the MPC's QPs, docs/solver.md).
-  static constexpr int kPassColumns = 2;
+  static constexpr int kPassColumns = 4;
   // The drift guard's test of a pass's values: the working set's rows this share of
   // tol_violation from their bounds at most.
   static constexpr double kDriftShare = 0.01;
@@ -145,8 +145,8 @@ class DualActiveSetCore final : public CoreBase {
   std::vector<int> touched_row;
   Eigen::VectorXd touched_mu;
   // x, u (and s) are the pass for the current multipliers; first_pass_intact: they are still
-  // the first pass's (the multipliers zero).
-  bool primal_current = false, first_pass_intact = false;
+  // the first pass's (the multipliers zero); pi_current: pi is theirs too.
+  bool primal_current = false, first_pass_intact = false, pi_current = false;
 
   void factorise();
   // A pass for the linear terms lin_q (N + 1 stages), lin_r (N): the problem's own (q_lin,
@@ -169,6 +169,7 @@ class DualActiveSetCore final : public CoreBase {
   int most_violated(double tol) const;
   Status add(int j, const Settings& cfg, int& changes, int cap,
              std::chrono::steady_clock::time_point start);
+  void primal_for_multipliers(bool costates);
   void write_solution(Solution& out, bool costates) const;
 };
 

@@ -339,6 +339,27 @@ void DualActiveSetCore<NX, NU>::add_response(bool costates) {
   }
 }
 
+// x, u (and pi if `costates`) for the current multipliers, and v from them: the last pass's if
+// it was for them (with no row in the working set: the first pass's), else the first pass's
+// plus the working set's response columns, else one more pass.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::primal_for_multipliers(bool costates) {
+  if (primal_current) {
+    if (costates && !pi_current) costates_of_last_pass();
+  } else if (first_pass_intact && use_response()) {
+    if (costates) costates_of_last_pass();  // the first pass's, before the columns join
+    add_response(costates);
+    row_values(v);
+  } else {
+    fold_multipliers();
+    pass(x[0], gq, gr, true, costates);
+    row_values(v);
+  }
+  first_pass_intact = first_pass_intact && primal_current;
+  primal_current = true;
+  pi_current = pi_current || costates;
+}
+
 // The bound a working-set row is held at.
 template <int NX, int NU>
 double DualActiveSetCore<NX, NU>::bound_of(int p) const {
@@ -368,13 +389,14 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
   for (int p = 0; p < ws.size(); ++p) mu(ws.row(p)) = dir(p);
   if (ws.size() == 0) {
     v = v0;
-    primal_current = first_pass_intact;
+    primal_current = first_pass_intact;  // pi then still the first pass's if it was
+    pi_current = pi_current && primal_current;
   } else if (values_by_pass(ws.size())) {
     values_by_folded_pass();
   } else {
     v = v0;
     add_gram_columns(ws.rows(), dir.data(), ws.size());
-    primal_current = false;
+    primal_current = pi_current = false;
   }
 }
 
@@ -407,7 +429,7 @@ void DualActiveSetCore<NX, NU>::values_by_folded_pass() {
   pass(x[0], gq, gr, true, false);
   row_values(v);
   primal_current = true;
-  first_pass_intact = false;
+  first_pass_intact = pi_current = false;
 }
 
 // Whether every working-set row's value is within `tol` of the bound it is held at.
@@ -517,7 +539,7 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
       touched_mu(p) = mu(touched_row[static_cast<std::size_t>(p)]) - touched_mu(p);
     add_gram_columns(touched_row.data(), touched_mu.data(), q0 + 1);
     if (status == Status::kSolved) v(j) = target;
-    primal_current = false;
+    primal_current = pi_current = false;
   }
   return status;
 }
@@ -549,6 +571,7 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
   pass(x0v, q_lin, r_lin, true, false);  // the problem's own linear terms
   row_values(v0);
   primal_current = first_pass_intact = true;
+  pi_current = false;
 
   // Start: the previous working set, where its bounds are still finite and its rows still
   // independent; multipliers of the wrong sign dropped. G is constant, so while the set has not
@@ -586,33 +609,20 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
     for (int j = most_violated(tol); j >= 0 && status == Status::kSolved; j = most_violated(tol)) {
       status = add(j, cfg, changes, cap, start);
     }
-    // With no change in this round the values are still the factor's own: nothing drifted. Nor
-    // if the values are a pass's for these multipliers and the working set's rows are at their
-    // bounds: the multipliers then satisfy the KKT conditions as they are.
-    if (status != Status::kSolved || changes == changes_before || refinement == 2) break;
-    if (primal_current && working_set_at_bounds(kDriftShare * tol)) break;
-    // Against drift in the incremental updates: the multipliers and values afresh from the
-    // factor; done when nothing is violated any more.
-    const int q_before = ws.size();
+    // With no change in this round the values are still the factor's own: nothing drifted.
+    if (status != Status::kSolved || changes == changes_before) break;
+    // Against drift in the incremental updates: the primal solution for these multipliers and
+    // its row values, exact for them. Done if nothing is violated and the working set's rows
+    // are at their bounds (the multipliers then satisfy the KKT conditions as they are); else
+    // the multipliers afresh from the factor, and the loop goes on from there (at most twice).
+    primal_for_multipliers(cfg.costates);
+    if (refinement == 2 || (most_violated(tol) < 0 && working_set_at_bounds(kDriftShare * tol))) {
+      break;
+    }
     solve_working_set();
-    if (ws.size() == q_before && most_violated(tol) < 0) break;
   }
   info.iterations = changes;
-
-  // The primal solution for these multipliers: the last pass's if it was for them (with no row
-  // in the working set: the first pass's), else the first pass's plus the working set's
-  // response columns, else one more pass.
-  if (primal_current) {
-    if (cfg.costates) costates_of_last_pass();
-  } else if (first_pass_intact && use_response()) {
-    if (cfg.costates) costates_of_last_pass();
-    add_response(cfg.costates);
-    row_values(v);
-  } else {
-    fold_multipliers();
-    pass(x0v, gq, gr, true, cfg.costates);
-    row_values(v);
-  }
+  primal_for_multipliers(cfg.costates);
   const double violation = max_violation();
   info.res_primal = violation;
   info.res_dual = 0.0;
