@@ -19,6 +19,7 @@ class WorkingSet {
   WorkingSet() = default;
   WorkingSet(int rows, int capacity)
       : L_(Eigen::MatrixXd::Zero(capacity, capacity)),
+        inv_diag_(Eigen::VectorXd::Zero(capacity)),
         row_(static_cast<std::size_t>(capacity), -1),
         side_(static_cast<std::size_t>(capacity), 0),
         position_(static_cast<std::size_t>(rows), -1),
@@ -52,6 +53,7 @@ class WorkingSet {
   void append(int j, int s, const double* l, double z) {
     for (int k = 0; k < q_; ++k) L_(q_, k) = l[k];
     L_(q_, q_) = std::sqrt(z);
+    inv_diag_(q_) = 1.0 / L_(q_, q_);
     set(q_, j, s);
     ++q_;
   }
@@ -79,7 +81,8 @@ class WorkingSet {
         if (!(d > dependent * gram(rows[c], rows[c]))) return false;
         const double s = std::sqrt(d);
         L_(c, c) = s;
-        L_.col(c).segment(c + 1, count - c - 1) /= s;
+        inv_diag_(c) = 1.0 / s;
+        L_.col(c).segment(c + 1, count - c - 1) *= inv_diag_(c);
         for (int j = c + 1; j < k0 + b; ++j)
           L_.col(j).segment(j, count - j) -= L_(j, c) * L_.col(c).segment(j, count - j);
       }
@@ -109,7 +112,9 @@ class WorkingSet {
     --q_;
     for (int c = p; c < q_; ++c) {
       const double a = L_(c, c), b = L_(c, c + 1);
-      const double h = std::hypot(a, b);
+      // Not std::hypot (a tenth of a drop's cost): the entries are a Cholesky factor's, of the
+      // order of the Gram entries' square roots, far from overflow.
+      const double h = std::sqrt(a * a + b * b);
       if (h == 0.0) continue;
       const double cs = a / h, sn = b / h;
       auto x = L_.col(c).segment(c, q_ - c);
@@ -121,6 +126,7 @@ class WorkingSet {
       }
       L_(c, c + 1) = 0.0;
     }
+    for (int c = p; c < q_; ++c) inv_diag_(c) = 1.0 / L_(c, c);
     L_.col(q_).head(q_).setZero();
   }
 
@@ -131,8 +137,8 @@ class WorkingSet {
       const int tail = q_ - i - 1;
       y[i] =
           (l[i] -
-           L_.col(i).segment(i + 1, tail).dot(Eigen::Map<const Eigen::VectorXd>(y + i + 1, tail))) /
-          L_(i, i);
+           L_.col(i).segment(i + 1, tail).dot(Eigen::Map<const Eigen::VectorXd>(y + i + 1, tail))) *
+          inv_diag_(i);
     }
   }
   /// l = L^{-1} b for a right-hand side b indexed by working-set position.
@@ -152,7 +158,7 @@ class WorkingSet {
   void solve_lower(double* l) const {
     Eigen::Map<Eigen::VectorXd> v(l, q_);
     for (int i = 0; i < q_; ++i) {
-      l[i] /= L_(i, i);
+      l[i] *= inv_diag_(i);
       const int tail = q_ - i - 1;
       v.segment(i + 1, tail).noalias() -= l[i] * L_.col(i).segment(i + 1, tail);
     }
@@ -160,6 +166,9 @@ class WorkingSet {
   // Lower triangular, leading q_ x q_ block in use; column-major: the substitutions, the
   // rotations and the factorisation's updates all run down columns.
   Eigen::MatrixXd L_;
+  // 1 / L_ii: the substitutions are chains of dependent steps, and a product is shorter on
+  // that chain than a division.
+  Eigen::VectorXd inv_diag_;
   std::vector<int> row_, side_, position_;
   int q_ = 0;
   int capacity_ = 0;
