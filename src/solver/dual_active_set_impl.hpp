@@ -371,10 +371,10 @@ double DualActiveSetCore<NX, NU>::bound_of(int p) const {
 // and solve again. Leaves mu on W (zero elsewhere) and v = v0 + G mu.
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::solve_working_set() {
-  for (;;) {
+  for (int p = 0; p < ws.size(); ++p) rhs(p) = bound_of(p) - v0(ws.row(p));
+  ws.forward_substitute(rhs.data(), l.data());
+  for (;;) {  // a removal rotates l along: no new forward substitution
     const int q = ws.size();
-    for (int p = 0; p < q; ++p) rhs(p) = bound_of(p) - v0(ws.row(p));
-    ws.forward_substitute(rhs.data(), l.data());
     ws.back_substitute(l.data(), dir.data());
     int worst = -1;
     double worst_value = 0.0;
@@ -383,7 +383,7 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
       if (signed_mu < worst_value) worst_value = signed_mu, worst = p;
     }
     if (worst < 0) break;
-    ws.remove(worst);
+    ws.remove(worst, l.data());
   }
   mu.setZero();
   for (int p = 0; p < ws.size(); ++p) mu(ws.row(p)) = dir(p);
@@ -480,6 +480,7 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
   touched_row[static_cast<std::size_t>(q0)] = j;
   touched_mu(q0) = 0.0;
   Status status = Status::kSolved;
+  double z = ws.project(gj, j, l.data());  // after a drop: rotated along with the factor
   for (;;) {
     if (changes >= cap) {
       status = Status::kMaxIterations;
@@ -492,7 +493,6 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
       break;
     }
     const int q = ws.size();
-    const double z = ws.project(gj, j, l.data());
     ws.back_substitute(l.data(), dir.data());  // G_WW^{-1} G_Wj
     // Per unit step t: mu_j += sj, mu_W -= sj dir; v_j moves by sj z towards the bound
     // (z = G_jj - G_jW G_WW^{-1} G_Wj), the other rows' values by sj (G_j - G_W dir).
@@ -520,7 +520,8 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
     ++changes;
     if (block >= 0 && t_dual < t_full) {
       mu(ws.row(block)) = 0.0;
-      ws.remove(block);
+      ws.remove(block, l.data());
+      z += l[q - 1] * l[q - 1];  // the share of G_Wj the dropped row had taken
       continue;
     }
     if (ws.full()) {

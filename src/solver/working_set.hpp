@@ -100,7 +100,11 @@ class WorkingSet {
 
   /// Removes position p: deletes row p of L, then rotates columns (c, c+1), c = p..q-2, to zero
   /// the one entry above the diagonal each later row gained.
-  void remove(int p) {
+  ///
+  /// With `l` = L^{-1} b for a right-hand side b by position (q entries), rotates it along:
+  /// its first q-1 entries are then L^{-1} b for the smaller set (b without entry p), its last
+  /// the part of b the removal lost (l'l is unchanged), so no new forward substitution.
+  void remove(int p, double* l = nullptr) {
     position_[static_cast<std::size_t>(row(p))] = -1;
     for (int i = p; i + 1 < q_; ++i) set(i, row(i + 1), side(i + 1));
     // Column k keeps rows max(p + 1, k)..q-1, one up (contiguous in the column).
@@ -125,6 +129,11 @@ class WorkingSet {
         y(i) = -sn * xi + cs * yi;
       }
       L_(c, c + 1) = 0.0;
+      if (l != nullptr) {
+        const double lc = l[c], ln = l[c + 1];
+        l[c] = cs * lc + sn * ln;
+        l[c + 1] = -sn * lc + cs * ln;
+      }
     }
     for (int c = p; c < q_; ++c) inv_diag_(c) = 1.0 / L_(c, c);
     L_.col(q_).head(q_).setZero();

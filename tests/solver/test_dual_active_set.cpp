@@ -329,7 +329,20 @@ TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
   for (int step = 0; step < 200; ++step) {
     const bool remove = ws.size() > 0 && (ws.full() || rng() % 3 == 0);
     if (remove) {
-      ws.remove(static_cast<int>(rng() % static_cast<unsigned>(ws.size())));
+      // With a right-hand side rotated along: its forward substitution for the smaller set.
+      const int q = ws.size(), p = static_cast<int>(rng() % static_cast<unsigned>(q));
+      std::vector<double> rotated(dim), fresh(dim), kept;
+      for (int i = 0; i < q; ++i) b[static_cast<std::size_t>(i)] = g(rng);
+      for (int i = 0; i < q; ++i)
+        if (i != p) kept.push_back(b[static_cast<std::size_t>(i)]);
+      ws.forward_substitute(b.data(), rotated.data());
+      ws.remove(p, rotated.data());
+      ws.forward_substitute(kept.data(), fresh.data());
+      for (int i = 0; i + 1 < q; ++i) {
+        EXPECT_NEAR(rotated[static_cast<std::size_t>(i)], fresh[static_cast<std::size_t>(i)],
+                    1e-9 * (1.0 + std::abs(fresh[static_cast<std::size_t>(i)])))
+            << "step " << step;
+      }
     } else {
       int j = static_cast<int>(rng() % rows);
       while (ws.position(j) >= 0) j = (j + 1) % rows;
