@@ -649,10 +649,22 @@ Status DualActiveSetCore<NX, NU>::solve(const Eigen::VectorXd& x0, const StageDa
 }
 
 // Receding horizon: a row of stage k becomes the same row of stage k - 1; stage 0's rows leave.
+// A row of the last stage also stays where it is, as the guess for the stage that comes in:
+// what bound the horizon's end before is likely to bind it again (on the TORCS lap at 20
+// stages one join in eight was such a row). If it does not, its multiplier comes out of sign
+// and the warm start drops it, which costs less than a join.
 template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
   factor_is_warm_set = false;
   if (!have_warm) return;
+  int last = 0;  // the last stage's rows, kept aside (touched_row, touched_mu as the sides)
+  for (int p = 0; p < warm_size; ++p) {
+    const int r = warm_row[static_cast<std::size_t>(p)];
+    if (row_at(r).k != N - 1) continue;
+    touched_row[static_cast<std::size_t>(last)] = r;
+    touched_mu(last) = warm_side[static_cast<std::size_t>(p)];
+    ++last;
+  }
   int kept = 0;
   for (int p = 0; p < warm_size; ++p) {
     const int r = row_a_stage_earlier(warm_row[static_cast<std::size_t>(p)]);
@@ -660,6 +672,10 @@ void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
     warm_row[static_cast<std::size_t>(kept)] = r;
     warm_side[static_cast<std::size_t>(kept)] = warm_side[static_cast<std::size_t>(p)];
     ++kept;
+  }
+  for (int p = 0; p < last && kept < n; ++p, ++kept) {
+    warm_row[static_cast<std::size_t>(kept)] = touched_row[static_cast<std::size_t>(p)];
+    warm_side[static_cast<std::size_t>(kept)] = static_cast<int>(touched_mu(p));
   }
   warm_size = kept;
 }
