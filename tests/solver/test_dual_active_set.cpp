@@ -10,6 +10,7 @@
 #include <cmath>
 #include <limits>
 #include <random>
+#include <string>
 
 #include "../../src/solver/working_set.hpp"
 #include "kkt_check.hpp"
@@ -314,18 +315,46 @@ TEST(QpSolver, AutoChoosesTheDualActiveSetUnlessTheGramMatrixIsTooLarge) {
   EXPECT_STREQ(to_string(Method::kDualActiveSet), "dual_active_set");
 }
 
+// rows x dim standard normal entries.
+Eigen::MatrixXd random_matrix(int rows, int dim, std::mt19937& rng) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  Eigen::MatrixXd A(rows, dim);
+  for (int i = 0; i < rows; ++i)
+    for (int j = 0; j < dim; ++j) A(i, j) = g(rng);
+  return A;
+}
+
+// Solves G_WW y = b for a random b through the working set's factor and compares with a dense
+// solve of the same block.
+void expect_factor_solves(const detail::WorkingSet& ws, const Eigen::MatrixXd& G, std::mt19937& rng,
+                          const std::string& what) {
+  std::normal_distribution<double> g(0.0, 1.0);
+  const int q = ws.size();
+  std::vector<double> b(static_cast<std::size_t>(q)), l(b), y(b);
+  Eigen::MatrixXd Gw(q, q);
+  Eigen::VectorXd bw(q);
+  for (int p = 0; p < q; ++p) {
+    EXPECT_EQ(ws.position(ws.row(p)), p) << what;
+    bw(p) = b[static_cast<std::size_t>(p)] = g(rng);
+    for (int r = 0; r < q; ++r) Gw(p, r) = G(ws.row(p), ws.row(r));
+  }
+  ws.forward_substitute(b.data(), l.data());
+  ws.back_substitute(l.data(), y.data());
+  const Eigen::VectorXd truth = Gw.llt().solve(bw);
+  for (int p = 0; p < q; ++p)
+    EXPECT_NEAR(y[static_cast<std::size_t>(p)], truth(p), 1e-8 * (1.0 + truth.norm())) << what;
+}
+
 // The working set's factor against a dense Cholesky of the same Gram block, through a random
 // sequence of appends and removals.
 TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
   std::mt19937 rng(50);
   std::normal_distribution<double> g(0.0, 1.0);
   const int rows = 30, dim = 12;
-  Eigen::MatrixXd A(rows, dim);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < dim; ++j) A(i, j) = g(rng);
+  const Eigen::MatrixXd A = random_matrix(rows, dim, rng);
   const Eigen::MatrixXd G = A * A.transpose();
   detail::WorkingSet ws(rows, dim);
-  std::vector<double> l(dim), y(dim), b(dim);
+  std::vector<double> l(dim), b(dim);
   for (int step = 0; step < 200; ++step) {
     const bool remove = ws.size() > 0 && (ws.full() || rng() % 3 == 0);
     if (remove) {
@@ -349,22 +378,7 @@ TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
       const double z = ws.project(G.col(j).data(), j, l.data());
       ws.append(j, 1, l.data(), z);
     }
-    // Solve G_WW y = b through the factor and compare with a dense solve.
-    const int q = ws.size();
-    Eigen::MatrixXd Gw(q, q);
-    Eigen::VectorXd bw(q);
-    for (int p = 0; p < q; ++p) {
-      EXPECT_EQ(ws.position(ws.row(p)), p);
-      bw(p) = b[static_cast<std::size_t>(p)] = g(rng);
-      for (int r = 0; r < q; ++r) Gw(p, r) = G(ws.row(p), ws.row(r));
-    }
-    ws.forward_substitute(b.data(), l.data());
-    ws.back_substitute(l.data(), y.data());
-    const Eigen::VectorXd truth = Gw.llt().solve(bw);
-    for (int p = 0; p < q; ++p) {
-      EXPECT_NEAR(y[static_cast<std::size_t>(p)], truth(p), 1e-8 * (1.0 + truth.norm()))
-          << "step " << step;
-    }
+    expect_factor_solves(ws, G, rng, "step " + std::to_string(step));
   }
 }
 
@@ -373,30 +387,11 @@ TEST(WorkingSet, AppendAndRemoveKeepTheCholeskyFactorOfTheGramBlock) {
 // the factor goes on taking appends and removals.
 TEST(WorkingSet, FactoriseAtOnceMatchesDenseCholeskyAndRefusesADependentRow) {
   std::mt19937 rng(51);
-  std::normal_distribution<double> g(0.0, 1.0);
   const int rows = 60, dim = 41;
-  Eigen::MatrixXd A(rows, dim);
-  for (int i = 0; i < rows; ++i)
-    for (int j = 0; j < dim; ++j) A(i, j) = g(rng);
+  Eigen::MatrixXd A = random_matrix(rows, dim, rng);
   A.row(7) = 0.5 * A.row(3) - 2.0 * A.row(12);  // row 7 depends on rows 3 and 12
   const Eigen::MatrixXd G = A * A.transpose();
-  std::vector<double> l(dim), y(dim), b(dim);
-  // Solves G_WW y = b through the factor and compares with a dense solve.
-  const auto check = [&](const detail::WorkingSet& ws, const char* what) {
-    const int q = ws.size();
-    Eigen::MatrixXd Gw(q, q);
-    Eigen::VectorXd bw(q);
-    for (int p = 0; p < q; ++p) {
-      EXPECT_EQ(ws.position(ws.row(p)), p) << what;
-      bw(p) = b[static_cast<std::size_t>(p)] = g(rng);
-      for (int r = 0; r < q; ++r) Gw(p, r) = G(ws.row(p), ws.row(r));
-    }
-    ws.forward_substitute(b.data(), l.data());
-    ws.back_substitute(l.data(), y.data());
-    const Eigen::VectorXd truth = Gw.llt().solve(bw);
-    for (int p = 0; p < q; ++p)
-      EXPECT_NEAR(y[static_cast<std::size_t>(p)], truth(p), 1e-8 * (1.0 + truth.norm())) << what;
-  };
+  std::vector<double> l(dim);
   // Every set size a panel of 4 can leave: 1..4 columns in the last panel.
   for (int count : {1, 2, 3, 4, 5, 9, 22, 37, 40}) {
     std::vector<int> set, sides;
@@ -417,7 +412,7 @@ TEST(WorkingSet, FactoriseAtOnceMatchesDenseCholeskyAndRefusesADependentRow) {
       EXPECT_EQ(at_once.row(p), set[static_cast<std::size_t>(p)]);
       EXPECT_EQ(at_once.side(p), sides[static_cast<std::size_t>(p)]);
     }
-    check(at_once, "factorised");
+    expect_factor_solves(at_once, G, rng, "factorised");
     // The same projection of a new row through both factors.
     std::vector<double> l2(dim);
     const double z1 = at_once.project(G.col(59).data(), 59, l.data());
@@ -425,7 +420,7 @@ TEST(WorkingSet, FactoriseAtOnceMatchesDenseCholeskyAndRefusesADependentRow) {
     EXPECT_NEAR(z1, z2, 1e-9 * G(59, 59)) << count;
     if (count > 2) {
       at_once.remove(1);
-      check(at_once, "after a removal");
+      expect_factor_solves(at_once, G, rng, "after a removal");
     }
   }
   // Row 7 after rows 3 and 12: refused, the set empty; without them it factorises.
@@ -436,7 +431,7 @@ TEST(WorkingSet, FactoriseAtOnceMatchesDenseCholeskyAndRefusesADependentRow) {
   EXPECT_EQ(ws.position(3), -1);
   const std::vector<int> independent{20, 7, 30};
   EXPECT_TRUE(ws.factorise(G, independent.data(), sides.data(), 3, 1e-12));
-  check(ws, "without the rows it depends on");
+  expect_factor_solves(ws, G, rng, "without the rows it depends on");
   // More rows than the capacity: refused.
   std::vector<int> many(dim + 1);
   for (int i = 0; i <= dim; ++i) many[static_cast<std::size_t>(i)] = i + 8;
