@@ -15,11 +15,14 @@
 //     a row whose multiplier would change sign; each change costs O(q^2) in the Cholesky factor
 //     of G_WW (working_set.hpp). Only v_j is needed between a join's partial steps, so v is
 //     brought up to date once per join: from G's columns, O(m q), or by a Riccati pass with the
-//     multipliers folded into the linear terms, O(N nx^2), whichever costs less (sync_values());
-//   * the primal solution is that pass (the last one, if it was for the final multipliers):
-//     exact to round-off once the working set is right.
-// A warm start factorises the previous working set (shifted by a stage) and drops rows whose
-// multiplier comes out of sign, so a receding-horizon solve typically needs 0-2 changes.
+//     multipliers folded into the linear terms, O(N nx^2), whichever costs less
+//     (values_by_pass());
+//   * the primal solution is such a pass (the last one, if it was for the final multipliers;
+//     else the first pass plus the working set's response columns, or one more pass): exact to
+//     round-off once the working set is right (primal_for_multipliers()).
+// A warm start factorises the previous working set (shifted by a stage, the last stage's rows
+// kept as well) at once and drops rows whose multiplier comes out of sign, so a
+// receding-horizon solve typically needs 0-2 changes.
 //
 // Constraint rows, by kind and within a kind by stage k = 0..N-1 (the order of StageData's runs,
 // so that the bounds are one copy per kind and side, the inputs' row values one):
