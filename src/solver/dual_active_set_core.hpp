@@ -141,6 +141,7 @@ class DualActiveSetCore final : public CoreBase {
   Eigen::VectorXd lo, hi, v0, v, mu, l, dir, rhs;
   // Warm start: the working set of the last solved QP (rows, sides).
   std::vector<int> warm_row, warm_side;
+  std::vector<int> last_row, last_side;  // shift_warm_start()'s last-stage rows
   int warm_size = 0;
   bool factor_is_warm_set = false;  // ws and its factor are the warm set (no shift since)
   // The rows a join may change the multiplier of (W when it began, and j) and their multipliers
@@ -165,6 +166,7 @@ class DualActiveSetCore final : public CoreBase {
   double bound_of(int p) const;
   void solve_working_set();
   void add_gram_columns(const int* rows, const double* c, int count);
+  void update_values(const int* rows, const double* change, int count);
   [[nodiscard]] bool values_by_pass(int columns) const;
   void values_by_folded_pass();
   [[nodiscard]] bool working_set_at_bounds(double tol) const;

@@ -61,6 +61,8 @@ DualActiveSetCore<NX, NU>::DualActiveSetCore(const LqProblemData& d, int horizon
   ws = WorkingSet(m, n);
   warm_row.assign(static_cast<std::size_t>(n), 0);
   warm_side.assign(static_cast<std::size_t>(n), 0);
+  last_row.assign(static_cast<std::size_t>(n), 0);
+  last_side.assign(static_cast<std::size_t>(n), 0);
   touched_row.assign(static_cast<std::size_t>(n) + 1, 0);
   touched_mu.setZero(n + 1);
   factorise();
@@ -391,13 +393,21 @@ void DualActiveSetCore<NX, NU>::solve_working_set() {
     v = v0;
     primal_current = first_pass_intact;  // pi then still the first pass's if it was
     pi_current = pi_current && primal_current;
-  } else if (values_by_pass(ws.size())) {
-    values_by_folded_pass();
   } else {
     v = v0;
-    add_gram_columns(ws.rows(), dir.data(), ws.size());
-    primal_current = pi_current = false;
+    update_values(ws.rows(), dir.data(), ws.size());
   }
+}
+
+// v += sum_p change[p] G(:, rows[p]), or v afresh by a pass when those columns cost more.
+template <int NX, int NU>
+void DualActiveSetCore<NX, NU>::update_values(const int* rows, const double* change, int count) {
+  if (values_by_pass(count)) {
+    values_by_folded_pass();
+    return;
+  }
+  add_gram_columns(rows, change, count);
+  primal_current = pi_current = false;
 }
 
 // v += sum_p c[p] G(:, rows[p]): four columns per sweep over v, which is read and written once
@@ -531,17 +541,12 @@ Status DualActiveSetCore<NX, NU>::add(int j, const Settings& cfg, int& changes, 
     ws.append(j, sj, l.data(), z);
     break;
   }
-  // The other rows' values, for the multipliers' change over the join: by a pass, whose v_j is
-  // what the drift guard checks, or from G's columns (v_j as tracked, then set to its bound).
-  if (values_by_pass(q0 + 1)) {
-    values_by_folded_pass();
-  } else {
-    for (int p = 0; p <= q0; ++p)
-      touched_mu(p) = mu(touched_row[static_cast<std::size_t>(p)]) - touched_mu(p);
-    add_gram_columns(touched_row.data(), touched_mu.data(), q0 + 1);
-    if (status == Status::kSolved) v(j) = target;
-    primal_current = pi_current = false;
-  }
+  // The other rows' values, for the multipliers' change over the join. After a pass v_j is the
+  // pass's (what the drift guard checks); from G's columns it is as tracked, set to its bound.
+  for (int p = 0; p <= q0; ++p)
+    touched_mu(p) = mu(touched_row[static_cast<std::size_t>(p)]) - touched_mu(p);
+  update_values(touched_row.data(), touched_mu.data(), q0 + 1);
+  if (!primal_current && status == Status::kSolved) v(j) = target;
   return status;
 }
 
@@ -657,12 +662,12 @@ template <int NX, int NU>
 void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
   factor_is_warm_set = false;
   if (!have_warm) return;
-  int last = 0;  // the last stage's rows, kept aside (touched_row, touched_mu as the sides)
+  int last = 0;  // the last stage's rows, kept aside before the compaction overwrites them
   for (int p = 0; p < warm_size; ++p) {
     const int r = warm_row[static_cast<std::size_t>(p)];
     if (row_at(r).k != N - 1) continue;
-    touched_row[static_cast<std::size_t>(last)] = r;
-    touched_mu(last) = warm_side[static_cast<std::size_t>(p)];
+    last_row[static_cast<std::size_t>(last)] = r;
+    last_side[static_cast<std::size_t>(last)] = warm_side[static_cast<std::size_t>(p)];
     ++last;
   }
   int kept = 0;
@@ -674,8 +679,8 @@ void DualActiveSetCore<NX, NU>::shift_warm_start() noexcept {
     ++kept;
   }
   for (int p = 0; p < last && kept < n; ++p, ++kept) {
-    warm_row[static_cast<std::size_t>(kept)] = touched_row[static_cast<std::size_t>(p)];
-    warm_side[static_cast<std::size_t>(kept)] = static_cast<int>(touched_mu(p));
+    warm_row[static_cast<std::size_t>(kept)] = last_row[static_cast<std::size_t>(p)];
+    warm_side[static_cast<std::size_t>(kept)] = last_side[static_cast<std::size_t>(p)];
   }
   warm_size = kept;
 }
