@@ -377,6 +377,10 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   b.push_back({"mpc.track_preview", "settle_time", &tp.settle_time,
                "seconds over which the current reference's offset from the memory fades",
                kSeconds});
+  b.push_back({"mpc.track_preview", "yaw_memory_weight", &tp.yaw_memory_weight,
+               "share of the memory in the predicted yaw rate, the rest the live guess (the "
+               "memory replays the last lap's side-slip transients)",
+               R{.min = 0.0, .max = 1.0, .unit = ""}});
   for (auto [name, w] :
        {std::pair{"mpc.longitudinal", &m.longitudinal}, std::pair{"mpc.lateral", &m.lateral},
         std::pair{"mpc.vertical", &m.vertical}, std::pair{"mpc.yaw", &m.yaw}}) {

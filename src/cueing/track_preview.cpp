@@ -35,6 +35,8 @@ void validate(const TrackPreviewSettings& s) {
   positive(s.blend_time, "blend_time");
   positive(s.settle_time, "settle_time");
   positive(s.fallback_decay_time, "fallback_decay_time");
+  if (!(s.yaw_memory_weight >= 0.0 && s.yaw_memory_weight <= 1.0))
+    throw std::invalid_argument("[mpc.track_preview] yaw_memory_weight must be within [0, 1]");
   if (!(std::isfinite(s.max_speed_ratio) && s.max_speed_ratio >= 1.0))
     throw std::invalid_argument("[mpc.track_preview] max_speed_ratio must be at least 1");
   if (s.max_heading_error >= 3.14159)
@@ -271,7 +273,10 @@ void TrackPreview::predict(std::span<CueingReference> future,
         }
       }
       const Vector6 remembered = memory_at(i, f) + offset * std::exp(-tau / settings_.settle_time);
+      const double yaw_share = confidence_ * settings_.yaw_memory_weight;
+      const double live_yaw = r(5);
       r = confidence_ * remembered + (1.0 - confidence_) * r;
+      r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * live_yaw;
     }
     CueingReference& out = future[k];
     out.t = t_ + tau;

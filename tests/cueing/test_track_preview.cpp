@@ -48,6 +48,14 @@ struct Oval {
   }
 };
 
+// The memory alone on every channel: the tests that compare the prediction with the oval's true
+// future. (By default the yaw rate is mixed with the live guess; its own test is below.)
+TrackPreviewSettings memory_only() {
+  TrackPreviewSettings s;
+  s.yaw_memory_weight = 1.0;
+  return s;
+}
+
 double max_error(const std::vector<CueingReference>& predicted, const Oval& oval, double s_now,
                  double speed) {
   double worst = 0.0;
@@ -74,7 +82,7 @@ void drive(TrackPreview& preview, const Oval& oval, double& s, double& t, double
 
 TEST(TrackPreview, FirstLapIsTheLiveGuessThenTheTrueFuture) {
   const Oval oval;
-  const TrackPreviewSettings settings;
+  const TrackPreviewSettings settings = memory_only();
   TrackPreview preview(settings, kDt);
   std::vector<CueingReference> future(100);  // 1 s
   const double speed = 30.0;
@@ -113,7 +121,7 @@ TEST(TrackPreview, FirstLapIsTheLiveGuessThenTheTrueFuture) {
 TEST(TrackPreview, TimeWarpsToTheCurrentSpeed) {
   // Lap 1 and 2 at 30 m/s, then 24 m/s: the reference ahead arrives later, at s + 24 tau.
   const Oval oval;
-  TrackPreview preview(TrackPreviewSettings{}, kDt);
+  TrackPreview preview(memory_only(), kDt);
   std::vector<CueingReference> future(150);
   double s = 0.0, t = 0.0, worst = 0.0;
   const double lap = oval.length();
@@ -131,6 +139,40 @@ TEST(TrackPreview, TimeWarpsToTheCurrentSpeed) {
   }
   EXPECT_GT(checks, 100);
   EXPECT_LT(worst, 0.03);
+}
+
+TEST(TrackPreview, TheYawRateMixesTheMemoryWithTheLiveGuess) {
+  // From lap 3 the memory is the oval's true future; the live guess is a constant, so each
+  // channel's prediction says how much of each it took: the forces and the roll and pitch rates
+  // the memory alone, the yaw rate w of the memory and 1 - w of the live guess.
+  const Oval oval;
+  std::vector<CueingReference> live(100);
+  for (CueingReference& r : live) {
+    r.specific_force = {5.0, -5.0, 5.0};
+    r.angular_velocity = {2.0, -2.0, 2.0};
+  }
+  for (const double w : {0.0, 0.6, 1.0}) {
+    TrackPreviewSettings settings;
+    settings.yaw_memory_weight = w;
+    TrackPreview preview(settings, kDt);
+    std::vector<CueingReference> future(live.size());
+    double s = 0.0, t = 0.0;
+    drive(preview, oval, s, t, 2.0 * oval.length() + 100.0);
+    preview.predict(future, live);
+    ASSERT_EQ(preview.confidence(), 1.0);
+    const double s_now = s - 30.0 * kDt;  // the last observed tick
+    for (std::size_t k = 0; k < future.size(); ++k) {
+      const CueingReference truth =
+          oval.reference(s_now + 30.0 * static_cast<double>(k + 1) * kDt, 0.0);
+      EXPECT_LT((future[k].specific_force - truth.specific_force).cwiseAbs().maxCoeff(), 0.02);
+      EXPECT_LT((future[k].angular_velocity.head<2>() - truth.angular_velocity.head<2>())
+                    .cwiseAbs()
+                    .maxCoeff(),
+                0.02);
+      const double mixed = w * truth.angular_velocity.z() + (1.0 - w) * 2.0;
+      EXPECT_NEAR(future[k].angular_velocity.z(), mixed, 0.02) << w << " " << k;
+    }
+  }
 }
 
 TEST(TrackPreview, ReverseDrivingIsNeverPreviewedAndDropsTheMemory) {
@@ -163,7 +205,7 @@ TEST(TrackPreview, ReverseDrivingIsNeverPreviewedAndDropsTheMemory) {
 
 TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
   const Oval oval;
-  const TrackPreviewSettings settings;
+  const TrackPreviewSettings settings = memory_only();
   TrackPreview preview(settings, kDt);
   std::vector<CueingReference> future(100);
   double s = 0.0, t = 0.0;
@@ -274,6 +316,11 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   s = {};
   s.max_speed_ratio = 0.5;
   EXPECT_NE(message(s).find("max_speed_ratio"), std::string::npos);
+  s = {};
+  s.yaw_memory_weight = 1.5;
+  EXPECT_NE(message(s).find("yaw_memory_weight"), std::string::npos);
+  s.yaw_memory_weight = std::nan("");
+  EXPECT_NE(message(s).find("yaw_memory_weight"), std::string::npos);
   s = {};
   s.min_lap_length = 10.0;
   EXPECT_NE(message(s).find("min_lap_length"), std::string::npos);

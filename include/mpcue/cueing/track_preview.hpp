@@ -7,7 +7,9 @@
 // and the reference over the horizon is read ahead along it, time-warped to the current speed
 // (a segment of length ds remembered at speed v takes ds / (v rho), rho = current over remembered
 // speed). The current reference's offset from the memory fades within `settle_time`, so the
-// prediction starts where the reference is. Where the drive departs from the memory (another
+// prediction starts where the reference is. The yaw rate is a fixed mix of the memory and the
+// live guess (`yaw_memory_weight`): the two guesses' errors are independent enough that their
+// mean beats either, measured on the corpus. Where the drive departs from the memory (another
 // line, a spin, the pits, reverse driving, a different car's speed, the first lap) the prediction
 // blends, within `blend_time`, back to the live guess (the reference decaying with
 // `fallback_decay_time`, the MPC's default `decay`). Driven `drop_after` metres off the memory
@@ -41,6 +43,7 @@ struct TrackPreviewSettings {
   double max_speed_ratio = 1.5;      ///< the time warp rho is kept in [1/this, this]
   double blend_time = 0.5;           ///< s to blend between memory and live guess
   double settle_time = 0.3;          ///< s: the current reference's offset from the memory fades
+  double yaw_memory_weight = 0.6;    ///< the memory's share of the yaw rate; the rest: live guess
   double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
 };
 /// Throws std::invalid_argument naming the [mpc.track_preview] key of an invalid setting.
