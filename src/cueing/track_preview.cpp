@@ -273,7 +273,9 @@ void TrackPreview::predict(std::span<CueingReference> future,
         }
       }
       const Vector6 remembered = memory_at(i, f) + offset * std::exp(-tau / settings_.settle_time);
-      const double yaw_share = confidence_ * settings_.yaw_memory_weight;
+      // The yaw mix is with a given live guess (the linear guess): the decay fallback knows
+      // nothing of the corner ahead, and mixed with it the vehicle mode's yaw rate lost.
+      const double yaw_share = confidence_ * (k < live.size() ? settings_.yaw_memory_weight : 1.0);
       const double live_yaw = r(5);
       r = confidence_ * remembered + (1.0 - confidence_) * r;
       r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * live_yaw;

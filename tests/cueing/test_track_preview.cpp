@@ -172,6 +172,15 @@ TEST(TrackPreview, TheYawRateMixesTheMemoryWithTheLiveGuess) {
       const double mixed = w * truth.angular_velocity.z() + (1.0 - w) * 2.0;
       EXPECT_NEAR(future[k].angular_velocity.z(), mixed, 0.02) << w << " " << k;
     }
+    // Without a live guess (the decay fallback: live_guess = "decay", or another
+    // pre-processing) the yaw rate is the memory's alone, whatever the weight.
+    preview.predict(future);
+    for (std::size_t k = 0; k < future.size(); ++k) {
+      const CueingReference truth =
+          oval.reference(s_now + 30.0 * static_cast<double>(k + 1) * kDt, 0.0);
+      EXPECT_LT((future[k].angular_velocity - truth.angular_velocity).cwiseAbs().maxCoeff(), 0.02)
+          << w << " " << k;
+    }
   }
 }
 

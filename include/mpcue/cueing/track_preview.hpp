@@ -7,13 +7,14 @@
 // and the reference over the horizon is read ahead along it, time-warped to the current speed
 // (a segment of length ds remembered at speed v takes ds / (v rho), rho = current over remembered
 // speed). The current reference's offset from the memory fades within `settle_time`, so the
-// prediction starts where the reference is. The yaw rate is a fixed mix of the memory and the
-// live guess (`yaw_memory_weight`): the two guesses' errors are independent enough that their
-// mean beats either, measured on the corpus. Where the drive departs from the memory (another
-// line, a spin, the pits, reverse driving, a different car's speed, the first lap) the prediction
-// blends, within `blend_time`, back to the live guess (the reference decaying with
-// `fallback_decay_time`, the MPC's default `decay`). Driven `drop_after` metres off the memory
-// (a new track, or reverse laps), it is dropped and a new lap recorded: never misapplied.
+// prediction starts where the reference is. The yaw rate is a fixed mix of the memory and a
+// given live guess (`yaw_memory_weight`; the memory alone against the decay fallback): the two
+// guesses' errors are independent enough that their mix beats either, measured on the corpus. Where
+// the drive departs from the memory (another line, a spin, the pits, reverse driving, a different
+// car's speed, the first lap) the prediction blends, within `blend_time`, back to the live guess
+// (the reference decaying with `fallback_decay_time`, the MPC's default `decay`). Driven
+// `drop_after` metres off the memory (a new track, or reverse laps), it is dropped and a new lap
+// recorded: never misapplied.
 //
 // Memory: `max_lap_length / spacing` points of 80 bytes, allocated at set-up (80 kB per km of lap
 // at the default 1 m; 2 MB for the default 25 km). observe() and predict() allocate nothing,
