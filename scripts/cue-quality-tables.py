@@ -281,7 +281,7 @@ def main():
            "drive on `generic-mid` at 10 ms with **today's default configuration**, each run "
            "`mpcue run --bound` (the bound and `gap_closed`: docs/bound.md; the drives and their "
            "split: docs/corpus.md).", "",
-           f"- command: `{a.command.strip()}` (under `nice -n 19`, {a.jobs} run{'s' if str(a.jobs) != '1' else ''} at a time)",
+           f"- command: `{a.command.strip()}` ({a.jobs} run{'s' if str(a.jobs) != '1' else ''} at a time)",
            f"- took {a.seconds:.0f} s wall time on {a.cpu} (`lscpu`; 2 cores shared with other work)",
            f"- mpcue at commit {a.commit}",
            f"- validation drives (defaults not chosen on them): {', '.join(validation) or 'none'}",
