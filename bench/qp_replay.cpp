@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 #include "mpcue/solver/qp_solver.hpp"
 
@@ -45,15 +46,10 @@ double quantile(std::vector<double> v, double q) {
   return v[i];
 }
 
-// The MPC's settings (MpcParameters defaults) with the method given.
+// The MPC's own settings (MpcParameters defaults) with the method given.
 Settings mpc_settings(Method method) {
-  Settings s;
+  Settings s = mpcue::mpc_solver_settings(mpcue::MpcParameters{});
   s.method = method;
-  s.max_iterations = 50;
-  s.tol_primal = s.tol_dual = 1e-6;
-  s.tol_comp = 1e-7;
-  s.max_correctors = 2;
-  s.costates = false;  // MpcCueing turns them off: it reads x and u
   return s;
 }
 

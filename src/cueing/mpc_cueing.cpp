@@ -63,6 +63,21 @@ std::string number(double v) {
 }
 }  // namespace
 
+solver::Settings mpc_solver_settings(const MpcParameters& p) {
+  solver::Settings settings;
+  settings.method = qp_method_from_string(p.solver);
+  settings.max_working_set_changes = p.max_working_set_changes;
+  settings.max_iterations = p.max_iterations;
+  settings.tol_primal = p.tolerance;
+  settings.tol_dual = p.tolerance;
+  settings.tol_comp = p.tolerance * 0.1;
+  settings.time_limit_s = p.time_budget_s;
+  settings.max_correctors = p.correctors;
+  settings.warm_restart_iterations = p.warm_restart_iterations;
+  settings.costates = false;  // the MPC reads the plan (x, u), never the costates
+  return settings;
+}
+
 MpcStageLayout mpc_stage_layout(const MpcParameters& p, double sample_time) {
   if (!(sample_time > 0.0) || !std::isfinite(sample_time))
     throw std::invalid_argument("mpc: sample time must be positive");
@@ -353,17 +368,7 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     distinct.erase(std::unique(distinct.begin(), distinct.end()), distinct.end());
   }
 
-  solver::Settings settings;
-  settings.method = qp_method_from_string(p.solver);
-  settings.max_working_set_changes = p.max_working_set_changes;
-  settings.max_iterations = p.max_iterations;
-  settings.tol_primal = p.tolerance;
-  settings.tol_dual = p.tolerance;
-  settings.tol_comp = p.tolerance * 0.1;
-  settings.time_limit_s = p.time_budget_s;
-  settings.max_correctors = p.correctors;
-  settings.warm_restart_iterations = p.warm_restart_iterations;
-  settings.costates = false;  // the MPC reads the plan (x, u), never the costates
+  const solver::Settings settings = mpc_solver_settings(p);
 
   subsystems_.reserve(kMpcSubsystems);
   for (int s = 0; s < kMpcSubsystems; ++s) {

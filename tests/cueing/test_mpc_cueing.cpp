@@ -410,6 +410,33 @@ TEST(MpcCueing, RejectsInvalidParameters) {
   p.lateral.position = -1.0;
   EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
   EXPECT_THROW((void)reference_prediction_from_string("crystal-ball"), std::invalid_argument);
+  p = uniform_defaults();
+  p.solver = "simplex";
+  EXPECT_THROW(MpcCueing(p, platform_preset("generic-mid"), kDt), std::invalid_argument);
+}
+
+// The settings the MPC solves with: what [mpc] asks, with the costates off (it reads only the
+// plan), the complementarity tolerance a tenth of the residuals'.
+TEST(MpcCueing, SolverSettingsAreTheParametersWithTheCostatesOff) {
+  MpcParameters p;
+  p.solver = "interior_point";
+  p.tolerance = 1e-5;
+  p.max_iterations = 17;
+  p.time_budget_s = 0.002;
+  const solver::Settings s = mpc_solver_settings(p);
+  EXPECT_EQ(s.method, solver::Method::kInteriorPoint);
+  EXPECT_EQ(s.tol_primal, 1e-5);
+  EXPECT_EQ(s.tol_dual, 1e-5);
+  EXPECT_DOUBLE_EQ(s.tol_comp, 1e-6);
+  EXPECT_EQ(s.max_iterations, 17);
+  EXPECT_EQ(s.time_limit_s, 0.002);
+  EXPECT_FALSE(s.costates);
+  p.solver = "auto";
+  EXPECT_EQ(mpc_solver_settings(p).method, solver::Method::kAuto);
+  p.solver = "dual_active_set";
+  EXPECT_EQ(mpc_solver_settings(p).method, solver::Method::kDualActiveSet);
+  p.solver = "simplex";
+  EXPECT_THROW((void)mpc_solver_settings(p), std::invalid_argument);
 }
 
 }  // namespace

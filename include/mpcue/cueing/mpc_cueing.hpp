@@ -152,6 +152,11 @@ struct MpcParameters {
   int warm_restart_iterations = solver::Settings{}.warm_restart_iterations;
 };
 
+/// The QP solver's settings the MPC solves with (method, caps, tolerances, budget; costates
+/// off: the MPC reads the plan, never the costates). Throws std::invalid_argument for an
+/// unknown `[mpc] solver`. The QP replay benchmark (bench/qp_replay.cpp) solves with these too.
+[[nodiscard]] solver::Settings mpc_solver_settings(const MpcParameters& parameters);
+
 /// The horizon and move blocking in control periods, from the times in seconds.
 struct MpcStageLayout {
   /// Control periods per QP stage: round(block_time / T), >= 1 (non-uniform: the first stage's)
