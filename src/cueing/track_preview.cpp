@@ -35,6 +35,11 @@ void validate(const TrackPreviewSettings& s) {
   positive(s.blend_time, "blend_time");
   positive(s.settle_time, "settle_time");
   positive(s.fallback_decay_time, "fallback_decay_time");
+  if (!(std::isfinite(s.longitudinal_speed_ratio_end) && s.longitudinal_speed_ratio_start >= 1.0 &&
+        s.longitudinal_speed_ratio_start < s.longitudinal_speed_ratio_end))
+    throw std::invalid_argument(
+        "[mpc.track_preview] longitudinal_speed_ratio_start must be at least 1 and below "
+        "longitudinal_speed_ratio_end");
   if (!(s.yaw_memory_weight >= 0.0 && s.yaw_memory_weight <= 1.0))
     throw std::invalid_argument("[mpc.track_preview] yaw_memory_weight must be within [0, 1]");
   if (!(std::isfinite(s.max_speed_ratio) && s.max_speed_ratio >= 1.0))
@@ -75,6 +80,7 @@ void TrackPreview::forget() noexcept {
 void TrackPreview::reset() noexcept {
   forget();
   confidence_ = 0.0;
+  longitudinal_confidence_ = 0.0;
   has_position_ = false;
   speed_ = 0.0;
   rho_ = 1.0;
@@ -168,7 +174,7 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
   t_ = reference.t;
   paused_ = reference.paused;
   now_ = finite_channels(reference);
-  double target = 0.0;
+  double target = 0.0, longitudinal_target = 0.0;
   if (position.allFinite()) {
     double step = 0.0;
     Eigen::Vector2d course = Eigen::Vector2d::Zero();
@@ -213,8 +219,14 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
         // The time warp from the speed remembered at the next point, which this lap has not
         // overwritten yet (the one behind it has).
         const double remembered = memory_[next(index_)].speed;
-        rho_ = std::clamp(speed_ / std::max(remembered, settings_.min_speed),
-                          1.0 / settings_.max_speed_ratio, settings_.max_speed_ratio);
+        const double ratio = speed_ / std::max(remembered, settings_.min_speed);
+        rho_ = std::clamp(ratio, 1.0 / settings_.max_speed_ratio, settings_.max_speed_ratio);
+        // The remembered f_x holds at the speed it was driven at: far from it (lap 1's standing
+        // start under a flying lap, a slow lap after a spin) it fades to the live guess.
+        const double off = std::abs(std::log(ratio));
+        const double from = std::log(settings_.longitudinal_speed_ratio_start);
+        const double to = std::log(settings_.longitudinal_speed_ratio_end);
+        longitudinal_target = std::clamp((to - off) / (to - from), 0.0, 1.0);
         // The latest lap overwrites the points it passed (continuously on the line only).
         if (was_on && !jump) {
           for (std::size_t j = next(before), n = 0; j != next(index_) && n < count_;
@@ -234,7 +246,11 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
     state_ = TrackPreviewState::kDeparted;  // no position: the live guess
   }
   const double rate = sample_time_ / settings_.blend_time;
-  confidence_ = std::clamp(confidence_ + std::clamp(target - confidence_, -rate, rate), 0.0, 1.0);
+  const auto blend = [rate](double share, double to) {
+    return std::clamp(share + std::clamp(to - share, -rate, rate), 0.0, 1.0);
+  };
+  confidence_ = blend(confidence_, target);
+  longitudinal_confidence_ = blend(longitudinal_confidence_, longitudinal_target);
 }
 
 TrackPreview::Vector6 TrackPreview::memory_at(std::size_t index, double fraction) const noexcept {
@@ -273,12 +289,16 @@ void TrackPreview::predict(std::span<CueingReference> future,
         }
       }
       const Vector6 remembered = memory_at(i, f) + offset * std::exp(-tau / settings_.settle_time);
-      // The yaw mix is with a given live guess (the linear guess): the decay fallback knows
-      // nothing of the corner ahead, and mixed with it the vehicle mode's yaw rate lost.
-      const double yaw_share = confidence_ * (k < live.size() ? settings_.yaw_memory_weight : 1.0);
-      const double live_yaw = r(5);
-      r = confidence_ * remembered + (1.0 - confidence_) * r;
-      r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * live_yaw;
+      // The yaw mix and the longitudinal force's speed rule are with a given live guess (the
+      // linear guess, where they were measured): the decay fallback knows nothing of the corner
+      // ahead, and mixed with it the vehicle mode's yaw rate lost.
+      const bool mix = k < live.size();
+      const double yaw_share = confidence_ * (mix ? settings_.yaw_memory_weight : 1.0);
+      const double longitudinal_share = mix ? longitudinal_confidence_ : confidence_;
+      const Vector6 guess = r;
+      r = confidence_ * remembered + (1.0 - confidence_) * guess;
+      r(0) = longitudinal_share * remembered(0) + (1.0 - longitudinal_share) * guess(0);
+      r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * guess(5);
     }
     CueingReference& out = future[k];
     out.t = t_ + tau;

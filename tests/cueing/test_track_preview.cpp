@@ -184,6 +184,45 @@ TEST(TrackPreview, TheYawRateMixesTheMemoryWithTheLiveGuess) {
   }
 }
 
+TEST(TrackPreview, TheRememberedLongitudinalForceHoldsOnlyNearItsSpeed) {
+  // Laps 1 and 2 at 30 m/s, lap 3 at another speed; the live guess a constant f_x of 5. At the
+  // remembered speed f_x is the memory's (the oval's true future), at 1.45x it is the live
+  // guess, at 1.27x between the two; f_y is the memory's, time-warped, at every speed.
+  const Oval oval;
+  std::vector<CueingReference> live(100);
+  for (CueingReference& r : live) r.specific_force = {5.0, 5.0, 5.0};
+  for (const double ratio : {1.0, 1.27, 1.45}) {
+    TrackPreview preview(TrackPreviewSettings{}, kDt);
+    std::vector<CueingReference> future(live.size());
+    double s = 0.0, t = 0.0;
+    drive(preview, oval, s, t, 2.0 * oval.length());
+    const double speed = 30.0 * ratio;
+    drive(preview, oval, s, t, 2.0 * oval.length() + 150.0, speed);
+    preview.predict(future, live);
+    const double s_now = s - speed * kDt;
+    double least_share = 1.0, most_share = 0.0, worst_f_y = 0.0;
+    for (std::size_t k = 0; k < future.size(); ++k) {
+      const CueingReference truth =
+          oval.reference(s_now + speed * static_cast<double>(k + 1) * kDt, 0.0);
+      worst_f_y =
+          std::max(worst_f_y, std::abs(future[k].specific_force.y() - truth.specific_force.y()));
+      // The memory's share of f_x: f_x = share truth + (1 - share) 5.
+      const double share = (future[k].specific_force.x() - 5.0) / (truth.specific_force.x() - 5.0);
+      least_share = std::min(least_share, share);
+      most_share = std::max(most_share, share);
+    }
+    EXPECT_LT(worst_f_y, 0.03) << ratio;
+    if (ratio == 1.0) {
+      EXPECT_GT(least_share, 0.99);
+    } else if (ratio == 1.45) {
+      EXPECT_LT(most_share, 0.01);
+    } else {
+      EXPECT_GT(least_share, 0.3);
+      EXPECT_LT(most_share, 0.7);
+    }
+  }
+}
+
 TEST(TrackPreview, ReverseDrivingIsNeverPreviewedAndDropsTheMemory) {
   const Oval oval;
   const TrackPreviewSettings settings;
@@ -325,6 +364,9 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   s = {};
   s.max_speed_ratio = 0.5;
   EXPECT_NE(message(s).find("max_speed_ratio"), std::string::npos);
+  s = {};
+  s.longitudinal_speed_ratio_start = 1.5;  // not below the end (1.4)
+  EXPECT_NE(message(s).find("longitudinal_speed_ratio_start"), std::string::npos);
   s = {};
   s.yaw_memory_weight = 1.5;
   EXPECT_NE(message(s).find("yaw_memory_weight"), std::string::npos);

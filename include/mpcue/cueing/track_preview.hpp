@@ -9,10 +9,13 @@
 // speed). The current reference's offset from the memory fades within `settle_time`, so the
 // prediction starts where the reference is. The yaw rate is a fixed mix of the memory and a
 // given live guess (`yaw_memory_weight`; the memory alone against the decay fallback): the two
-// guesses' errors are independent enough that their mix beats either, measured on the corpus. Where
-// the drive departs from the memory (another line, a spin, the pits, reverse driving, a different
-// car's speed, the first lap) the prediction blends, within `blend_time`, back to the live guess
-// (the reference decaying with `fallback_decay_time`, the MPC's default `decay`). Driven
+// guesses' errors are independent enough that their mix beats either, measured on the corpus.
+// The remembered f_x fades to the live guess where the current speed is far from the
+// remembered one (`longitudinal_speed_ratio_*`): a flying lap over lap 1's standing start
+// accelerates less and brakes elsewhere, while the corners (f_y, yaw) are still where they were.
+// Where the drive departs from the memory (another line, a spin, the pits, reverse driving, a
+// different car's speed, the first lap) the prediction blends, within `blend_time`, back to the
+// live guess (the reference decaying with `fallback_decay_time`, the MPC's default `decay`). Driven
 // `drop_after` metres off the memory (a new track, or reverse laps), it is dropped and a new lap
 // recorded: never misapplied.
 //
@@ -33,18 +36,22 @@
 namespace mpcue {
 
 struct TrackPreviewSettings {
-  double spacing = 0.5;              ///< m between remembered points
-  double max_lap_length = 25000.0;   ///< m: the longest lap remembered (sets the memory size)
-  double match_radius = 6.0;         ///< m off the remembered line: farther, the drive departed
-  double max_heading_error = 0.6;    ///< rad between the course and the line: more, departed
-  double close_radius = 25.0;        ///< m from the lap's first point: the first lap closes
-  double min_lap_length = 400.0;     ///< m driven before a lap can close
-  double min_speed = 5.0;            ///< m/s: slower (pits, a spin, standing), nothing matches
-  double drop_after = 1000.0;        ///< m driven off the memory: dropped, a new lap recorded
-  double max_speed_ratio = 1.5;      ///< the time warp rho is kept in [1/this, this]
-  double blend_time = 0.5;           ///< s to blend between memory and live guess
-  double settle_time = 0.3;          ///< s: the current reference's offset from the memory fades
-  double yaw_memory_weight = 0.6;    ///< the memory's share of the yaw rate; the rest: live guess
+  double spacing = 0.5;             ///< m between remembered points
+  double max_lap_length = 25000.0;  ///< m: the longest lap remembered (sets the memory size)
+  double match_radius = 6.0;        ///< m off the remembered line: farther, the drive departed
+  double max_heading_error = 0.6;   ///< rad between the course and the line: more, departed
+  double close_radius = 25.0;       ///< m from the lap's first point: the first lap closes
+  double min_lap_length = 400.0;    ///< m driven before a lap can close
+  double min_speed = 5.0;           ///< m/s: slower (pits, a spin, standing), nothing matches
+  double drop_after = 1000.0;       ///< m driven off the memory: dropped, a new lap recorded
+  double max_speed_ratio = 1.5;     ///< the time warp rho is kept in [1/this, this]
+  double blend_time = 0.5;          ///< s to blend between memory and live guess
+  double settle_time = 0.3;         ///< s: the current reference's offset from the memory fades
+  double yaw_memory_weight = 0.6;   ///< the memory's share of the yaw rate; the rest: live guess
+  /// Current against remembered speed (either way) from which the remembered f_x fades to the
+  /// live guess, and at which it is the live guess alone.
+  double longitudinal_speed_ratio_start = 1.15;
+  double longitudinal_speed_ratio_end = 1.4;
   double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
 };
 /// Throws std::invalid_argument naming the [mpc.track_preview] key of an invalid setting.
@@ -114,6 +121,7 @@ class TrackPreview {
   double offline_distance_ = 0.0;  // m driven off the memory since it last matched
   TrackPreviewState state_ = TrackPreviewState::kRecording;
   double confidence_ = 0.0;
+  double longitudinal_confidence_ = 0.0;  // the memory's share of f_x (the speed rule)
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   bool has_position_ = false;
   double speed_ = 0.0;  // m/s from successive positions, smoothed
