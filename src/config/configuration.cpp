@@ -380,13 +380,17 @@ std::vector<Binding> bindings(RunConfiguration& c) {
   b.push_back({"mpc.track_preview", "longitudinal_speed_ratio_start",
                &tp.longitudinal_speed_ratio_start,
                "current against remembered speed (either way) from which the remembered f_x "
-               "fades to the live guess",
+               "fades (faster: to the speed profile; slower: to the live guess)",
                R{.min = 1.0, .max = 10.0, .unit = ""}});
   b.push_back({"mpc.track_preview", "longitudinal_speed_ratio_end",
                &tp.longitudinal_speed_ratio_end,
-               "current against remembered speed (either way) at which f_x is the live guess "
-               "alone",
+               "current against remembered speed (either way) at which f_x is the speed "
+               "profile's or the live guess's alone",
                R{.min = 1.0, .max = 10.0, .min_open = true, .unit = ""}});
+  b.push_back({"mpc.track_preview", "speed_profile_braking", &tp.speed_profile_braking,
+               "share of the memory's hardest braking that the speed profile of a lap faster "
+               "than the memory brakes with (0 = no profile: the live guess)",
+               R{.min = 0.0, .max = 1.5, .unit = ""}});
   b.push_back({"mpc.track_preview", "yaw_memory_weight", &tp.yaw_memory_weight,
                "share of the memory in the predicted yaw rate, the rest the live guess (the "
                "memory replays the last lap's side-slip transients)",

@@ -15,6 +15,17 @@ constexpr double kMaxPlausibleSpeed = 150.0;  // m/s
 constexpr double kJumpSlack = 10.0;           // m
 constexpr double kSpeedSmoothing = 0.1;       // s, first-order filter of the position-derived speed
 constexpr double kGlobalSearchPeriod = 0.1;   // s between whole-memory searches while lost
+// The speed profile: accelerations are read from the remembered speeds over kProfileWindow
+// (over one 0.5 m spacing the position-derived speed is noise); a braking zone is where they
+// fell faster than kBrakingThreshold, plausible up to kBrakingPlausible x the profile's braking
+// (beyond, a seam between laps, not a brake). The workspace reaches kProfileReach ahead.
+constexpr double kProfileWindow = 10.0;      // m
+constexpr double kBrakingThreshold = 3.0;    // m/s^2 (drag and engine braking stay below it)
+constexpr double kBrakingPlausible = 1.5;    //
+constexpr double kProfileReach = 1000.0;     // m
+constexpr double kMinProfileBraking = 2.0;   // m/s^2: a memory that never braked: no profile
+constexpr double kMaxCalibratedRate = 60.0;  // m/s^2: faster speed changes are glitches
+constexpr double kNoLimit = 1000.0;          // m/s: an envelope no braking point bounds
 
 }  // namespace
 
@@ -35,6 +46,9 @@ void validate(const TrackPreviewSettings& s) {
   positive(s.blend_time, "blend_time");
   positive(s.settle_time, "settle_time");
   positive(s.fallback_decay_time, "fallback_decay_time");
+  if (!(s.speed_profile_braking >= 0.0 && s.speed_profile_braking <= 1.5))
+    throw std::invalid_argument(
+        "[mpc.track_preview] speed_profile_braking must be within [0, 1.5]");
   if (!(std::isfinite(s.longitudinal_speed_ratio_end) && s.longitudinal_speed_ratio_start >= 1.0 &&
         s.longitudinal_speed_ratio_start < s.longitudinal_speed_ratio_end))
     throw std::invalid_argument(
@@ -61,6 +75,9 @@ TrackPreview::TrackPreview(const TrackPreviewSettings& settings, double sample_t
     throw std::invalid_argument("track preview: the sample time must be positive");
   memory_.resize(static_cast<std::size_t>(std::ceil(settings.max_lap_length / settings.spacing)) +
                  2);
+  ahead_.resize(static_cast<std::size_t>(std::ceil(
+                    std::min(kProfileReach, settings.max_lap_length) / settings.spacing)) +
+                2);
 }
 
 double TrackPreview::memory_bytes_per_km(const TrackPreviewSettings& settings) noexcept {
@@ -75,13 +92,14 @@ void TrackPreview::forget() noexcept {
   fraction_ = 0.0;
   offline_distance_ = 0.0;
   state_ = TrackPreviewState::kRecording;
+  reference_per_acceleration_ = profile_braking_ = 0.0;
 }
 
 void TrackPreview::reset() noexcept {
   forget();
   confidence_ = 0.0;
   longitudinal_confidence_ = 0.0;
-  has_position_ = false;
+  has_position_ = has_speed_ = false;
   speed_ = 0.0;
   rho_ = 1.0;
   now_.setZero();
@@ -113,6 +131,7 @@ void TrackPreview::record(const Eigen::Vector2d& position) noexcept {
       last.length = (start - last.position).norm();
       lap_length_ = recorded_length_ + last.length;
       closed_ = true;
+      calibrate_profile();
       index_ = 0;
       // The vehicle is at the first point: this lap starts overwriting there. (Left to the
       // first global search, the first metres kept the standing start's speeds, and the time
@@ -184,8 +203,11 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
     }
     const bool jump = has_position_ && step > kMaxPlausibleSpeed * sample_time_ + kJumpSlack;
     if (has_position_ && !jump) {
-      const double a = std::min(1.0, sample_time_ / kSpeedSmoothing);
+      // The first step sets the speed: filtered up from 0, a drive joined at speed would read as
+      // a launch (and the speed profile calibrate on it).
+      const double a = has_speed_ ? std::min(1.0, sample_time_ / kSpeedSmoothing) : 1.0;
       speed_ += a * (step / sample_time_ - speed_);
+      has_speed_ = true;
     }
     last_position_ = position;
     has_position_ = true;
@@ -257,6 +279,74 @@ TrackPreview::Vector6 TrackPreview::memory_at(std::size_t index, double fraction
   return (1.0 - fraction) * memory_[index].reference + fraction * memory_[next(index)].reference;
 }
 
+void TrackPreview::calibrate_profile() noexcept {
+  // From the lap just closed: the reference's f_x per m/s^2 of speed change (least squares, so
+  // that any pre-processing's longitudinal gain is found, 0.5 in Table 1's) and the hardest
+  // braking, each acceleration over a window of kProfileWindow: (v_b^2 - v_a^2) / (2 ds).
+  reference_per_acceleration_ = profile_braking_ = 0.0;
+  const auto w =
+      static_cast<std::size_t>(std::max(1.0, std::round(kProfileWindow / settings_.spacing)));
+  if (count_ <= w) return;
+  double window = 0.0;  // m from point j to point j + w
+  for (std::size_t k = 0; k < w; ++k) window += memory_[k].length;
+  double fa = 0.0, aa = 0.0, hardest = 0.0;
+  for (std::size_t j = 0; j + w < count_; ++j) {
+    const Point& a = memory_[j];
+    const Point& b = memory_[j + w];
+    if (window > 1e-3 && a.speed >= settings_.min_speed) {
+      const double acceleration = (b.speed * b.speed - a.speed * a.speed) / (2.0 * window);
+      if (std::abs(acceleration) <= kMaxCalibratedRate) {
+        fa += acceleration * memory_[j + w / 2].reference(0);
+        aa += acceleration * acceleration;
+        hardest = std::max(hardest, -acceleration);
+      }
+    }
+    window += memory_[j + w].length - a.length;
+  }
+  if (!(aa > 0.0) || hardest < kMinProfileBraking) return;
+  reference_per_acceleration_ = std::max(0.0, fa / aa);
+  profile_braking_ = settings_.speed_profile_braking * hardest;
+}
+
+std::size_t TrackPreview::plan_profile(double reach) const noexcept {
+  // The memory ahead. Its first point is the vehicle's segment's start, which this lap has
+  // overwritten already: it takes the next point's speed, or lap 1's standing start would read
+  // as a braking zone right ahead.
+  std::size_t n = 0;
+  std::size_t j = index_;
+  double distance = -fraction_ * memory_[j].length;
+  while (n < ahead_.size() && n < count_ && distance < reach) {
+    ahead_[n] = Ahead{.distance = distance, .speed = memory_[n == 0 ? next(j) : j].speed};
+    distance += memory_[j].length;
+    j = next(j);
+    ++n;
+  }
+  // Backwards: the envelope is the fastest speed from which braking at profile_braking_ still
+  // meets every point where a remembered braking zone ended (the speed it braked down to).
+  const auto w =
+      static_cast<std::size_t>(std::max(1.0, std::round(kProfileWindow / settings_.spacing)));
+  const auto rate = [this](std::size_t from, std::size_t to) {
+    const double ds = std::max(ahead_[to].distance - ahead_[from].distance, 1e-6);
+    return (ahead_[to].speed * ahead_[to].speed - ahead_[from].speed * ahead_[from].speed) /
+           (2.0 * ds);
+  };
+  double envelope = kNoLimit;
+  for (std::size_t m = n; m-- > 0;) {
+    if (m + 1 < n) {
+      const double ds = ahead_[m + 1].distance - ahead_[m].distance;
+      envelope = std::min(kNoLimit, std::sqrt(envelope * envelope + 2.0 * profile_braking_ * ds));
+      if (m >= w && m + w < n) {
+        const double behind = rate(m - w, m), after = rate(m, m + w);
+        if (behind < -kBrakingThreshold && behind > -kBrakingPlausible * profile_braking_ &&
+            after >= -kBrakingThreshold)
+          envelope = std::min(envelope, ahead_[m].speed);
+      }
+    }
+    ahead_[m].envelope = envelope;
+  }
+  return n;
+}
+
 void TrackPreview::predict(std::span<CueingReference> future,
                            std::span<const CueingReference> live) const noexcept {
   const double T = sample_time_;
@@ -265,6 +355,31 @@ void TrackPreview::predict(std::span<CueingReference> future,
   double f = fraction_;
   Vector6 offset = Vector6::Zero();
   if (use_memory) offset = now_ - memory_at(i, f);
+  // Faster than the memory, with a live guess: f_x from the speed profile, planned as far as the
+  // horizon and a full stop's braking from the current speed reach.
+  const bool profile = use_memory && !live.empty() && rho_ > 1.0 && profile_braking_ > 0.0;
+  std::size_t ahead = 0;
+  if (profile) {
+    const double horizon = static_cast<double>(future.size()) * T;
+    ahead = plan_profile(speed_ * horizon + speed_ * speed_ / (2.0 * profile_braking_) +
+                         kProfileWindow);
+  }
+  // The profile's speed at a distance ahead: the current speed held (and not regained once
+  // braked from), or the remembered speed where that is faster, within the braking envelope.
+  std::size_t at = 0;
+  double travelled = 0.0, hold = speed_;
+  const auto profile_speed = [&](double distance) {
+    while (at + 1 < ahead && ahead_[at + 1].distance <= distance) ++at;
+    const Ahead& a = ahead_[at];
+    const Ahead& b = ahead_[at + 1 < ahead ? at + 1 : at];
+    const double u = b.distance > a.distance
+                         ? std::clamp((distance - a.distance) / (b.distance - a.distance), 0.0, 1.0)
+                         : 0.0;
+    const double remembered = a.speed + u * (b.speed - a.speed);
+    const double envelope = a.envelope + u * (b.envelope - a.envelope);
+    return std::min(envelope, std::max(hold, remembered));
+  };
+  double speed = profile ? profile_speed(0.0) : 0.0;
   for (std::size_t k = 0; k < future.size(); ++k) {
     const double tau = static_cast<double>(k + 1) * T;
     Vector6 r;
@@ -296,8 +411,20 @@ void TrackPreview::predict(std::span<CueingReference> future,
       const double yaw_share = confidence_ * (mix ? settings_.yaw_memory_weight : 1.0);
       const double longitudinal_share = mix ? longitudinal_confidence_ : confidence_;
       const Vector6 guess = r;
+      double longitudinal_guess = guess(0);
+      if (profile && mix) {
+        // The profile's acceleration, bounded (braking at most at its rate, accelerating at
+        // half of it: a step where the envelope lifts is not a push). The live guess carries
+        // the braking under way now, the profile the braking ahead: the stronger of the two.
+        travelled += speed * T;
+        const double v = std::clamp(profile_speed(travelled), speed - profile_braking_ * T,
+                                    speed + 0.5 * profile_braking_ * T);
+        longitudinal_guess = std::min(guess(0), reference_per_acceleration_ * (v - speed) / T);
+        speed = v;
+        hold = std::min(hold, v);
+      }
       r = confidence_ * remembered + (1.0 - confidence_) * guess;
-      r(0) = longitudinal_share * remembered(0) + (1.0 - longitudinal_share) * guess(0);
+      r(0) = longitudinal_share * remembered(0) + (1.0 - longitudinal_share) * longitudinal_guess;
       r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * guess(5);
     }
     CueingReference& out = future[k];

@@ -185,13 +185,14 @@ TEST(TrackPreview, TheYawRateMixesTheMemoryWithTheLiveGuess) {
 }
 
 TEST(TrackPreview, TheRememberedLongitudinalForceHoldsOnlyNearItsSpeed) {
-  // Laps 1 and 2 at 30 m/s, lap 3 at another speed; the live guess a constant f_x of 5. At the
-  // remembered speed f_x is the memory's (the oval's true future), at 1.45x it is the live
-  // guess, at 1.27x between the two; f_y is the memory's, time-warped, at every speed.
+  // Laps 1 and 2 at 30 m/s, lap 3 at another speed; the live guess a constant f_x of 5. The
+  // memory never braked, so it has no speed profile: off the remembered speed, either way, f_x
+  // fades to the live guess (by the log of the ratio, from 1x to 1.3x: at 1.15x or 1/1.15x it is
+  // halfway, 0.47), while f_y is the memory's, time-warped, at every speed.
   const Oval oval;
   std::vector<CueingReference> live(100);
   for (CueingReference& r : live) r.specific_force = {5.0, 5.0, 5.0};
-  for (const double ratio : {1.0, 1.27, 1.45}) {
+  for (const double ratio : {1.0, 1.15, 1.45, 1.0 / 1.15, 0.7}) {
     TrackPreview preview(TrackPreviewSettings{}, kDt);
     std::vector<CueingReference> future(live.size());
     double s = 0.0, t = 0.0;
@@ -214,11 +215,82 @@ TEST(TrackPreview, TheRememberedLongitudinalForceHoldsOnlyNearItsSpeed) {
     EXPECT_LT(worst_f_y, 0.03) << ratio;
     if (ratio == 1.0) {
       EXPECT_GT(least_share, 0.99);
-    } else if (ratio == 1.45) {
-      EXPECT_LT(most_share, 0.01);
+    } else if (ratio > 1.4 || ratio < 0.75) {
+      EXPECT_LT(most_share, 0.01) << ratio;
     } else {
-      EXPECT_GT(least_share, 0.3);
-      EXPECT_LT(most_share, 0.7);
+      EXPECT_GT(least_share, 0.37) << ratio;
+      EXPECT_LT(most_share, 0.57) << ratio;
+    }
+  }
+}
+
+// A lap driven with a speed profile on an oval of 400 m straights: 20 m/s through the corners,
+// accelerating out of them at `push` up to `top`, braking into them at `brake` (m/s^2). The
+// reference's f_x is half the acceleration (Table 1's longitudinal gain), the other channels
+// the oval's.
+struct SpeedLap {
+  Oval oval{.straight = 400.0};
+  double top = 30.0, push = 4.0, brake = 8.0, corner = 20.0;
+  double speed(double s) const {
+    s = std::fmod(s, oval.length());
+    const double arc = kPi * oval.radius;
+    const double exit = s < oval.straight + arc ? 0.0 : oval.straight + arc;
+    if (s >= exit + oval.straight) return corner;
+    if (exit == 0.0 && s >= oval.straight) return corner;
+    const double from_exit = s - exit, to_entry = exit + oval.straight - s;
+    return std::min({top, std::sqrt(corner * corner + 2.0 * push * from_exit),
+                     std::sqrt(corner * corner + 2.0 * brake * to_entry)});
+  }
+  CueingReference reference(double s, double t) const {
+    CueingReference r = oval.reference(s, t);
+    const double h = 0.05;  // m: v dv/ds by central differences of v^2 / 2
+    const double v1 = speed(s + h), v0 = speed(std::max(0.0, s - h));
+    r.specific_force.x() = 0.5 * (v1 * v1 - v0 * v0) / (4.0 * h);
+    return r;
+  }
+  // Drives from s until `until`, observing every tick.
+  void drive(TrackPreview& preview, double& s, double& t, double until) const {
+    while (s < until) {
+      preview.observe(oval.at(s), reference(s, t));
+      s += speed(s) * kDt;
+      t += kDt;
+    }
+  }
+};
+
+TEST(TrackPreview, AFasterLapBrakesWhereTheSpeedProfileSays) {
+  // Lap 1 at 30 m/s on the straights, braking at 8 m/s^2 into the corners; lap 2 at 40 m/s. On
+  // lap 2's first straight, 150 m before the corner, the memory's braking (from 30, 31 m before
+  // the corner, 3 s ahead) would come too late. The speed profile holds 40 m/s and brakes at 0.9
+  // of the memory's hardest braking, 7.2 m/s^2, down to the 20 m/s the memory braked to: its
+  // f_x is 0.5 x -7.2 = -3.6 from (150 - (40^2 - 20^2) / (2 x 7.2)) / 40 = 1.67 s ahead, 0 before.
+  // Without the profile (speed_profile_braking 0) f_x is the live guess, here 0.
+  const SpeedLap slow;
+  SpeedLap fast = slow;
+  fast.top = 40.0;
+  fast.push = 6.0;
+  fast.brake = 10.0;
+  for (const double share : {0.9, 0.0}) {
+    TrackPreviewSettings settings;
+    settings.speed_profile_braking = share;
+    TrackPreview preview(settings, kDt);
+    double s = 0.0, t = 0.0;
+    slow.drive(preview, s, t, slow.oval.length() + 10.0);
+    ASSERT_TRUE(preview.has_lap());
+    fast.drive(preview, s, t, slow.oval.length() + 250.0);
+    ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
+    std::vector<CueingReference> live(300), future(300);  // 3 s; the live guess: 0
+    preview.predict(future, live);
+    for (std::size_t k = 0; k < future.size(); ++k) {
+      const double tau = static_cast<double>(k + 1) * kDt;
+      const double f_x = future[k].specific_force.x();
+      if (share == 0.0) {
+        EXPECT_NEAR(f_x, 0.0, 1e-9) << tau;
+      } else if (tau < 1.6) {
+        EXPECT_NEAR(f_x, 0.0, 0.3) << tau;
+      } else if (tau > 1.85) {
+        EXPECT_NEAR(f_x, -3.6, 0.4) << tau;
+      }
     }
   }
 }
@@ -365,8 +437,11 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   s.max_speed_ratio = 0.5;
   EXPECT_NE(message(s).find("max_speed_ratio"), std::string::npos);
   s = {};
-  s.longitudinal_speed_ratio_start = 1.5;  // not below the end (1.4)
+  s.longitudinal_speed_ratio_start = 1.5;  // not below the end (1.3)
   EXPECT_NE(message(s).find("longitudinal_speed_ratio_start"), std::string::npos);
+  s = {};
+  s.speed_profile_braking = -0.1;
+  EXPECT_NE(message(s).find("speed_profile_braking"), std::string::npos);
   s = {};
   s.yaw_memory_weight = 1.5;
   EXPECT_NE(message(s).find("yaw_memory_weight"), std::string::npos);

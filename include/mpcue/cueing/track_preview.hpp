@@ -10,19 +10,24 @@
 // prediction starts where the reference is. The yaw rate is a fixed mix of the memory and a
 // given live guess (`yaw_memory_weight`; the memory alone against the decay fallback): the two
 // guesses' errors are independent enough that their mix beats either, measured on the corpus.
-// The remembered f_x fades to the live guess where the current speed is far from the
-// remembered one (`longitudinal_speed_ratio_*`): a flying lap over lap 1's standing start
-// accelerates less and brakes elsewhere, while the corners (f_y, yaw) are still where they were.
+// The remembered f_x fades where the current speed is far from the remembered one
+// (`longitudinal_speed_ratio_*`): a flying lap over lap 1's standing start accelerates less and
+// brakes elsewhere, while the corners (f_y, yaw) are still where they were. Faster than the
+// memory, f_x comes from a speed profile re-planned along it (the current speed held, braking
+// curves back from the speeds the memory braked down to, at `speed_profile_braking` of its
+// hardest braking), taking the stronger braking of it and the live guess; slower, from the live
+// guess.
 // Where the drive departs from the memory (another line, a spin, the pits, reverse driving, a
 // different car's speed, the first lap) the prediction blends, within `blend_time`, back to the
 // live guess (the reference decaying with `fallback_decay_time`, the MPC's default `decay`). Driven
 // `drop_after` metres off the memory (a new track, or reverse laps), it is dropped and a new lap
 // recorded: never misapplied.
 //
-// Memory: `max_lap_length / spacing` points of 80 bytes, allocated at set-up (80 kB per km of lap
-// at the default 1 m; 2 MB for the default 25 km). observe() and predict() allocate nothing,
-// throw nothing; their cost is bounded by the memory size (a whole-memory search only when the
-// vehicle is lost).
+// Memory: `max_lap_length / spacing` points of 80 bytes, allocated at set-up (160 kB per km of
+// lap at the default 0.5 m; 4 MB for the default 25 km), and the speed profile's workspace of
+// 24 bytes a point over 1 km ahead (48 kB). observe() and predict() allocate nothing, throw
+// nothing; their cost is bounded by the memory size (a whole-memory search only when the vehicle
+// is lost, one pass over the memory when a lap closes).
 
 #include <cstddef>
 #include <cstdint>
@@ -50,8 +55,11 @@ struct TrackPreviewSettings {
   double yaw_memory_weight = 0.6;   ///< the memory's share of the yaw rate; the rest: live guess
   /// Current against remembered speed (either way) from which the remembered f_x fades to the
   /// live guess, and at which it is the live guess alone.
-  double longitudinal_speed_ratio_start = 1.15;
-  double longitudinal_speed_ratio_end = 1.4;
+  double longitudinal_speed_ratio_start = 1.0;
+  double longitudinal_speed_ratio_end = 1.3;
+  /// Share of the memory's hardest braking the speed profile of a faster lap brakes with
+  /// (0: no profile, a faster lap's f_x is the live guess as a slower one's).
+  double speed_profile_braking = 0.9;
   double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
 };
 /// Throws std::invalid_argument naming the [mpc.track_preview] key of an invalid setting.
@@ -104,6 +112,15 @@ class TrackPreview {
   void forget() noexcept;  // the memory and where the vehicle is on it, not the vehicle's speed
   void start_recording(const Eigen::Vector2d& position) noexcept;
   [[nodiscard]] Vector6 memory_at(std::size_t index, double fraction) const noexcept;
+  // The speed profile (f_x of a lap faster than the memory): calibrated once a lap closes.
+  void calibrate_profile() noexcept;
+  struct Ahead {
+    double distance = 0.0;  ///< m from the vehicle along the memory
+    double speed = 0.0;     ///< m/s remembered there
+    double envelope = 0.0;  ///< m/s: the fastest from which the braking points ahead are met
+  };
+  // Fills ahead_ for `reach` metres from the vehicle; returns how many points.
+  [[nodiscard]] std::size_t plan_profile(double reach) const noexcept;
   [[nodiscard]] std::size_t next(std::size_t i) const noexcept {
     return i + 1 < count_ ? i + 1 : 0;
   }
@@ -124,8 +141,12 @@ class TrackPreview {
   double longitudinal_confidence_ = 0.0;  // the memory's share of f_x (the speed rule)
   Eigen::Vector2d last_position_ = Eigen::Vector2d::Zero();
   bool has_position_ = false;
-  double speed_ = 0.0;  // m/s from successive positions, smoothed
-  double rho_ = 1.0;    // time warp: current speed / remembered speed here
+  bool has_speed_ = false;
+  double speed_ = 0.0;                       // m/s from successive positions, smoothed
+  double rho_ = 1.0;                         // time warp: current speed / remembered speed here
+  double reference_per_acceleration_ = 0.0;  // f_x of the reference per m/s^2 of speed change
+  double profile_braking_ = 0.0;             // m/s^2 the profile brakes at (0: no profile)
+  mutable std::vector<Ahead> ahead_;         // predict()'s workspace, sized at set-up
   Vector6 now_ = Vector6::Zero();
   bool paused_ = false;
   double t_ = 0.0;
