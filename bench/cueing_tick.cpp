@@ -7,10 +7,12 @@
 
 #include <algorithm>
 #include <array>
+#include <cmath>
 #include <cstdint>
 #include <ctime>
 #include <filesystem>
 #include <limits>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -18,6 +20,7 @@
 #include "mpcue/cueing/classical_washout.hpp"
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/cueing/mpc_cueing.hpp"
+#include "mpcue/cueing/track_preview.hpp"
 #include "mpcue/logs/vehicle_log.hpp"
 #include "mpcue/platform/presets.hpp"
 #include "mpcue/vehicle/scenarios.hpp"
@@ -185,6 +188,66 @@ BENCHMARK(BM_MpcTickLegs)
     ->ArgNames({"platform", "legs", "torcs", "preview_s"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kTorcsTicks);
+
+// Track preview's own share of the tick (observe and a 3 s predict with a live guess, as the MPC
+// calls it): a 1.5 km circle with four 40 m corners at 20 m/s, accelerated out of at 4 m/s^2 and
+// braked into at 8 m/s^2, remembered at 30 m/s on the straights; then kPreviewTicks of the next
+// lap at 30 m/s (range(0) 0: the memory's speed) or at 40 m/s (1: faster, the speed profile).
+constexpr int kPreviewTicks = 3000;  // 30 s: less than a lap at 40 m/s, so it stays faster
+
+void BM_TrackPreview(benchmark::State& state) {
+  constexpr double kRadius = 240.0;
+  const double lap = 2.0 * std::numbers::pi * kRadius;
+  const auto speed = [lap](double s, double top) {
+    const double quarter = lap / 4.0;
+    const double d = std::fmod(s, quarter);  // a corner over each quarter's first 40 m
+    if (d < 40.0) return 20.0;
+    return std::min(
+        {top, std::sqrt(400.0 + 8.0 * (d - 40.0)), std::sqrt(400.0 + 16.0 * (quarter - d))});
+  };
+  double s = 0.0, t = 0.0;
+  const auto observe = [&](mpcue::TrackPreview& preview, double top) {
+    mpcue::CueingReference r;
+    r.t = t;
+    const double ahead = speed(s + 0.5, top), behind = speed(s, top);
+    r.specific_force.x() = 0.5 * (ahead * ahead - behind * behind);  // 0.5 v dv/ds over 0.5 m
+    preview.observe({kRadius * std::cos(s / kRadius), kRadius * std::sin(s / kRadius)}, r);
+    s += behind * kDt;
+    t += kDt;
+  };
+  mpcue::TrackPreview memory(mpcue::TrackPreviewSettings{}, kDt);
+  while (s < lap + 20.0) observe(memory, 30.0);
+  const double top = state.range(0) == 1 ? 40.0 : 30.0;
+  const double start_s = s, start_t = t;
+  mpcue::TrackPreview preview = memory;
+  std::vector<mpcue::CueingReference> live(300), future(300);
+  std::vector<double> tick_us(kPreviewTicks, std::numeric_limits<double>::infinity());
+  std::size_t k = 0;
+  for (auto _ : state) {
+    const double before = thread_cpu_us();
+    observe(preview, top);
+    preview.predict(future, live);
+    benchmark::DoNotOptimize(future.data());
+    tick_us[k] = std::min(tick_us[k], thread_cpu_us() - before);
+    if (++k == tick_us.size()) {
+      state.PauseTiming();
+      k = 0;
+      preview = memory;
+      s = start_s;
+      t = start_t;
+      state.ResumeTiming();
+    }
+  }
+  std::sort(tick_us.begin(), tick_us.end());
+  state.counters["median_us"] = tick_us[tick_us.size() / 2];
+  state.counters["max_us"] = tick_us.back();
+}
+BENCHMARK(BM_TrackPreview)
+    ->Arg(0)
+    ->Arg(1)
+    ->ArgName("faster")
+    ->Unit(benchmark::kMicrosecond)
+    ->Iterations(kPasses* kPreviewTicks);
 
 void BM_WashoutTick(benchmark::State& state) {
   mpcue::MotionCueingChain chain(
