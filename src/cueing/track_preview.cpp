@@ -21,11 +21,12 @@ constexpr double kGlobalSearchPeriod = 0.1;   // s between whole-memory searches
 // (beyond, a seam between laps, not a brake). The workspace reaches kProfileReach ahead.
 constexpr double kProfileWindow = 10.0;      // m
 constexpr double kBrakingThreshold = 3.0;    // m/s^2 (drag and engine braking stay below it)
-constexpr double kBrakingPlausible = 1.5;    //
+constexpr double kBrakingPlausible = 1.5;    // x the profile's braking
 constexpr double kProfileReach = 1000.0;     // m
 constexpr double kMinProfileBraking = 2.0;   // m/s^2: a memory that never braked: no profile
 constexpr double kMaxCalibratedRate = 60.0;  // m/s^2: faster speed changes are glitches
 constexpr double kNoLimit = 1000.0;          // m/s: an envelope no braking point bounds
+constexpr double kMaxReferencePerAcceleration = 10.0;  // the longitudinal gain's range
 
 }  // namespace
 
@@ -304,7 +305,9 @@ void TrackPreview::calibrate_profile() noexcept {
     window += memory_[j + w].length - a.length;
   }
   if (!(aa > 0.0) || hardest < kMinProfileBraking) return;
-  reference_per_acceleration_ = std::max(0.0, fa / aa);
+  // Within the pre-processing's own range of gains ([preprocessing.longitudinal] gain: [0, 10]):
+  // a hostile reference fits a wild gain, and the profile then brakes no harder than that.
+  reference_per_acceleration_ = std::clamp(fa / aa, 0.0, kMaxReferencePerAcceleration);
   profile_braking_ = settings_.speed_profile_braking * hardest;
 }
 

@@ -401,6 +401,32 @@ TEST(TrackPreview, HostilePositionsAndReferencesGiveFinitePredictions) {
       ASSERT_TRUE(f.specific_force.allFinite() && f.angular_velocity.allFinite()) << n;
     }
   }
+  // With the speed profile: a memory that braked, its f_x wild, then a faster lap, jumps and
+  // all, with a live guess.
+  TrackPreview braked(TrackPreviewSettings{}, kDt);
+  const SpeedLap slow;
+  SpeedLap fast = slow;
+  fast.top = 40.0;
+  std::vector<CueingReference> live(300);
+  double s = 0.0, t = 0.0;
+  for (int n = 0; n < 30000; ++n) {
+    const SpeedLap& lap = s < slow.oval.length() + 10.0 ? slow : fast;
+    Eigen::Vector2d p = lap.oval.at(s);
+    if (n % 997 == 0) p = {nan, 0.0};
+    if (n > 6000 && n % 3331 == 0) p = {1e300, -1e300};  // after lap 1 closed (~45 s)
+    CueingReference r = lap.reference(s, t);
+    r.specific_force.x() *= n % 2 == 0 ? 1e12 : -1e12;
+    if (n % 53 == 0) r.specific_force.x() = nan;
+    braked.observe(p, r);
+    braked.predict(future, live);
+    for (const CueingReference& f : future) {
+      ASSERT_TRUE(f.specific_force.allFinite() && f.angular_velocity.allFinite()) << n;
+    }
+    s += lap.speed(s) * kDt;
+    t += kDt;
+  }
+  EXPECT_TRUE(braked.has_lap());
+  EXPECT_EQ(braked.memories_dropped(), 0U);
 }
 
 TEST(TrackPreview, ObserveAndPredictAllocateNothing) {
