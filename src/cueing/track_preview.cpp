@@ -358,9 +358,11 @@ void TrackPreview::predict(std::span<CueingReference> future,
   double f = fraction_;
   Vector6 offset = Vector6::Zero();
   if (use_memory) offset = now_ - memory_at(i, f);
-  // Faster than the memory, with a live guess: f_x from the speed profile, planned as far as the
-  // horizon and a full stop's braking from the current speed reach.
-  const bool profile = use_memory && !live.empty() && rho_ > 1.0 && profile_braking_ > 0.0;
+  // Faster than the memory, on it, with a live guess: f_x from the speed profile, planned as far
+  // as the horizon and a full stop's braking from the current speed reach. (Departed, where the
+  // vehicle is on the memory is stale: the blend back goes to the live guess.)
+  const bool profile = use_memory && state_ == TrackPreviewState::kPreviewing && !live.empty() &&
+                       rho_ > 1.0 && profile_braking_ > 0.0;
   std::size_t ahead = 0;
   if (profile) {
     const double horizon = static_cast<double>(future.size()) * T;

@@ -292,6 +292,17 @@ TEST(TrackPreview, AFasterLapBrakesWhereTheSpeedProfileSays) {
         EXPECT_NEAR(f_x, -3.6, 0.4) << tau;
       }
     }
+    // Departed 10 m to the side (beyond match_radius): while the memory blends out, the place
+    // on it is stale, so f_x blends to the live guess, with no braking from the profile.
+    for (int n = 0; n < 10; ++n) {
+      preview.observe(slow.oval.at(s) + Eigen::Vector2d{0.0, -10.0}, fast.reference(s, t));
+      s += fast.speed(s) * kDt;
+      t += kDt;
+    }
+    ASSERT_EQ(preview.state(), TrackPreviewState::kDeparted);
+    ASSERT_GT(preview.confidence(), 0.0);
+    preview.predict(future, live);
+    for (const CueingReference& r : future) EXPECT_NEAR(r.specific_force.x(), 0.0, 0.3);
   }
 }
 
