@@ -28,6 +28,11 @@ constexpr double kMaxCalibratedRate = 60.0;  // m/s^2: faster speed changes are 
 constexpr double kNoLimit = 1000.0;          // m/s: an envelope no braking point bounds
 constexpr double kMaxReferencePerAcceleration = 10.0;  // the longitudinal gain's range
 
+// The acceleration that takes speed v0 to v1 over ds metres: (v1^2 - v0^2) / (2 ds).
+double acceleration_over(double v0, double v1, double ds) noexcept {
+  return (v1 * v1 - v0 * v0) / (2.0 * std::max(ds, 1e-6));
+}
+
 }  // namespace
 
 void validate(const TrackPreviewSettings& s) {
@@ -280,13 +285,16 @@ TrackPreview::Vector6 TrackPreview::memory_at(std::size_t index, double fraction
   return (1.0 - fraction) * memory_[index].reference + fraction * memory_[next(index)].reference;
 }
 
+std::size_t TrackPreview::profile_window_points() const noexcept {
+  return static_cast<std::size_t>(std::max(1.0, std::round(kProfileWindow / settings_.spacing)));
+}
+
 void TrackPreview::calibrate_profile() noexcept {
   // From the lap just closed: the reference's f_x per m/s^2 of speed change (least squares, so
   // that any pre-processing's longitudinal gain is found, 0.5 in Table 1's) and the hardest
   // braking, each acceleration over a window of kProfileWindow: (v_b^2 - v_a^2) / (2 ds).
   reference_per_acceleration_ = profile_braking_ = 0.0;
-  const auto w =
-      static_cast<std::size_t>(std::max(1.0, std::round(kProfileWindow / settings_.spacing)));
+  const std::size_t w = profile_window_points();
   if (count_ <= w) return;
   double window = 0.0;  // m from point j to point j + w
   for (std::size_t k = 0; k < w; ++k) window += memory_[k].length;
@@ -295,7 +303,7 @@ void TrackPreview::calibrate_profile() noexcept {
     const Point& a = memory_[j];
     const Point& b = memory_[j + w];
     if (window > 1e-3 && a.speed >= settings_.min_speed) {
-      const double acceleration = (b.speed * b.speed - a.speed * a.speed) / (2.0 * window);
+      const double acceleration = acceleration_over(a.speed, b.speed, window);
       if (std::abs(acceleration) <= kMaxCalibratedRate) {
         fa += acceleration * memory_[j + w / 2].reference(0);
         aa += acceleration * acceleration;
@@ -326,12 +334,10 @@ std::size_t TrackPreview::plan_profile(double reach) const noexcept {
   }
   // Backwards: the envelope is the fastest speed from which braking at profile_braking_ still
   // meets every point where a remembered braking zone ended (the speed it braked down to).
-  const auto w =
-      static_cast<std::size_t>(std::max(1.0, std::round(kProfileWindow / settings_.spacing)));
+  const std::size_t w = profile_window_points();
   const auto rate = [this](std::size_t from, std::size_t to) {
-    const double ds = std::max(ahead_[to].distance - ahead_[from].distance, 1e-6);
-    return (ahead_[to].speed * ahead_[to].speed - ahead_[from].speed * ahead_[from].speed) /
-           (2.0 * ds);
+    return acceleration_over(ahead_[from].speed, ahead_[to].speed,
+                             ahead_[to].distance - ahead_[from].distance);
   };
   double envelope = kNoLimit;
   for (std::size_t m = n; m-- > 0;) {

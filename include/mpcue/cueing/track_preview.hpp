@@ -114,6 +114,8 @@ class TrackPreview {
   [[nodiscard]] Vector6 memory_at(std::size_t index, double fraction) const noexcept;
   // The speed profile (f_x of a lap faster than the memory): calibrated once a lap closes.
   void calibrate_profile() noexcept;
+  // Points spanning the window accelerations are read over (kProfileWindow).
+  [[nodiscard]] std::size_t profile_window_points() const noexcept;
   struct Ahead {
     double distance = 0.0;  ///< m from the vehicle along the memory
     double speed = 0.0;     ///< m/s remembered there
