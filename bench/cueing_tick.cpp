@@ -192,7 +192,8 @@ BENCHMARK(BM_MpcTickLegs)
 // Track preview's own share of the tick (observe and a 3 s predict with a live guess, as the MPC
 // calls it): a 1.5 km circle with four 40 m corners at 20 m/s, accelerated out of at 4 m/s^2 and
 // braked into at 8 m/s^2, remembered at 30 m/s on the straights; then kPreviewTicks of the next
-// lap at 30 m/s (range(0) 0: the memory's speed) or at 40 m/s (1: faster, the speed profile).
+// lap at 30 m/s (range(0) 0: the memory's speed) or at 40 m/s (1: faster, the speed profile);
+// the remembered force smoothed (range(1) 1: the default force_smoothing_time) or not (0).
 constexpr int kPreviewTicks = 3000;  // 30 s: less than a lap at 40 m/s, so it stays faster
 
 void BM_TrackPreview(benchmark::State& state) {
@@ -215,7 +216,9 @@ void BM_TrackPreview(benchmark::State& state) {
     s += behind * kDt;
     t += kDt;
   };
-  mpcue::TrackPreview memory(mpcue::TrackPreviewSettings{}, kDt);
+  mpcue::TrackPreviewSettings settings;
+  if (state.range(1) == 0) settings.force_smoothing_time = 0.0;
+  mpcue::TrackPreview memory(settings, kDt);
   while (s < lap + 20.0) observe(memory, 30.0);
   const double top = state.range(0) == 1 ? 40.0 : 30.0;
   const double start_s = s, start_t = t;
@@ -243,9 +246,8 @@ void BM_TrackPreview(benchmark::State& state) {
   state.counters["max_us"] = tick_us.back();
 }
 BENCHMARK(BM_TrackPreview)
-    ->Arg(0)
-    ->Arg(1)
-    ->ArgName("faster")
+    ->ArgsProduct({{0, 1}, {0, 1}})
+    ->ArgNames({"faster", "smoothed"})
     ->Unit(benchmark::kMicrosecond)
     ->Iterations(kPasses* kPreviewTicks);
 

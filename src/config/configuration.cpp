@@ -391,6 +391,16 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "share of the memory's hardest braking that the speed profile of a lap faster "
                "than the memory brakes with (0 = no profile: the live guess)",
                R{.min = 0.0, .max = 1.5, .unit = ""}});
+  b.push_back({"mpc.track_preview", "force_smoothing_time", &tp.force_smoothing_time,
+               "the remembered specific force is averaged over +- this, s at the current pace, "
+               "around each predicted point (a kerb recurs at the same place, not to the 10 ms; "
+               "0 = off)",
+               R{.min = 0.0, .max = 1.0, .unit = "s"}});
+  b.push_back({"mpc.track_preview", "lateral_speed_exponent", &tp.lateral_speed_exponent,
+               "off the remembered speed (as far as f_x leaves the memory) the remembered f_y "
+               "scales with (current / remembered speed)^this: the same corner at another speed "
+               "(0 = off)",
+               R{.min = 0.0, .max = 4.0, .unit = ""}});
   b.push_back({"mpc.track_preview", "yaw_memory_weight", &tp.yaw_memory_weight,
                "share of the memory in the predicted yaw rate, the rest the live guess (the "
                "memory replays the last lap's side-slip transients)",

@@ -60,6 +60,10 @@ void validate(const TrackPreviewSettings& s) {
     throw std::invalid_argument(
         "[mpc.track_preview] longitudinal_speed_ratio_start must be at least 1 and below "
         "longitudinal_speed_ratio_end");
+  if (!(s.force_smoothing_time >= 0.0 && s.force_smoothing_time <= 1.0))
+    throw std::invalid_argument("[mpc.track_preview] force_smoothing_time must be within [0, 1]");
+  if (!(s.lateral_speed_exponent >= 0.0 && s.lateral_speed_exponent <= 4.0))
+    throw std::invalid_argument("[mpc.track_preview] lateral_speed_exponent must be within [0, 4]");
   if (!(s.yaw_memory_weight >= 0.0 && s.yaw_memory_weight <= 1.0))
     throw std::invalid_argument("[mpc.track_preview] yaw_memory_weight must be within [0, 1]");
   if (!(std::isfinite(s.max_speed_ratio) && s.max_speed_ratio >= 1.0))
@@ -356,6 +360,43 @@ std::size_t TrackPreview::plan_profile(double reach) const noexcept {
   return n;
 }
 
+void TrackPreview::slide(ForceWindow& window, double centre, double half) const noexcept {
+  ForceWindow& w = window;
+  const auto force = [this](std::size_t j) -> Eigen::Vector3d {
+    return memory_[j].reference.head<3>();
+  };
+  while (w.points < count_ && w.end_at <= centre + half) {  // enter ahead
+    w.sum += force(w.end);
+    w.end_at += memory_[w.end].length;
+    w.end = next(w.end);
+    ++w.points;
+  }
+  while (w.points > 0 && w.points < count_) {  // enter behind (the window widened)
+    const std::size_t j = previous(w.first);
+    const double at = w.first_at - memory_[j].length;
+    if (at < centre - half) break;
+    w.sum += force(j);
+    w.first = j;
+    w.first_at = at;
+    ++w.points;
+  }
+  while (w.points > 0 && w.first_at < centre - half) {  // leave behind
+    w.sum -= force(w.first);
+    w.first_at += memory_[w.first].length;
+    w.first = next(w.first);
+    --w.points;
+  }
+  while (w.points > 0) {  // leave ahead (the window narrowed)
+    const std::size_t j = previous(w.end);
+    const double at = w.end_at - memory_[j].length;
+    if (at <= centre + half) break;
+    w.sum -= force(j);
+    w.end = j;
+    w.end_at = at;
+    --w.points;
+  }
+}
+
 void TrackPreview::predict(std::span<CueingReference> future,
                            std::span<const CueingReference> live) const noexcept {
   const double T = sample_time_;
@@ -391,6 +432,16 @@ void TrackPreview::predict(std::span<CueingReference> future,
     return std::min(envelope, std::max(hold, remembered));
   };
   double speed = profile ? profile_speed(0.0) : 0.0;
+  // The remembered force averaged over the memory around each predicted point, at this lap's
+  // pace: the MPC plans better for the force a kerb or a bump gives on average than for a spike
+  // that comes 50 ms earlier or later on this lap's line (measured on the corpus, docs/mpc.md).
+  const double start_at = use_memory ? -f * memory_[i].length : 0.0;
+  ForceWindow window{.first = i, .end = i, .first_at = start_at, .end_at = start_at};
+  double along = 0.0;  // m along the memory from the vehicle to the predicted point
+  // A faster (slower) lap than the memory corners with a larger (smaller) lateral force, v^2
+  // times the curvature: as far as the speeds differ enough that f_x leaves the memory.
+  const double lateral_scale =
+      std::pow(rho_, settings_.lateral_speed_exponent * (1.0 - longitudinal_confidence_));
   for (std::size_t k = 0; k < future.size(); ++k) {
     const double tau = static_cast<double>(k + 1) * T;
     Vector6 r;
@@ -407,17 +458,28 @@ void TrackPreview::predict(std::span<CueingReference> future,
         const double left = (1.0 - f) * a.length / v;
         if (a.length > 1e-9 && left > remaining) {
           f += remaining * v / a.length;
+          along += remaining * v;
           remaining = 0.0;
         } else {
           remaining -= a.length > 1e-9 ? left : 0.0;
+          along += (1.0 - f) * a.length;
           i = next(i);
           f = 0.0;
         }
       }
-      const Vector6 remembered = memory_at(i, f) + offset * std::exp(-tau / settings_.settle_time);
-      // The yaw mix and the longitudinal force's speed rule are with a given live guess (the
-      // linear guess, where they were measured): the decay fallback knows nothing of the corner
-      // ahead, and mixed with it the vehicle mode's yaw rate lost.
+      Vector6 at_memory = memory_at(i, f);
+      const double half =
+          std::max(memory_[i].speed, settings_.min_speed) * rho_ * settings_.force_smoothing_time;
+      if (half > 0.0) {
+        slide(window, along, half);
+        if (window.points > 0)
+          at_memory.head<3>() = window.sum / static_cast<double>(window.points);
+      }
+      const Vector6 remembered = at_memory + offset * std::exp(-tau / settings_.settle_time);
+      // The yaw mix, the longitudinal force's speed rule and the lateral force's speed scale are
+      // with a given live guess (the linear guess, where they were measured): the decay
+      // fallback knows nothing of the corner ahead, and mixed with it the vehicle mode's yaw
+      // rate lost.
       const bool mix = k < live.size();
       const double yaw_share = confidence_ * (mix ? settings_.yaw_memory_weight : 1.0);
       const double longitudinal_share = mix ? longitudinal_confidence_ : confidence_;
@@ -436,6 +498,7 @@ void TrackPreview::predict(std::span<CueingReference> future,
       }
       r = confidence_ * remembered + (1.0 - confidence_) * guess;
       r(0) = longitudinal_share * remembered(0) + (1.0 - longitudinal_share) * longitudinal_guess;
+      if (mix) r(1) = confidence_ * lateral_scale * remembered(1) + (1.0 - confidence_) * guess(1);
       r(5) = yaw_share * remembered(5) + (1.0 - yaw_share) * guess(5);
     }
     CueingReference& out = future[k];

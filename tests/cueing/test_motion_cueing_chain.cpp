@@ -115,11 +115,14 @@ TEST(MotionCueingChain, AtRestTheCommandIsNeutral) {
   EXPECT_EQ(chain.limit_hits().ticks, 0u);
 }
 
-MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformLimits& limits,
-                                 const std::string& live_guess = "linear") {
+MotionCueingChain make_mpc_chain(
+    ReferencePrediction prediction, const PlatformLimits& limits,
+    const std::string& live_guess = "linear",
+    double force_smoothing_time = TrackPreviewSettings{}.force_smoothing_time) {
   MpcParameters m;
   m.prediction = prediction;
   m.live_guess = live_guess;
+  m.track_preview.force_smoothing_time = force_smoothing_time;
   return MotionCueingChain(InputLimits{}, PreprocessingParameters::side_slip(),
                            std::make_unique<MpcCueing>(m, limits, kDt), limits, kDt);
 }
@@ -127,6 +130,8 @@ MotionCueingChain make_mpc_chain(ReferencePrediction prediction, const PlatformL
 TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
   // The reference does not depend on the algorithm, so one run gives the true future of the
   // other: from lap 2 on the lap memory's prediction must be near it, far nearer than `decay`'s.
+  // (Unsmoothed: by design the smoothed memory spreads the oval's curvature steps over +- 1.8 m,
+  // the force's expected value, not its exact future; TrackPreview.* tests the smoothing.)
   const PlatformLimits limits = platform_preset("generic-mid");
   const double lap_time = test_support::kOvalLapLength / test_support::kOvalSpeed;
   const int ticks = static_cast<int>(3.0 * lap_time / kDt);
@@ -137,7 +142,7 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
       truth.push_back(
           chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, true)).reference);
   }
-  MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kTrack, limits);
+  MotionCueingChain chain = make_mpc_chain(ReferencePrediction::kTrack, limits, "linear", 0.0);
   ASSERT_NE(chain.track_preview(), nullptr);
   double track_error = 0.0, decay_error = 0.0;
   long count = 0;

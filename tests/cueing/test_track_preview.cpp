@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 #include <stdexcept>
@@ -188,39 +189,91 @@ TEST(TrackPreview, TheRememberedLongitudinalForceHoldsOnlyNearItsSpeed) {
   // Laps 1 and 2 at 30 m/s, lap 3 at another speed; the live guess a constant f_x of 5. The
   // memory never braked, so it has no speed profile: off the remembered speed, either way, f_x
   // fades to the live guess (by the log of the ratio, from 1x to 1.3x: at 1.15x or 1/1.15x it is
-  // halfway, 0.47), while f_y is the memory's, time-warped, at every speed.
+  // halfway, 0.47). As far as f_x leaves the memory, f_y (the memory's, time-warped) scales with
+  // the square of the speed ratio: the same corners driven faster or slower. Without the scale
+  // (lateral_speed_exponent = 0) f_y is the memory's at every speed.
   const Oval oval;
   std::vector<CueingReference> live(100);
-  for (CueingReference& r : live) r.specific_force = {5.0, 5.0, 5.0};
+  for (CueingReference& r : live) r.specific_force = {5.0, 0.0, 5.0};
   for (const double ratio : {1.0, 1.15, 1.45, 1.0 / 1.15, 0.7}) {
-    TrackPreview preview(TrackPreviewSettings{}, kDt);
-    std::vector<CueingReference> future(live.size());
+    TrackPreviewSettings settings;
+    const double from = std::log(settings.longitudinal_speed_ratio_start);
+    const double to = std::log(settings.longitudinal_speed_ratio_end);
+    const double f_x_share = std::clamp((to - std::abs(std::log(ratio))) / (to - from), 0.0, 1.0);
+    for (const double exponent : {2.0, 0.0}) {
+      settings.lateral_speed_exponent = exponent;
+      TrackPreview preview(settings, kDt);
+      std::vector<CueingReference> future(live.size());
+      double s = 0.0, t = 0.0;
+      drive(preview, oval, s, t, 2.0 * oval.length());
+      const double speed = 30.0 * ratio;
+      drive(preview, oval, s, t, 2.0 * oval.length() + 150.0, speed);
+      preview.predict(future, live);
+      const double s_now = s - speed * kDt;
+      const double scale = std::pow(ratio, exponent * (1.0 - f_x_share));
+      double least_share = 1.0, most_share = 0.0, worst_f_y = 0.0;
+      for (std::size_t k = 0; k < future.size(); ++k) {
+        const CueingReference truth =
+            oval.reference(s_now + speed * static_cast<double>(k + 1) * kDt, 0.0);
+        worst_f_y = std::max(
+            worst_f_y, std::abs(future[k].specific_force.y() - scale * truth.specific_force.y()));
+        // The memory's share of f_x: f_x = share truth + (1 - share) 5.
+        const double share =
+            (future[k].specific_force.x() - 5.0) / (truth.specific_force.x() - 5.0);
+        least_share = std::min(least_share, share);
+        most_share = std::max(most_share, share);
+      }
+      EXPECT_LT(worst_f_y, 0.03 * scale) << ratio << " " << exponent;
+      if (exponent == 0.0) continue;  // the f_x share is the same
+      EXPECT_NEAR(least_share, f_x_share, 0.02) << ratio;
+      EXPECT_NEAR(most_share, f_x_share, 0.02) << ratio;
+    }
+  }
+}
+
+TEST(TrackPreview, TheRememberedForceIsItsMeanOverTheSmoothingWindow) {
+  // A kerb on the oval: a Gaussian bump of sigma = 1 m in f_y and in the yaw rate at one place.
+  // From lap 3 the predicted f_y there is the bump's mean over +- h = 30 m/s x
+  // force_smoothing_time around it, analytically A sigma sqrt(pi / 2) erf(h / (sigma sqrt 2)) / h;
+  // the yaw rate (not a force) keeps its full height, and so does f_y without the smoothing.
+  const Oval oval;
+  const double bump_at = 500.0, sigma = 1.0, f_y_bump = 4.0, yaw_bump = 0.3;
+  const auto bump = [&](double s) {
+    const double d = std::remainder(s - bump_at, oval.length());
+    return std::exp(-d * d / (2.0 * sigma * sigma));
+  };
+  const auto bumpy = [&](double s, double t) {
+    CueingReference r = oval.reference(s, t);
+    r.specific_force.y() += f_y_bump * bump(s);
+    r.angular_velocity.z() += yaw_bump * bump(s);
+    return r;
+  };
+  for (const double smoothing : {0.06, 0.0}) {
+    TrackPreviewSettings settings = memory_only();
+    settings.force_smoothing_time = smoothing;
+    TrackPreview preview(settings, kDt);
+    std::vector<CueingReference> future(100);
     double s = 0.0, t = 0.0;
-    drive(preview, oval, s, t, 2.0 * oval.length());
-    const double speed = 30.0 * ratio;
-    drive(preview, oval, s, t, 2.0 * oval.length() + 150.0, speed);
-    preview.predict(future, live);
-    const double s_now = s - speed * kDt;
-    double least_share = 1.0, most_share = 0.0, worst_f_y = 0.0;
+    while (s < 2.0 * oval.length() + bump_at - 20.0) {
+      preview.observe(oval.at(s), bumpy(s, t));
+      s += 30.0 * kDt;
+      t += kDt;
+    }
+    preview.predict(future);
+    const double s_now = s - 30.0 * kDt;
+    double f_y_peak = 0.0, yaw_peak = 0.0;
     for (std::size_t k = 0; k < future.size(); ++k) {
-      const CueingReference truth =
-          oval.reference(s_now + speed * static_cast<double>(k + 1) * kDt, 0.0);
-      worst_f_y =
-          std::max(worst_f_y, std::abs(future[k].specific_force.y() - truth.specific_force.y()));
-      // The memory's share of f_x: f_x = share truth + (1 - share) 5.
-      const double share = (future[k].specific_force.x() - 5.0) / (truth.specific_force.x() - 5.0);
-      least_share = std::min(least_share, share);
-      most_share = std::max(most_share, share);
+      const CueingReference base =
+          oval.reference(s_now + 30.0 * static_cast<double>(k + 1) * kDt, 0.0);
+      f_y_peak = std::max(f_y_peak, future[k].specific_force.y() - base.specific_force.y());
+      yaw_peak = std::max(yaw_peak, future[k].angular_velocity.z() - base.angular_velocity.z());
     }
-    EXPECT_LT(worst_f_y, 0.03) << ratio;
-    if (ratio == 1.0) {
-      EXPECT_GT(least_share, 0.99);
-    } else if (ratio > 1.4 || ratio < 0.75) {
-      EXPECT_LT(most_share, 0.01) << ratio;
-    } else {
-      EXPECT_GT(least_share, 0.37) << ratio;
-      EXPECT_LT(most_share, 0.57) << ratio;
-    }
+    const double h = 30.0 * smoothing;
+    const double mean = h > 0.0 ? f_y_bump * sigma * std::sqrt(kPi / 2.0) *
+                                      std::erf(h / (sigma * std::sqrt(2.0))) / h
+                                : f_y_bump;
+    EXPECT_NEAR(f_y_peak, mean, 0.05 * f_y_bump) << smoothing;
+    EXPECT_NEAR(yaw_peak, yaw_bump, 0.03 * yaw_bump) << smoothing;
   }
 }
 
@@ -479,6 +532,14 @@ TEST(TrackPreview, InvalidSettingsNameTheirKey) {
   s = {};
   s.speed_profile_braking = -0.1;
   EXPECT_NE(message(s).find("speed_profile_braking"), std::string::npos);
+  s = {};
+  s.force_smoothing_time = -0.01;
+  EXPECT_NE(message(s).find("force_smoothing_time"), std::string::npos);
+  s.force_smoothing_time = std::nan("");
+  EXPECT_NE(message(s).find("force_smoothing_time"), std::string::npos);
+  s = {};
+  s.lateral_speed_exponent = 5.0;
+  EXPECT_NE(message(s).find("lateral_speed_exponent"), std::string::npos);
   s = {};
   s.yaw_memory_weight = 1.5;
   EXPECT_NE(message(s).find("yaw_memory_weight"), std::string::npos);

@@ -60,6 +60,12 @@ struct TrackPreviewSettings {
   /// Share of the memory's hardest braking the speed profile of a faster lap brakes with
   /// (0: no profile, a faster lap's f_x is the live guess as a slower one's).
   double speed_profile_braking = 0.9;
+  /// s at this lap's pace: the remembered specific force is the mean over +- this of the memory
+  /// around each predicted point (a kerb or a bump recurs at the same place, not to the 10 ms).
+  double force_smoothing_time = 0.06;
+  /// Off the remembered speed (as far as f_x leaves the memory) the remembered f_y scales with
+  /// (current / remembered speed)^this: the same corner at another speed (v^2 times curvature).
+  double lateral_speed_exponent = 2.0;
   double fallback_decay_time = 0.5;  ///< s: the live guess, the reference decaying to zero
 };
 /// Throws std::invalid_argument naming the [mpc.track_preview] key of an invalid setting.
@@ -121,10 +127,25 @@ class TrackPreview {
     double speed = 0.0;     ///< m/s remembered there
     double envelope = 0.0;  ///< m/s: the fastest from which the braking points ahead are met
   };
+  // The remembered specific force's mean over a window sliding along the memory with the
+  // prediction (force_smoothing_time): a point enters and leaves it at most once per predict().
+  struct ForceWindow {
+    std::size_t first = 0;  ///< the points first .. end (exclusive) are in it
+    std::size_t end = 0;
+    double first_at = 0.0;  ///< m along the memory from the vehicle to point first
+    double end_at = 0.0;    ///< m to point end
+    std::size_t points = 0;
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+  };
+  // Moves the window to the points within `half` metres of `centre` (m from the vehicle).
+  void slide(ForceWindow& window, double centre, double half) const noexcept;
   // Fills ahead_ for `reach` metres from the vehicle; returns how many points.
   [[nodiscard]] std::size_t plan_profile(double reach) const noexcept;
   [[nodiscard]] std::size_t next(std::size_t i) const noexcept {
     return i + 1 < count_ ? i + 1 : 0;
+  }
+  [[nodiscard]] std::size_t previous(std::size_t i) const noexcept {
+    return i > 0 ? i - 1 : count_ - 1;
   }
 
   TrackPreviewSettings settings_;
