@@ -297,6 +297,11 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "on the corpus) or \"decay\""});
   b.push_back({"mpc", "decay_time", &m.decay_time, "time constant of the \"decay\" prediction, s",
                R{.min = 0.0, .max = 100.0, .min_open = true, .warn_min = 0.02, .unit = "s"}});
+  b.push_back({"mpc", "oracle_foresight", &m.oracle_foresight,
+               "\"oracle\" prediction: seconds ahead it knows the true future, beyond which "
+               "that decays with decay_time (0 = \"decay\"; at least the horizon = the whole "
+               "true future)",
+               R{.min = 0.0, .max = 100.0, .unit = "s"}});
   b.push_back({"mpc", "transient_time", &m.transient_time,
                "\"vehicle\" prediction: decay time of the side-slip transients v_y', beta', s",
                R{.min = 0.0, .max = 100.0, .unit = "s"}});

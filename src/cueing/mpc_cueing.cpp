@@ -300,6 +300,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
                                 p.workspace + "\")");
   layout_ = mpc_stage_layout(p, sample_time);
   if (!(p.decay_time > 0.0)) throw std::invalid_argument("mpc: decay_time must be positive");
+  if (!(p.oracle_foresight >= 0.0))
+    throw std::invalid_argument("mpc: oracle_foresight must be non-negative");
   if (p.live_guess != "linear" && p.live_guess != "decay")
     throw std::invalid_argument("[mpc] live_guess must be \"linear\" or \"decay\" (got \"" +
                                 p.live_guess + "\")");
@@ -360,6 +362,8 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
   for (int k = 0; k <= horizon; ++k)
     decay_factor_[static_cast<std::size_t>(k)] =
         std::exp(-static_cast<double>(k) * sample_time / p.decay_time);
+  oracle_known_ = static_cast<std::size_t>(
+      std::min(static_cast<double>(horizon), std::floor(p.oracle_foresight / sample_time + 1e-9)));
   // The distinct stage lengths (non-uniform only): one discretisation and cost each.
   std::vector<int> distinct;
   if (!uniform) {
@@ -561,6 +565,13 @@ void MpcCueing::predict_reference(const CueingReference& now) noexcept {
         reference_[k] = reference_[0] * decay_factor_[k];
         break;
       case ReferencePrediction::kOracle:
+        // Known as far as oracle_foresight; beyond, the last known reference decays (the decay
+        // factors compose: from the foresight 0, this is kDecay exactly).
+        if (k > oracle_known_) {
+          reference_[k] = reference_[oracle_known_] * decay_factor_[k - oracle_known_];
+          break;
+        }
+        [[fallthrough]];
       case ReferencePrediction::kVehicle:
       case ReferencePrediction::kTrack:
       case ReferencePrediction::kLinear:

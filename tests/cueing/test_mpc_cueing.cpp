@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <memory>
 #include <random>
+#include <span>
+#include <vector>
 
 #include "mpcue/cueing/motion_cueing_chain.hpp"
 #include "mpcue/evaluation/kinematics.hpp"
@@ -395,6 +397,51 @@ TEST(MpcCueing, MoveBlockingCuesLikeThePlanOfEveryPeriod) {
   }
   EXPECT_GT(size, 0.1);
   EXPECT_LT(diff, 0.1 * size);
+}
+
+TEST(MpcCueing, AnOracleWithoutForesightIsTheDecayGuessAndWithTheHorizonTheOracle) {
+  // oracle_foresight limits what the oracle knows of the future; beyond, the last known
+  // reference decays with decay_time. So with 0 s it must plan exactly as `decay`, with the
+  // whole horizon (3 s, the default list) exactly as the unlimited oracle, and with 0.5 s like
+  // neither. The future is a lateral pulse and a yaw pulse that `decay` cannot see coming.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  std::vector<CueingReference> refs(700);
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    refs[k].t = static_cast<double>(k) * kDt;
+    refs[k].specific_force = {0.0, k > 200 && k < 400 ? 2.0 : 0.0, 0.0};
+    refs[k].angular_velocity = {0.0, 0.0, k > 250 && k < 300 ? 0.2 : 0.0};
+  }
+  const auto run = [&](ReferencePrediction prediction, double foresight) {
+    MpcParameters p;
+    p.prediction = prediction;
+    p.oracle_foresight = foresight;
+    MpcCueing mpc(p, limits, kDt);
+    std::vector<PlatformCommand> out;
+    for (std::size_t k = 0; k + 1 < refs.size(); ++k) {
+      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1));
+      out.push_back(mpc.step(refs[k]));
+    }
+    return out;
+  };
+  const auto largest_difference = [](const std::vector<PlatformCommand>& a,
+                                     const std::vector<PlatformCommand>& b) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      for (int i = 0; i < kAxes; ++i)
+        d = std::max(d, std::abs(a[k].axes[i].position - b[k].axes[i].position));
+    return d;
+  };
+  const auto decay = run(ReferencePrediction::kDecay, 100.0);
+  const auto oracle = run(ReferencePrediction::kOracle, 100.0);
+  EXPECT_EQ(largest_difference(run(ReferencePrediction::kOracle, 0.0), decay), 0.0);
+  EXPECT_EQ(largest_difference(run(ReferencePrediction::kOracle, 3.0), oracle), 0.0);
+  const auto half_second = run(ReferencePrediction::kOracle, 0.5);
+  EXPECT_GT(largest_difference(decay, oracle), 0.01);  // m or rad: the preview matters here
+  EXPECT_GT(largest_difference(half_second, decay), 1e-3);
+  EXPECT_GT(largest_difference(half_second, oracle), 1e-3);
+  MpcParameters p;
+  p.oracle_foresight = -0.1;
+  EXPECT_THROW(MpcCueing(p, limits, kDt), std::invalid_argument);
 }
 
 TEST(MpcCueing, RejectsInvalidParameters) {

@@ -83,7 +83,10 @@ struct MpcParameters {
   /// kTrack's guess where the memory has nothing: "linear" (LinearGuess, chosen on the corpus:
   /// docs/mpc.md, "The linear guess") or "decay" (the reference decaying with decay_time).
   std::string live_guess = "linear";
-  double decay_time = 0.5;      ///< s, for kDecay
+  double decay_time = 0.5;  ///< s, for kDecay
+  /// s of the horizon kOracle knows; beyond, the last known reference decays with decay_time
+  /// (0: exactly kDecay; at least the horizon: the whole true future). How much foresight buys.
+  double oracle_foresight = 100.0;
   double transient_time = 0.3;  ///< s, decay of v_y' and beta' for kVehicle
   /// The lap memory of kTrack ([mpc.track_preview]); its live guess is `live_guess`.
   TrackPreviewSettings track_preview;
@@ -275,6 +278,7 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   /// horizon (fallback plans); exp(-k T / decay_time) for k = 0..horizon.
   std::vector<int> window_first_, window_last_, stage_of_period_;
   std::vector<double> stage_weight_, decay_factor_;
+  std::size_t oracle_known_ = 0;  // periods of the horizon kOracle knows (oracle_foresight)
   bool uniform_ = true;  ///< all stages of block_periods (the warm start is shifted by a stage)
   /// Leg constraints (a hexapod with workspace = "legs"): the legs, the Cartesian room the
   /// boxes are cut from, each stage's linearisation (k = 0..stages), and
