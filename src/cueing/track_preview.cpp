@@ -27,6 +27,10 @@ constexpr double kMinProfileBraking = 2.0;   // m/s^2: a memory that never brake
 constexpr double kMaxCalibratedRate = 60.0;  // m/s^2: faster speed changes are glitches
 constexpr double kNoLimit = 1000.0;          // m/s: an envelope no braking point bounds
 constexpr double kMaxReferencePerAcceleration = 10.0;  // the longitudinal gain's range
+// Beyond any vehicle's specific force (m/s^2) or rotation rate (rad/s): a hostile reference is
+// clamped to it, so that the memory's sums and differences (the smoothing window, the offset
+// from the memory) stay finite.
+constexpr double kMaxChannel = 1e6;
 
 // The acceleration that takes speed v0 to v1 over ds metres: (v1^2 - v0^2) / (2 ds).
 double acceleration_over(double v0, double v1, double ds) noexcept {
@@ -202,7 +206,7 @@ void TrackPreview::observe(const Eigen::Vector2d& position,
                            const CueingReference& reference) noexcept {
   t_ = reference.t;
   paused_ = reference.paused;
-  now_ = finite_channels(reference);
+  now_ = finite_channels(reference).cwiseMax(-kMaxChannel).cwiseMin(kMaxChannel);
   double target = 0.0, longitudinal_target = 0.0;
   if (position.allFinite()) {
     double step = 0.0;

@@ -491,6 +491,19 @@ TEST(TrackPreview, HostilePositionsAndReferencesGiveFinitePredictions) {
   }
   EXPECT_TRUE(braked.has_lap());
   EXPECT_EQ(braked.memories_dropped(), 0U);
+  // A memory of forces near the largest double: the smoothing window's running sum must not
+  // overflow.
+  TrackPreview huge(TrackPreviewSettings{}, kDt);
+  s = 0.0;
+  for (int n = 0; s < 2.5 * oval.length(); ++n) {
+    CueingReference r = oval.reference(s, n * kDt);
+    r.specific_force = Eigen::Vector3d::Constant(n % 2 == 0 ? 1e308 : -1e308);
+    huge.observe(oval.at(s), r);
+    huge.predict(future);
+    for (const CueingReference& f : future) ASSERT_TRUE(f.specific_force.allFinite()) << n;
+    s += 30.0 * kDt;
+  }
+  EXPECT_EQ(huge.state(), TrackPreviewState::kPreviewing);
 }
 
 TEST(TrackPreview, ObserveAndPredictAllocateNothing) {
