@@ -364,8 +364,7 @@ std::size_t TrackPreview::plan_profile(double reach) const noexcept {
   return n;
 }
 
-void TrackPreview::slide(ForceWindow& window, double centre, double half) const noexcept {
-  ForceWindow& w = window;
+void TrackPreview::slide(ForceWindow& w, double centre, double half) const noexcept {
   const auto force = [this](std::size_t j) -> Eigen::Vector3d {
     return memory_[j].reference.head<3>();
   };

@@ -138,7 +138,7 @@ class TrackPreview {
     Eigen::Vector3d sum = Eigen::Vector3d::Zero();
   };
   // Moves the window to the points within `half` metres of `centre` (m from the vehicle).
-  void slide(ForceWindow& window, double centre, double half) const noexcept;
+  void slide(ForceWindow& w, double centre, double half) const noexcept;
   // Fills ahead_ for `reach` metres from the vehicle; returns how many points.
   [[nodiscard]] std::size_t plan_profile(double reach) const noexcept;
   [[nodiscard]] std::size_t next(std::size_t i) const noexcept {
