@@ -1,12 +1,15 @@
 #include "mpcue/evaluation/achievable_bound.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 #include <string>
 
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/evaluation/metrics.hpp"
+#include "mpcue/evaluation/run_metrics.hpp"
 
 namespace mpcue {
 namespace {
@@ -45,6 +48,8 @@ void validate(const BoundSettings& s) {
     throw std::invalid_argument("bound: mpc max_tilt_rate must be positive");
   if (!(s.regularisation > 0.0) || !(s.tolerance > 0.0) || s.max_iterations < 1)
     throw std::invalid_argument("bound: regularisation, tolerance and max_iterations must be > 0");
+  if (!(s.loosest_tolerance >= s.tolerance) || !std::isfinite(s.loosest_tolerance))
+    throw std::invalid_argument("bound: loosest_tolerance must be at least tolerance");
 }
 
 void validate_target(std::span<const double> target) {
@@ -125,20 +130,34 @@ ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
 ChannelBound channel_bound(int channel, std::span<const double> target, const BoundSettings& s) {
   const ChannelBoundQp qp = channel_bound_qp(channel, target, s);
   const MpcSubsystemModel& m = qp.model;
-  solver::Settings settings;
-  settings.max_iterations = s.max_iterations;
-  settings.tol_primal = settings.tol_dual = s.tolerance;
-  settings.tol_comp = 0.1 * s.tolerance;
-  settings.warm_start = false;
-  solver::RiccatiQpSolver solver(qp.data, qp.horizon, settings);
-  solver::Solution solution = solver::make_solution(qp.data, qp.horizon);
   ChannelBound out;
-  out.status = solver.solve(Eigen::VectorXd::Zero(m.states()), qp.stage, solution);
-  out.iterations = solver.info().iterations;
-  if (out.status != solver::Status::kSolved)
-    throw std::runtime_error(std::string("bound: the whole-drive QP of channel ") +
-                             std::to_string(channel) + " was not solved (" +
-                             solver::to_string(out.status) + ")");
+  solver::Solution solution = solver::make_solution(qp.data, qp.horizon);
+  // A long drive's QP can stall short of 1e-9 at double precision's accuracy limit (measured: a
+  // three-lap dirt-1 log, 10^4 stages, whose f_z starts with a -71 m/s^2 glitch, ends with a
+  // dual residual of 1.4e-5): solved again, each time 100x looser, up to loosest_tolerance.
+  for (double tolerance = s.tolerance;; tolerance *= 100.0) {
+    solver::Settings settings;
+    settings.max_iterations = s.max_iterations;
+    settings.tol_primal = settings.tol_dual = tolerance;
+    settings.tol_comp = 0.1 * tolerance;
+    settings.warm_start = false;
+    solver::RiccatiQpSolver solver(qp.data, qp.horizon, settings);
+    out.status = solver.solve(Eigen::VectorXd::Zero(m.states()), qp.stage, solution);
+    out.iterations = solver.info().iterations;
+    out.tolerance = tolerance;
+    if (out.status == solver::Status::kSolved) break;
+    if (tolerance * 100.0 > s.loosest_tolerance * (1.0 + 1e-9)) {
+      const solver::Info& info = solver.info();
+      char what[240];
+      std::snprintf(what, sizeof what,
+                    "bound: the whole-drive QP of %s was not solved (%s at tolerance %g after %d "
+                    "iterations; residuals primal %.2g, dual %.2g, complementarity %.2g)",
+                    kChannelNames[static_cast<std::size_t>(channel)],
+                    std::string(solver::to_string(out.status)).c_str(), tolerance, info.iterations,
+                    info.res_primal, info.res_dual, info.res_comp);
+      throw std::runtime_error(what);
+    }
+  }
   out.trajectory.assign(target.size(), PlatformCommand{});
   for (std::size_t k = 0; k < target.size(); ++k) {
     const auto x = solution.x[k];
@@ -153,6 +172,13 @@ ChannelBound channel_bound(int channel, std::span<const double> target, const Bo
   out.bound_rmse = linear_model_rmse(channel, out.trajectory, target, s);
   out.nothing_rmse = rms(target);
   return out;
+}
+
+double AchievableBound::tolerance_met() const noexcept {
+  double loosest = 0.0;
+  for (const auto& target : channels)
+    for (const ChannelBound& c : target) loosest = std::max(loosest, c.tolerance);
+  return loosest;
 }
 
 std::vector<double> linear_model_errors(int channel, std::span<const PlatformCommand> motion,

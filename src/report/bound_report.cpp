@@ -54,6 +54,7 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
   j["max_tilt_rate_rad_s"] = s.mpc.max_tilt_rate;
   j["vestibular_model"] = s.vestibular.name;
   j["regularisation"] = s.regularisation;
+  j["tolerance"] = b.bound.tolerance_met();
   j["solve_time_s"] = b.bound.solve_seconds;
   j["jointly_reachable"] = false;
   j["not_jointly_reachable"] =

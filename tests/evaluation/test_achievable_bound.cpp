@@ -122,6 +122,37 @@ TEST(AchievableBound, EveryChannelMatchesOctaveActiveSetOnAShortDrive) {
   fs::remove_all(dir);
 }
 
+// Asked for more accuracy than double precision gives, each channel's QP stalls (the dual
+// residual a long drive reached, 1.4e-5, is the same limit at 10^4 stages); the bound is then
+// solved again 100x looser, says the tolerance it met, and is the optimum the default
+// tolerance finds (checked against Octave above). With no room to loosen, it fails naming the
+// channel and the residuals reached.
+TEST(AchievableBound, AStalledSolveIsRetriedLooserAndSaysTheToleranceItMet) {
+  BoundSettings strict = settings();
+  strict.tolerance = 1e-16;
+  for (int c = 0; c < kBoundChannels; ++c) {
+    const std::vector<double> y = target(c, 300);
+    const ChannelBound b = channel_bound(c, y, strict);
+    const ChannelBound reference = channel_bound(c, y, settings());
+    EXPECT_GT(b.tolerance, strict.tolerance) << "channel " << c;
+    EXPECT_LE(b.tolerance, strict.loosest_tolerance) << "channel " << c;
+    EXPECT_NEAR(b.bound_rmse, reference.bound_rmse, 1e-6 * reference.bound_rmse) << "channel " << c;
+  }
+  BoundSettings no_room = strict;
+  no_room.loosest_tolerance = no_room.tolerance;
+  try {
+    (void)channel_bound(1, target(1, 300), no_room);
+    ADD_FAILURE() << "a stalled solve with no room to loosen must fail";
+  } catch (const std::runtime_error& e) {
+    const std::string what = e.what();
+    EXPECT_NE(what.find("f_y"), std::string::npos) << what;
+    EXPECT_NE(what.find("residuals primal"), std::string::npos) << what;
+  }
+  BoundSettings inverted = settings();
+  inverted.loosest_tolerance = 0.1 * inverted.tolerance;
+  EXPECT_THROW((void)channel_bound(0, target(0, 50), inverted), std::invalid_argument);
+}
+
 TEST(AchievableBound, TheOptimumStaysInsideTheLimitsTheMpcRespects) {
   const BoundSettings s = settings();
   const PlatformLimits limits = platform_preset("generic-mid");

@@ -57,6 +57,10 @@ struct BoundSettings {
   double regularisation = 1e-6;
   /// Interior-point tolerances (primal, dual; complementarity a tenth of it).
   double tolerance = 1e-9;
+  /// Where a channel's QP stalls short of `tolerance` at double precision's accuracy limit (a
+  /// long drive with a glitch of tens of m/s^2), it is solved again at 100x the tolerance, and
+  /// again, up to this; looser, the bound fails naming the channel and the residuals reached.
+  double loosest_tolerance = 1e-5;
   int max_iterations = 200;
 };
 
@@ -77,6 +81,7 @@ struct ChannelBound {
   double nothing_rmse = 0.0;  ///< the platform at rest: the target's RMS
   solver::Status status = solver::Status::kSolved;
   int iterations = 0;
+  double tolerance = 0.0;  ///< the tolerance it was solved to (BoundSettings::tolerance or looser)
   /// The optimum's platform motion, per tick: the subsystem's axes set, the others at rest.
   std::vector<PlatformCommand> trajectory;
 };
@@ -122,6 +127,9 @@ struct AchievableBound {
   /// kinematics of the pose); nullopt for a Cartesian platform.
   std::array<std::optional<std::size_t>, kBoundTargets> joint_ticks_outside_legs{};
   double solve_seconds = 0.0;  ///< wall time of all the QPs
+  /// The loosest tolerance any channel was solved to (BoundSettings::tolerance unless one
+  /// stalled short of it).
+  [[nodiscard]] double tolerance_met() const noexcept;
 };
 
 /// One channel and target of a run against its bound.
