@@ -265,6 +265,7 @@ int run_command(const RunOptions& o) {
 
 struct BoundOptions {
   std::string scenario, input, preprocess, platform = "generic-mid", config, out;
+  bool tilt_trade_off = false;
   bool quiet = false;
 };
 
@@ -288,8 +289,14 @@ int bound_command(const BoundOptions& o) {
   std::optional<RunProgress> progress;
   if (show_progress) progress = progress_line(label, config.sample_time, start);
   const RunResult run = run_offline(drive, settings, progress ? &*progress : nullptr);
-  const RunBound bound =
-      run_bound(run, show_progress ? bound_progress_line(label, start) : BoundProgress{});
+  // The tilt trade-off (docs/bound.md) only when asked: its 16 QPs more than double the time.
+  BoundSettings bound_settings_asked = bound_settings(run.settings);
+  if (o.tilt_trade_off)
+    bound_settings_asked.trade_off_weights.assign(kTiltTradeOffWeights.begin(),
+                                                  kTiltTradeOffWeights.end());
+  const RunBound bound = run_bound(
+      run, achievable_bound(bound_targets(run), bound_settings_asked, run.settings.hexapod,
+                            show_progress ? bound_progress_line(label, start) : BoundProgress{}));
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::filesystem::path path = std::filesystem::path(o.out) / "bound.json";
@@ -385,6 +392,9 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   bound_cmd->add_option("--config", bound.config, "TOML configuration")->check(CLI::ExistingFile);
   bound_cmd->add_option("--out", bound.out, "also write bound.json into this directory");
+  bound_cmd->add_flag("--tilt-trade-off", bound.tilt_trade_off,
+                      "also trace f_x's and f_y's tracking against the omega_y and omega_x "
+                      "fidelity their tilt costs (bound.json \"tilt_trade_off\", docs/bound.md)");
   bound_cmd->add_flag("--quiet,-q", bound.quiet, "print nothing but errors");
 
   CLI::App* scenarios_cmd = app.add_subcommand("scenarios", "List the built-in driving scenarios.");

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 #include "mpcue/evaluation/kinematics.hpp"
 #include "mpcue/evaluation/metrics.hpp"
@@ -88,24 +89,32 @@ std::string_view to_string(BoundTarget target) noexcept {
   return target == BoundTarget::kTracking ? "tracking" : "fidelity";
 }
 
-ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
-                                const BoundSettings& s) {
-  validate(s);
-  validate_target(target);
-  if (target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
-  const ChannelModel cm = channel_model(channel);
+namespace {
+
+// One output of a bound's cost: weight (C x - y)^2 per tick.
+struct TrackedOutput {
+  Eigen::RowVectorXd C;
+  std::span<const double> target;
+  double weight = 1.0;
+};
+
+// The whole-drive QP of one subsystem tracking the given outputs (the channel bound: one; the
+// tilt trade-off: a force and a rate).
+ChannelBoundQp tracking_qp(MpcSubsystemModel model, std::span<const TrackedOutput> outputs,
+                           const BoundSettings& s) {
   ChannelBoundQp qp;
-  qp.model = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
+  qp.model = std::move(model);
   const MpcSubsystemModel& m = qp.model;
-  const Eigen::RowVectorXd& C = cm.force ? m.perceived_force : m.perceived_rate;
   const int n = m.states(), nu = m.inputs();
-  qp.horizon = static_cast<int>(target.size()) - 1;
+  const std::size_t ticks = outputs.front().target.size();
+  qp.horizon = static_cast<int>(ticks) - 1;
   solver::LqProblemData& d = qp.data;
   d.A = m.Ad;
   d.B = m.Bd;
   d.c = Eigen::VectorXd::Zero(n);
-  // 1/2 (C x - y)^2 per tick, the constant dropped: Q = C'C, q = -y C'.
-  d.Q = C.transpose() * C + s.regularisation * Eigen::MatrixXd::Identity(n, n);
+  // Sum of w/2 (C x - y)^2 per tick, the constant dropped: Q = sum w C'C, q = -sum w y C'.
+  d.Q = s.regularisation * Eigen::MatrixXd::Identity(n, n);
+  for (const TrackedOutput& o : outputs) d.Q += o.weight * o.C.transpose() * o.C;
   d.S = Eigen::MatrixXd::Zero(n, nu);
   d.R = s.regularisation * Eigen::MatrixXd::Identity(nu, nu);
   d.P = d.Q;
@@ -116,7 +125,9 @@ ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
   qp.stage = solver::make_stage_data(d, qp.horizon);
   for (int k = 0; k <= qp.horizon; ++k) {
     const auto i = static_cast<std::size_t>(k);
-    qp.stage.state_linear_term(i) = -target[i] * C.transpose();
+    auto q = qp.stage.state_linear_term(i);
+    q.setZero();
+    for (const TrackedOutput& o : outputs) q -= o.weight * o.target[i] * o.C.transpose();
     qp.stage.lbx[i] = bounds.lbx;
     qp.stage.ubx[i] = bounds.ubx;
     if (k < qp.horizon) {
@@ -127,10 +138,17 @@ ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
   return qp;
 }
 
-ChannelBound channel_bound(int channel, std::span<const double> target, const BoundSettings& s) {
-  const ChannelBoundQp qp = channel_bound_qp(channel, target, s);
+struct SolvedMotion {
+  std::vector<PlatformCommand> trajectory;
+  solver::Status status = solver::Status::kSolved;
+  int iterations = 0;
+  double tolerance = 0.0;
+};
+
+// Solves a bound's QP from rest; the optimum as platform motion (the subsystem's axes).
+SolvedMotion solve_motion(const ChannelBoundQp& qp, const BoundSettings& s, const char* what) {
   const MpcSubsystemModel& m = qp.model;
-  ChannelBound out;
+  SolvedMotion out;
   solver::Solution solution = solver::make_solution(qp.data, qp.horizon);
   // A long drive's QP can stall short of 1e-9 at double precision's accuracy limit (measured: a
   // three-lap dirt-1 log, 10^4 stages, whose f_z starts with a -71 m/s^2 glitch, ends with a
@@ -148,18 +166,17 @@ ChannelBound channel_bound(int channel, std::span<const double> target, const Bo
     if (out.status == solver::Status::kSolved) break;
     if (tolerance * 100.0 > s.loosest_tolerance * (1.0 + 1e-9)) {
       const solver::Info& info = solver.info();
-      char what[240];
-      std::snprintf(what, sizeof what,
+      char message[240];
+      std::snprintf(message, sizeof message,
                     "bound: the whole-drive QP of %s was not solved (%s at tolerance %g after %d "
                     "iterations; residuals primal %.2g, dual %.2g, complementarity %.2g)",
-                    kChannelNames[static_cast<std::size_t>(channel)],
-                    std::string(solver::to_string(out.status)).c_str(), tolerance, info.iterations,
-                    info.res_primal, info.res_dual, info.res_comp);
-      throw std::runtime_error(what);
+                    what, std::string(solver::to_string(out.status)).c_str(), tolerance,
+                    info.iterations, info.res_primal, info.res_dual, info.res_comp);
+      throw std::runtime_error(message);
     }
   }
-  out.trajectory.assign(target.size(), PlatformCommand{});
-  for (std::size_t k = 0; k < target.size(); ++k) {
+  out.trajectory.assign(static_cast<std::size_t>(qp.horizon) + 1, PlatformCommand{});
+  for (std::size_t k = 0; k < out.trajectory.size(); ++k) {
     const auto x = solution.x[k];
     PlatformCommand& c = out.trajectory[k];
     const bool has_input = k < solution.u.size();
@@ -169,9 +186,88 @@ ChannelBound channel_bound(int channel, std::span<const double> target, const Bo
     if (m.angle >= 0)
       c[m.angular_axis] = {x(m.angle), x(m.rate), has_input ? solution.u[k](m.angular_input) : 0.0};
   }
+  return out;
+}
+
+const Eigen::RowVectorXd& output_row(const MpcSubsystemModel& m, const ChannelModel& cm) {
+  return cm.force ? m.perceived_force : m.perceived_rate;
+}
+
+}  // namespace
+
+ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
+                                const BoundSettings& s) {
+  validate(s);
+  validate_target(target);
+  if (target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
+  const ChannelModel cm = channel_model(channel);
+  MpcSubsystemModel model = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
+  const TrackedOutput output{.C = output_row(model, cm), .target = target};
+  return tracking_qp(std::move(model), std::span(&output, 1), s);
+}
+
+ChannelBound channel_bound(int channel, std::span<const double> target, const BoundSettings& s) {
+  const ChannelBoundQp qp = channel_bound_qp(channel, target, s);
+  SolvedMotion solved = solve_motion(qp, s, kChannelNames[static_cast<std::size_t>(channel)]);
+  ChannelBound out;
+  out.status = solved.status;
+  out.iterations = solved.iterations;
+  out.tolerance = solved.tolerance;
+  out.trajectory = std::move(solved.trajectory);
   out.bound_rmse = linear_model_rmse(channel, out.trajectory, target, s);
   out.nothing_rmse = rms(target);
   return out;
+}
+
+int tilt_rate_channel(int force_channel) {
+  if (force_channel == 0) return 4;
+  if (force_channel == 1) return 3;
+  throw std::invalid_argument(
+      "bound: the tilt trade-off's force channel is 0 (f_x) or 1 (f_y), not " +
+      std::to_string(force_channel));
+}
+
+std::vector<TiltTradeOffPoint> tilt_trade_off(int force_channel,
+                                              std::span<const double> force_target,
+                                              std::span<const double> rate_target,
+                                              std::span<const double> weights,
+                                              const BoundSettings& s) {
+  const int rate_channel = tilt_rate_channel(force_channel);
+  validate(s);
+  validate_target(force_target);
+  validate_target(rate_target);
+  if (force_target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
+  if (rate_target.size() != force_target.size())
+    throw std::invalid_argument("bound: the tilt trade-off's targets differ in length");
+  for (double w : weights)
+    if (!(w >= 0.0) || !std::isfinite(w))
+      throw std::invalid_argument("bound: a tilt trade-off weight must be finite and >= 0");
+  // Each error normalised by its target's RMS, so that lambda is a pure number: lambda = 1
+  // weighs a rate error of the rate's RMS as a force error of the force's RMS.
+  const double force_scale = std::max(rms(force_target), 1e-12);
+  const double rate_scale = std::max(rms(rate_target), 1e-12);
+  const ChannelModel fm = channel_model(force_channel), rm = channel_model(rate_channel);
+  const MpcSubsystemModel model = make_mpc_subsystem(fm.kind, s.vestibular, s.sample_time);
+  const std::string what = std::string("the tilt trade-off of ") +
+                           kChannelNames[static_cast<std::size_t>(force_channel)];
+  std::vector<TiltTradeOffPoint> front;
+  front.reserve(weights.size());
+  for (double lambda : weights) {
+    const std::array<TrackedOutput, 2> outputs{
+        TrackedOutput{.C = output_row(model, fm),
+                      .target = force_target,
+                      .weight = 1.0 / (force_scale * force_scale)},
+        TrackedOutput{.C = output_row(model, rm),
+                      .target = rate_target,
+                      .weight = lambda / (rate_scale * rate_scale)}};
+    const ChannelBoundQp qp = tracking_qp(model, outputs, s);
+    const SolvedMotion solved = solve_motion(qp, s, what.c_str());
+    front.push_back(
+        {.weight = lambda,
+         .force_rmse = linear_model_rmse(force_channel, solved.trajectory, force_target, s),
+         .rate_rmse = linear_model_rmse(rate_channel, solved.trajectory, rate_target, s)});
+  }
+  return front;
 }
 
 double AchievableBound::tolerance_met() const noexcept {
@@ -230,6 +326,12 @@ AchievableBound achievable_bound(const std::array<PerceivedSeries, kBoundTargets
           c, targets[static_cast<std::size_t>(t)][static_cast<std::size_t>(c)], settings);
       if (progress) progress(++done, total);
     }
+  if (!settings.trade_off_weights.empty())
+    for (int force = 0; force < 2; ++force)
+      out.tilt_trade_off[static_cast<std::size_t>(force)] =
+          tilt_trade_off(force, targets[0][static_cast<std::size_t>(force)],
+                         targets[1][static_cast<std::size_t>(tilt_rate_channel(force))],
+                         settings.trade_off_weights, settings);
   out.solve_seconds =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 

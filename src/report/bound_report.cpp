@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 
 #include <cmath>
+#include <limits>
 
 #include "bound_json.hpp"
 #include "mpcue/report/run_report.hpp"
@@ -37,6 +38,14 @@ nlohmann::ordered_json part_object(const PartGaps& part, double sample_time) {
     j[std::string(to_string(static_cast<BoundTarget>(t)))] = target;
   }
   return j;
+}
+
+// A trade-off point's RMSE as the share of the channel's gap (nothing to its own bound) closed.
+double trade_off_gap(const RunBound& b, int target, int channel, double rmse) {
+  const ChannelBound& c =
+      b.bound.channels[static_cast<std::size_t>(target)][static_cast<std::size_t>(channel)];
+  const double gap = c.nothing_rmse - c.bound_rmse;
+  return gap > 0.0 ? (c.nothing_rmse - rmse) / gap : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace
@@ -91,6 +100,25 @@ nlohmann::ordered_json bound_object(const RunBound& b, bool with_run) {
     j["laps"] = laps;
     if (b.from_second_lap) j["from_second_lap"] = part_object(*b.from_second_lap, s.sample_time);
   }
+  if (!b.bound.tilt_trade_off[0].empty()) {
+    nlohmann::ordered_json fronts;
+    for (int force = 0; force < 2; ++force) {
+      const int rate = tilt_rate_channel(force);
+      nlohmann::ordered_json front = nlohmann::ordered_json::array();
+      for (const TiltTradeOffPoint& p : b.bound.tilt_trade_off[static_cast<std::size_t>(force)]) {
+        const double force_gap = trade_off_gap(b, 0, force, p.force_rmse);
+        const double rate_gap = trade_off_gap(b, 1, rate, p.rate_rmse);
+        front.push_back({{"weight", p.weight},
+                         {"tracking_rmse", number(p.force_rmse)},
+                         {"tracking_gap_closed", number(force_gap)},
+                         {"fidelity_rmse", number(p.rate_rmse)},
+                         {"fidelity_gap_closed", number(rate_gap)}});
+      }
+      fronts[std::string(kChannelNames[static_cast<std::size_t>(force)]) + "_" +
+             kChannelNames[static_cast<std::size_t>(rate)]] = front;
+    }
+    j["tilt_trade_off"] = fronts;
+  }
   if (b.bound.joint_ticks_outside_legs[0])
     j["joint_ticks_outside_legs"] = {{"tracking", *b.bound.joint_ticks_outside_legs[0]},
                                      {"fidelity", *b.bound.joint_ticks_outside_legs[1]}};
@@ -120,6 +148,17 @@ void print_bound_table(std::ostream& os, const RunBound& b, bool with_run) {
             std::isfinite(g.gap_closed) ? fmt::format("{:.3f}", g.gap_closed) : std::string("-"));
       os << "\n";
     }
+  }
+  for (int force = 0; force < 2 && !b.bound.tilt_trade_off[0].empty(); ++force) {
+    const int rate = tilt_rate_channel(force);
+    os << fmt::format("  tilt trade-off, {} tracking against {} fidelity (gap closed):",
+                      kChannelNames[static_cast<std::size_t>(force)],
+                      kChannelNames[static_cast<std::size_t>(rate)]);
+    for (const TiltTradeOffPoint& p : b.bound.tilt_trade_off[static_cast<std::size_t>(force)])
+      os << fmt::format(" {:g}: {:.2f}/{:.2f}", p.weight,
+                        detail::trade_off_gap(b, 0, force, p.force_rmse),
+                        detail::trade_off_gap(b, 1, rate, p.rate_rmse));
+    os << "\n";
   }
   if (with_run && b.from_second_lap) {
     const PartGaps& p = *b.from_second_lap;

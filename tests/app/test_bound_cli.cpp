@@ -62,7 +62,7 @@ TEST(BoundCli, RunWithBoundWritesAndPrintsTheGapClosedOnDoubleS) {
 
 TEST(BoundCli, BoundCommandPrintsATableAndWritesBoundJson) {
   const fs::path out = fresh_dir("mpcue_bound_cli_", "bound");
-  const auto o = run("bound --scenario double-s --out " + out.string());
+  const auto o = run("bound --scenario double-s --tilt-trade-off --out " + out.string());
   ASSERT_EQ(o.exit_code, 0) << o.output;
   EXPECT_NE(o.output.find("tracking"), std::string::npos) << o.output;
   EXPECT_NE(o.output.find("fidelity"), std::string::npos) << o.output;
@@ -73,6 +73,31 @@ TEST(BoundCli, BoundCommandPrintsATableAndWritesBoundJson) {
       EXPECT_LT(bound, nothing) << target << " " << c;
       EXPECT_FALSE(j[target][c].contains("gap_closed"));  // no run measured
     }
+  // The tilt trade-off: from each force's own bound (weight 0) towards its tilt rate's. The
+  // double-s is flat: the vehicle does not roll or pitch, so the rates have no gap (null) and
+  // their fidelity RMSE is the false tilt rate the force's tilt makes, which the weight cuts.
+  for (const char* pair : {"f_x_omega_y", "f_y_omega_x"}) {
+    ASSERT_TRUE(j["tilt_trade_off"].contains(pair)) << j.dump(2);
+    const nlohmann::json& front = j["tilt_trade_off"][pair];
+    ASSERT_GE(front.size(), 2U) << pair;
+    EXPECT_EQ(front.front()["weight"].get<double>(), 0.0) << pair;
+    EXPECT_NEAR(front.front()["tracking_gap_closed"].get<double>(), 1.0, 1e-3) << pair;
+    EXPECT_TRUE(front.front()["fidelity_gap_closed"].is_null()) << pair;
+    EXPECT_LT(front.back()["fidelity_rmse"].get<double>(),
+              0.5 * front.front()["fidelity_rmse"].get<double>())
+        << pair;
+    EXPECT_LT(front.back()["tracking_gap_closed"].get<double>(),
+              front.front()["tracking_gap_closed"].get<double>())
+        << pair;
+  }
+  EXPECT_NE(o.output.find("tilt trade-off, f_y tracking against omega_x fidelity"),
+            std::string::npos)
+      << o.output;
+  // Without the flag, no trade-off (it more than doubles the time).
+  const fs::path plain = fresh_dir("mpcue_bound_cli_", "plain");
+  const auto p = run("bound --scenario double-s --quiet --out " + plain.string());
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_FALSE(read_json(plain / "bound.json").contains("tilt_trade_off"));
 }
 
 TEST(BoundCli, BadInputGetsOneLineNamingTheOptionOrFile) {

@@ -122,14 +122,14 @@ TEST(AchievableBound, EveryChannelMatchesOctaveActiveSetOnAShortDrive) {
   fs::remove_all(dir);
 }
 
-// Asked for more accuracy than double precision gives, each channel's QP stalls (the dual
-// residual a long drive reached, 1.4e-5, is the same limit at 10^4 stages); the bound is then
+// Asked for far more accuracy than double precision gives (1e-20), each channel's QP stalls (the
+// dual residual a long drive reached, 1.4e-5, is the same limit at 10^4 stages); the bound is then
 // solved again 100x looser, says the tolerance it met, and is the optimum the default
 // tolerance finds (checked against Octave above). With no room to loosen, it fails naming the
 // channel and the residuals reached.
 TEST(AchievableBound, AStalledSolveIsRetriedLooserAndSaysTheToleranceItMet) {
   BoundSettings strict = settings();
-  strict.tolerance = 1e-16;
+  strict.tolerance = 1e-20;
   for (int c = 0; c < kBoundChannels; ++c) {
     const std::vector<double> y = target(c, 300);
     const ChannelBound b = channel_bound(c, y, strict);
@@ -151,6 +151,59 @@ TEST(AchievableBound, AStalledSolveIsRetriedLooserAndSaysTheToleranceItMet) {
   BoundSettings inverted = settings();
   inverted.loosest_tolerance = 0.1 * inverted.tolerance;
   EXPECT_THROW((void)channel_bound(0, target(0, 50), inverted), std::invalid_argument);
+}
+
+// The tilt trade-off against the per-channel bounds (each checked against Octave above) and
+// the properties of a weighted-sum front: weight 0 is the force's own bound, a large weight
+// the rate's; neither error falls below its bound; along growing weights the force's error
+// grows and the rate's falls; and each point is the best of all the front's motions for its
+// own weight (each is a feasible motion, and the point minimises that weighted cost).
+TEST(AchievableBound, TheTiltTradeOffRunsFromTheForceBoundToTheRateBound) {
+  const BoundSettings s = settings();
+  constexpr int kTicks = 300;
+  const std::vector<double> weights{0.0, 0.1, 1.0, 10.0, 1e4};
+  for (int force = 0; force < 2; ++force) {
+    const int rate = tilt_rate_channel(force);
+    // The vehicle hardly rotates (a tenth of the demanding target): the force's tilt is what
+    // the rate's error is made of.
+    const std::vector<double> yf = target(force, kTicks);
+    std::vector<double> yr = target(rate, kTicks);
+    for (double& v : yr) v *= 0.1;
+    const double force_bound = channel_bound(force, yf, s).bound_rmse;
+    const double rate_bound = channel_bound(rate, yr, s).bound_rmse;
+    const std::vector<TiltTradeOffPoint> front = tilt_trade_off(force, yf, yr, weights, s);
+    ASSERT_EQ(front.size(), weights.size());
+    EXPECT_NEAR(front.front().force_rmse, force_bound, 1e-4 * force_bound) << force;
+    double nf = 0.0, nr = 0.0;
+    for (std::size_t k = 0; k < yf.size(); ++k) nf += yf[k] * yf[k], nr += yr[k] * yr[k];
+    // Errors compared in units of their target's RMS (the rate's bound is near 0).
+    const double force_rms = std::sqrt(nf / kTicks), rate_rms = std::sqrt(nr / kTicks);
+    EXPECT_NEAR(front.back().rate_rmse, rate_bound, 1e-2 * rate_rms) << force;
+    EXPECT_GT(front.front().rate_rmse, rate_bound + 0.5 * rate_rms)
+        << "the channels conflict: " << force;
+    const auto cost = [&](double w, const TiltTradeOffPoint& p) {
+      return p.force_rmse * p.force_rmse / (nf / kTicks) +
+             w * p.rate_rmse * p.rate_rmse / (nr / kTicks);
+    };
+    for (std::size_t i = 0; i < front.size(); ++i) {
+      EXPECT_EQ(front[i].weight, weights[i]);
+      EXPECT_GE(front[i].force_rmse, force_bound - 1e-5 * force_rms) << force << " " << i;
+      // (to the regularisation: eps = 1e-6 weighs more against the tiny rate target alone)
+      EXPECT_GE(front[i].rate_rmse, rate_bound - 1e-3 * rate_rms) << force << " " << i;
+      if (i > 0) {
+        EXPECT_GE(front[i].force_rmse, front[i - 1].force_rmse - 1e-6 * force_rms) << force << i;
+        EXPECT_LE(front[i].rate_rmse, front[i - 1].rate_rmse + 1e-6 * rate_rms) << force << i;
+      }
+      for (const TiltTradeOffPoint& other : front)
+        EXPECT_LE(cost(weights[i], front[i]), cost(weights[i], other) * (1.0 + 1e-5) + 1e-9)
+            << force << " " << i;
+    }
+  }
+  const std::vector<double> y = target(1, 50);
+  EXPECT_THROW((void)tilt_trade_off(2, y, y, weights, s), std::invalid_argument);
+  EXPECT_THROW((void)tilt_trade_off(1, y, target(3, 40), weights, s), std::invalid_argument);
+  const std::vector<double> negative{-1.0};
+  EXPECT_THROW((void)tilt_trade_off(1, y, y, negative, s), std::invalid_argument);
 }
 
 TEST(AchievableBound, TheOptimumStaysInsideTheLimitsTheMpcRespects) {

@@ -61,6 +61,8 @@ struct BoundSettings {
   /// long drive with a glitch of tens of m/s^2), it is solved again at 100x the tolerance, and
   /// again, up to this; looser, the bound fails naming the channel and the residuals reached.
   double loosest_tolerance = 1e-5;
+  /// The tilt trade-off's weights (tilt_trade_off()); empty (the default): not computed.
+  std::vector<double> trade_off_weights;
   int max_iterations = 200;
 };
 
@@ -87,6 +89,33 @@ struct ChannelBound {
 };
 [[nodiscard]] ChannelBound channel_bound(int channel, std::span<const double> target,
                                          const BoundSettings& settings);
+
+/// One optimum of the tilt trade-off: a force's tracking against the rotation rate its tilt
+/// coordination makes, both errors in the bound's linear model, whole drive, true future.
+struct TiltTradeOffPoint {
+  double weight = 0.0;      ///< lambda: the rate's weight, both errors normalised (below)
+  double force_rmse = 0.0;  ///< the force channel's RMSE against its target
+  double rate_rmse = 0.0;   ///< the rate channel's RMSE against its target
+};
+/// The weights `mpcue bound` traces the tilt trade-off at.
+inline constexpr std::array<double, 8> kTiltTradeOffWeights{0.0, 0.01, 0.03, 0.1,
+                                                            0.3, 1.0,  3.0,  10.0};
+/// The force channel (0: f_x, 1: f_y) and the rate of the same subsystem its tilt makes (f_x:
+/// omega_y, 4; f_y: omega_x, 3).
+[[nodiscard]] int tilt_rate_channel(int force_channel);
+/// Per weight lambda, the platform motion (surge and pitch, or sway and roll) minimising
+///   |e_force|^2 / N_force^2 + lambda |e_rate|^2 / N_rate^2
+/// over the whole drive inside the MPC's limits (N: each target's RMS; e: the linear model's
+/// errors), the channel bound's QP with a second output. lambda = 0 is the force's own bound;
+/// growing lambda trades it for the rate's. The per-channel bounds are not jointly reachable
+/// (docs/bound.md): this is the whole front between the two, since the achievable squared errors
+/// form a convex set. Throws std::invalid_argument on a force channel other than 0 or 1, targets
+/// of different lengths or a negative weight; std::runtime_error as channel_bound().
+[[nodiscard]] std::vector<TiltTradeOffPoint> tilt_trade_off(int force_channel,
+                                                            std::span<const double> force_target,
+                                                            std::span<const double> rate_target,
+                                                            std::span<const double> weights,
+                                                            const BoundSettings& settings);
 
 /// The RMSE of a platform motion's channel against a target in the bound's linear model: at each
 /// tick the model's platform states are the motion's (position, velocity, angle, rate), the
@@ -126,6 +155,9 @@ struct AchievableBound {
   /// With a hexapod: ticks of the joint motion whose legs leave their stroke (inverse
   /// kinematics of the pose); nullopt for a Cartesian platform.
   std::array<std::optional<std::size_t>, kBoundTargets> joint_ticks_outside_legs{};
+  /// With BoundSettings::trade_off_weights: the tilt trade-off of f_x's tracking and omega_y's
+  /// fidelity ([0]) and of f_y's tracking and omega_x's fidelity ([1]); else empty.
+  std::array<std::vector<TiltTradeOffPoint>, 2> tilt_trade_off;
   double solve_seconds = 0.0;  ///< wall time of all the QPs
   /// The loosest tolerance any channel was solved to (BoundSettings::tolerance unless one
   /// stalled short of it).
