@@ -15,7 +15,8 @@
 #     --mpcue BIN      the mpcue binary (default build/mpcue)
 # Every drive on generic-mid at 10 ms with the default configuration, each run with --bound:
 # the washout and the MPC (default prediction) in side-slip and in vehicle pre-processing, and
-# the MPC in side-slip with each other prediction (decay, linear, hold, vehicle, oracle).
+# the MPC in side-slip with each other prediction (decay, linear, hold, vehicle, oracle); and
+# per drive the bound's tilt trade-off.
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 only="" record=0 jobs=2 out=$root/out/cue-quality doc=$root/docs/cue-quality.md
@@ -83,10 +84,12 @@ done
 mkdir -p "$out/config"
 for p in decay linear hold vehicle oracle; do printf '[mpc]\nprediction = "%s"\n' "$p" >"$out/config/$p.toml"; done
 
-# One job = one mpcue run into its own folder; "base" is four runs with two bounds.
+# One job = one mpcue run into its own folder; "base" is four runs with two bounds, "tilt" the
+# bound's tilt trade-off (`mpcue bound --tilt-trade-off`).
+kinds="base decay linear hold vehicle oracle tilt"
 job_list=$out/.jobs
 : >"$job_list"
-for d in "${present[@]}"; do for k in base decay linear hold vehicle oracle; do echo "$d $k" >>"$job_list"; done; done
+for d in "${present[@]}"; do for k in $kinds; do echo "$d $k" >>"$job_list"; done; done
 total=$(wc -l <"$job_list")
 : >"$out/.done"
 run_job() {
@@ -98,8 +101,13 @@ run_job() {
   rm -rf "$dir"
   mkdir -p "$dir"
   t0=$(date +%s.%N)
-  MPCUE_PROGRESS=0 "$mpcue" run --no-plots "${source[@]}" "${what[@]}" --platform generic-mid --bound \
-    --out "$dir" >"$dir/mpcue.log" 2>&1 || status=$?
+  if [ "$kind" = tilt ]; then
+    MPCUE_PROGRESS=0 "$mpcue" bound "${source[@]}" --preprocess side-slip --platform generic-mid \
+      --tilt-trade-off --out "$dir" >"$dir/mpcue.log" 2>&1 || status=$?
+  else
+    MPCUE_PROGRESS=0 "$mpcue" run --no-plots "${source[@]}" "${what[@]}" --platform generic-mid --bound \
+      --out "$dir" >"$dir/mpcue.log" 2>&1 || status=$?
+  fi
   echo "$drive $kind" >>"$out/.done"
   local n
   n=$(wc -l <"$out/.done")
@@ -125,7 +133,7 @@ mkdir -p "$(dirname "$doc")"
   --doc "$doc" --drives "${present[*]}" --skipped "${skipped[*]}" --command "$command_line" \
   --seconds "$seconds" --cpu "$cpu" --commit "$commit" --jobs "$jobs"
 failed=0
-for d in "${present[@]}"; do for k in base decay linear hold vehicle oracle; do
+for d in "${present[@]}"; do for k in $kinds; do
   [ -f "$out/$d/$k/ok" ] || failed=$((failed + 1))
 done; done
 if [ $failed = 0 ]; then echo "wrote $doc in $seconds s"; else echo "wrote $doc in $seconds s; $failed runs failed" >&2; fi

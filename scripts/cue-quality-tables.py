@@ -2,8 +2,9 @@
 """Tables of docs/cue-quality.md from the runs of scripts/cue-quality-report.sh.
 
 Reads OUT/DRIVE/base/{washout,mpc}-{side-slip,vehicle}/metrics.json and
-OUT/DRIVE/{decay,linear,hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`) and the manifest's
-split; writes the report. Standard library only.
+OUT/DRIVE/{decay,linear,hold,vehicle,oracle}/metrics.json (each an `mpcue run --bound`),
+OUT/DRIVE/tilt/bound.json (`mpcue bound --tilt-trade-off`) and the manifest's split; writes the
+report. Standard library only.
 """
 import argparse
 import csv
@@ -30,6 +31,8 @@ CHANNELS = ["f_x", "f_y", "f_z", "omega_x", "omega_y", "omega_z"]
 SYMBOL = {"f_x": "f_x", "f_y": "f_y", "f_z": "f_z",
           "omega_x": "ω_x", "omega_y": "ω_y", "omega_z": "ω_z"}
 MAIN = ["f_x", "f_y", "omega_z"]  # the channels issue 11's targets name
+# The tilt trade-off's pairs: a force's tracking against the rate its tilt makes (docs/bound.md).
+TILT_PAIRS = [("f_y", "omega_x", "f_y_omega_x"), ("f_x", "omega_y", "f_x_omega_y")]
 TARGETS = ["tracking", "fidelity"]
 
 
@@ -48,6 +51,62 @@ def load(out, drive):
             with open(path) as f:
                 result[key] = json.load(f)
     return result
+
+
+def load_tilt(out, drive):
+    """The drive's tilt trade-off (bound.json "tilt_trade_off") or None (missing or failed)."""
+    path = os.path.join(out, drive, "tilt", "bound.json")
+    if not (os.path.exists(path) and os.path.exists(os.path.join(out, drive, "tilt", "ok"))):
+        return None
+    with open(path) as f:
+        return json.load(f).get("tilt_trade_off")
+
+
+def faithful_point(front):
+    """Of the front's points that close part of the rate's fidelity gap (> 0), the one closing
+    most of the force's tracking gap; None when none does (or the rate has no gap)."""
+    points = [p for p in front if p.get("fidelity_gap_closed") is not None
+              and p.get("tracking_gap_closed") is not None and p["fidelity_gap_closed"] > 0]
+    return max(points, key=lambda p: p["tracking_gap_closed"]) if points else None
+
+
+def tilt_section(drives, all_runs, tilts, split):
+    """Per drive, the ideal motion's best tracking with fidelity > 0 against the default MPC's
+    (tracking / fidelity gaps closed), and on the validation drives whether one exists with
+    tracking >= 0.5 on both pairs."""
+    head = ["drive", "split"]
+    for force, rate, _ in TILT_PAIRS:
+        head += [f"{SYMBOL[force]} / {SYMBOL[rate]}: ideal (λ)", "default MPC"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for d in drives:
+        row = [d, split.get(d, "?")]
+        for force, rate, key in TILT_PAIRS:
+            t = tilts.get(d)
+            if t is None or key not in t or all(
+                    p.get("fidelity_gap_closed") is None for p in t[key]):
+                row.append("–")
+            else:
+                p = faithful_point(t[key])
+                row.append("none" if p is None else
+                           f"{gap_text(p['tracking_gap_closed'])} / "
+                           f"{gap_text(p['fidelity_gap_closed'])} (λ {p['weight']:g})")
+            m = all_runs[d]["default"]
+            row.append(f"{gap_text(gap(m, 'tracking', force))} / {gap_text(gap(m, 'fidelity', rate))}")
+        lines.append("| " + " | ".join(row) + " |")
+    validation = [d for d in drives if split.get(d) == "validation"]
+    if validation:
+        checks = []
+        for d in validation:
+            t = tilts.get(d) or {}
+            points = [faithful_point(t[key]) if key in t else None for _, _, key in TILT_PAIRS]
+            checks.append((d, all(p is not None and p["tracking_gap_closed"] >= 0.5 for p in points)))
+        failed = sorted(d for d, ok in checks if not ok)
+        lines += ["", "- an ideal motion closes > 0 of the ω_x and ω_y fidelity gaps while closing "
+                  "≥ 0.5 of f_y's and f_x's tracking gaps (issue 11's fidelity target is "
+                  f"reachable): {'**yes**' if not failed else '**no**'} on "
+                  f"{len(checks) - len(failed)} of {len(checks)} validation drives"
+                  + (f"; not on {', '.join(failed)}" if failed else "")]
+    return lines
 
 
 def num(v, digits=4):
@@ -273,6 +332,7 @@ def main():
         split = {row["name"]: row["split"] for row in csv.DictReader(f)}
     split["double-s"] = "built-in"
     all_runs = {d: load(a.out, d) for d in drives}
+    tilts = {d: load_tilt(a.out, d) for d in drives}
     validation = [d for d in drives if split.get(d) == "validation"]
     train = [d for d in drives if split.get(d) == "train"]
 
@@ -353,6 +413,16 @@ def main():
             "guess (`[mpc] live_guess`, the linear guess). Issue 12's target without a memory "
             "is ≥ 0.6 on each channel.", ""]
     doc += first_lap(laps, all_runs) if laps else ["no validation drive laps"]
+    doc += ["", "## The tilt trade-off (an ideal motion's)", "",
+            "Tilt coordination buys the forces' tracking with roll and pitch rates that the "
+            "fidelity of ω_x and ω_y counts as false rotation. `mpcue bound --tilt-trade-off` "
+            "traces, over the whole drive with the true future, the motions weighing a force's "
+            "tracking against its tilt rate's fidelity (docs/bound.md, \"The tilt trade-off\"). "
+            "Cells are tracking / fidelity gaps closed: for the ideal motion the point of its "
+            "front closing most of the tracking gap among those with fidelity > 0 (none: no point "
+            "has; – where the rate has no gap, as on the flat double-s), and the default MPC's own "
+            "pair (whole drive).", ""]
+    doc += tilt_section(drives, all_runs, tilts, split)
     doc += ["", "## Per drive", ""]
     for d in drives:
         doc += drive_tables(d, split.get(d, "?"), all_runs[d])

@@ -1,8 +1,9 @@
 // The cue-quality report (scripts/cue-quality-report.sh, docs/cue-quality.md): its table
-// builder's summary and verdicts on made-up runs whose medians are known, and the whole script
-// end to end on double-s, with a missing corpus log skipped and said so.
+// builder's summary, verdicts and tilt trade-off on made-up runs whose figures are known, and the
+// whole script end to end on double-s, with a missing corpus log skipped and said so.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -54,6 +55,24 @@ void write_run(const fs::path& out, const std::string& drive, const std::string&
   std::ofstream(out / drive / fs::path(folder).begin()->string() / "ok");
 }
 
+// A tilt trade-off run's bound.json: per pair the points (weight, tracking gap, fidelity gap).
+using FrontPoints = std::vector<std::array<double, 3>>;
+void write_tilt(const fs::path& out, const std::string& drive, const FrontPoints& f_y_omega_x,
+                const FrontPoints& f_x_omega_y) {
+  nlohmann::json j;
+  for (const auto& [key, points] :
+       {std::pair{"f_y_omega_x", &f_y_omega_x}, std::pair{"f_x_omega_y", &f_x_omega_y}}) {
+    j["tilt_trade_off"][key] = nlohmann::json::array();
+    for (const auto& [w, tracking, fidelity] : *points)
+      j["tilt_trade_off"][key].push_back(
+          {{"weight", w}, {"tracking_gap_closed", tracking}, {"fidelity_gap_closed", fidelity}});
+  }
+  const fs::path dir = out / drive / "tilt";
+  fs::create_directories(dir);
+  std::ofstream(dir / "bound.json") << j.dump();
+  std::ofstream(dir / "ok");
+}
+
 TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   const fs::path dir = fresh_dir("cue_quality_", "tables");
   const fs::path out = dir / "runs";
@@ -87,6 +106,12 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
     for (const char* k : {"decay", "linear", "hold", "vehicle", "oracle"})
       write_run(out, drive, k, fake_metrics(0.5, 0.05, 0));
   }
+  // The tilt trade-off: on a the ideal motion has fidelity > 0 with tracking 0.9 (f_y) and 0.8
+  // (f_x); on b only with f_y tracking 0.4; on c no f_x point has fidelity > 0; t has none run.
+  write_tilt(out, "a", {{0.0, 1.0, -0.5}, {0.1, 0.9, 0.2}, {1.0, 0.6, 0.9}},
+             {{0.0, 1.0, -0.3}, {0.1, 0.8, 0.1}});
+  write_tilt(out, "b", {{0.0, 1.0, -1.0}, {1.0, 0.4, 0.5}}, {{0.0, 1.0, -0.3}, {0.1, 0.8, 0.1}});
+  write_tilt(out, "c", {{0.0, 1.0, -0.5}, {0.1, 0.9, 0.2}}, {{0.0, 1.0, -0.3}, {10.0, 0.5, -0.1}});
   const fs::path doc = dir / "report.md";
   const auto r = run_shell(std::string(MPCUE_PYTHON) + " '" +
                            (kRoot / "scripts/cue-quality-tables.py").string() + "' --out '" +
@@ -127,6 +152,20 @@ TEST(CueQualityReport, SummaryAndVerdictsOfKnownRuns) {
   EXPECT_NE(text.find("| MPC linear (side-slip) | 0.50 / 0.50 |"), std::string::npos) << text;
   EXPECT_NE(text.find("| b | – / – / 0.65 / – |"), std::string::npos) << text;
   EXPECT_NE(text.find("on f_x on the first lap: **met** (3 of 3)"), std::string::npos) << text;
+  EXPECT_NE(text.find("| a | validation | 0.90 / 0.20 (λ 0.1) | 0.20 / 0.20 | 0.80 / 0.10 (λ "
+                      "0.1) | 0.20 / 0.20 |"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| b | validation | 0.40 / 0.50 (λ 1) |"), std::string::npos) << text;
+  EXPECT_NE(text.find("| c | validation | 0.90 / 0.20 (λ 0.1) | 0.90 / 0.90 | none |"),
+            std::string::npos)
+      << text;
+  EXPECT_NE(text.find("| t | train | – | 0.40 / 0.40 | – | 0.40 / 0.40 |"), std::string::npos)
+      << text;
+  EXPECT_NE(text.find("(issue 11's fidelity target is reachable): **no** on 1 of 3 validation "
+                      "drives; not on b, c"),
+            std::string::npos)
+      << text;
   EXPECT_NE(text.find("on ω_z on the first lap: **not met** (2 of 3; not on b)"), std::string::npos)
       << text;
 }
@@ -141,10 +180,13 @@ TEST(CueQualityReport, RunsDoubleSAndSkipsAMissingLog) {
                            "' --doc '" + doc.string() + "' --mpcue '" MPCUE_CLI_PATH "'");
   ASSERT_EQ(r.exit_code, 0) << r.output;
   EXPECT_NE(r.output.find("skipping dirt-1_berniw_5: no log"), std::string::npos) << r.output;
-  EXPECT_NE(r.output.find("[6/6] double-s"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("[7/7] double-s"), std::string::npos) << r.output;
   const std::string text = read_text(doc);
   EXPECT_NE(text.find("**skipped, no log**"), std::string::npos);
   EXPECT_NE(text.find("### double-s (built-in, 1001 samples)"), std::string::npos);
+  // Its tilt trade-off ran; the flat double-s has no roll or pitch rate to be faithful to.
+  EXPECT_TRUE(read_json(dir / "runs/double-s/tilt/bound.json").contains("tilt_trade_off"));
+  EXPECT_NE(text.find("| double-s | built-in | – |"), std::string::npos) << text;
   // The table's tracking f_y row holds each run's own metrics.json figures: gap closed with two
   // decimals, and nothing and bound of the bound.
   const auto ms = read_json(dir / "runs/double-s/base/mpc-side-slip/metrics.json");
