@@ -35,7 +35,7 @@ add_dependencies(mpcue mpcue_python_files)
 install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/mpcue DESTINATION ${MPCUE_PYTHON_INSTALL_DIR}
         COMPONENT python PATTERN "__pycache__" EXCLUDE PATTERN "*.py[co]" EXCLUDE)
 
-if(MPCUE_BUILD_PYTHON)
+if(MPCUE_WITH_PYTHON)
   if(NOT Python3_Development_FOUND OR NOT pybind11_FOUND)
     message(FATAL_ERROR "MPCUE_BUILD_PYTHON needs python3-dev and pybind11-dev "
                         "(scripts/install-deps.sh), or -DMPCUE_BUILD_PYTHON=OFF")

@@ -149,6 +149,12 @@ foreach(file IN LISTS MPCUE_PYTHON_TESTS)
              COMMAND ${Python3_EXECUTABLE} -m pytest -q -rs -p no:cacheprovider ${file}
              WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   endif()
+  # Without the extension the binding tests skip at import (pytest then exits 5, "no tests
+  # ran"): shown as skipped, saying why. With it, a failed import fails them.
+  if(name MATCHES "^test_binding" AND NOT MPCUE_WITH_PYTHON)
+    set_tests_properties(Python.${name} PROPERTIES
+                         SKIP_REGULAR_EXPRESSION "mpcue._mpcue not built")
+  endif()
   set_tests_properties(Python.${name} PROPERTIES
     SKIP_RETURN_CODE 77 TIMEOUT 600 LABELS python
     ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;MPCUE_CLI=$<TARGET_FILE:mpcue>;MPCUE_EXE=$<TARGET_FILE:mpcue>;MPCUE_BUILD_DIR=${CMAKE_BINARY_DIR};MPCUE_SOURCE_DIR=${CMAKE_SOURCE_DIR};PYTHONDONTWRITEBYTECODE=1")
@@ -161,7 +167,7 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/test_slurm_recipe.py AND MPCUE_PYTH
 endif()
 # The installed package: `cmake --install --component python` into a fresh prefix, imported and
 # run from there (not from the build tree).
-if(NOT MPCUE_NO_PYTEST AND MPCUE_BUILD_PYTHON AND NOT MPCUE_SANITIZE)
+if(NOT MPCUE_NO_PYTEST AND MPCUE_WITH_PYTHON AND NOT MPCUE_SANITIZE)
   set(prefix ${CMAKE_CURRENT_BINARY_DIR}/python-install)
   add_test(NAME Python.installed_package
            COMMAND sh -c "rm -rf '${prefix}' && '${CMAKE_COMMAND}' --install '${CMAKE_BINARY_DIR}' --component python --prefix '${prefix}' >/dev/null && cd / && PYTHONPATH='${prefix}/${MPCUE_PYTHON_INSTALL_DIR}' '${Python3_EXECUTABLE}' -c \"import mpcue, sys; assert mpcue.__file__.startswith('${prefix}/'), mpcue.__file__; r = mpcue.run(algorithm='washout', scenario='braking'); assert r.metrics['limit_violations'] == 0 and len(r['t']) == r.metrics['samples']; print(mpcue.__file__)\"")
