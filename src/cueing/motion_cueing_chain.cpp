@@ -58,11 +58,15 @@ const ChainTick& MotionCueingChain::tick(const VehicleSample& sample) noexcept {
 }
 
 void MotionCueingChain::reset() noexcept {
+  reset_keeping_lap_memory();
+  if (track_) track_->reset();
+}
+
+void MotionCueingChain::reset_keeping_lap_memory() noexcept {
   validator_.reset();
   preprocessor_.reset();
   algorithm_->reset();
   limiter_.reset();
-  if (track_) track_->reset();
   if (linear_) linear_->reset();
   last_ = ChainTick{};
 }

@@ -106,7 +106,9 @@ const native::OutputPacket& MotionServer::tick(double t, bool deadline_missed) n
   if (platform_.accepts_command()) {
     cued = &chain_.tick(input);
   } else {
-    chain_.reset();
+    // Parked (a pause, the operator): the platform's state starts again from neutral, the lap
+    // memory stays (the track has not changed).
+    chain_.reset_keeping_lap_memory();
   }
   const ActuatorCommand& command =
       cued ? platform_.tick(&cued->command, cued->limited) : platform_.tick(nullptr);

@@ -507,6 +507,51 @@ TEST(MotionServer, TrackPreviewFromLivePositionsCuesAsTheOfflineChain) {
   EXPECT_NEAR(s.chain().track_preview()->lap_length(), test_support::kOvalLapLength, 1.0);
 }
 
+// A pause parks a hexapod and the chain starts again from neutral, but the lap memory describes
+// the track: after the pause the lap still previews (before, the park dropped it and the next
+// lap was a first lap again).
+TEST(MotionServer, AParkedHexapodKeepsTheLapMemory) {
+  RunConfiguration config = default_configuration();
+  config.mpc.prediction = ReferencePrediction::kTrack;
+  MotionServer s(config, "mpc", resolve_platform_description("generic-hexapod"), ServerSettings{});
+  const double T = config.sample_time;
+  std::uint32_t sequence = 0;
+  double t = 0.0, along = 0.0;
+  const auto send = [&](bool paused) {
+    VehicleSample v = test_support::oval_circuit_sample(along, t, true);
+    v.paused = paused;
+    std::array<std::uint8_t, native::kInputPacketSizeV2> bytes{};
+    native::encode_input({++sequence, v}, bytes);
+    s.receive(bytes);
+    (void)s.tick(t);
+    t += T;
+  };
+  // 1.3 laps: the first lap closes.
+  while (along < 1.3 * test_support::kOvalLapLength) {
+    send(false);
+    along += test_support::kOvalSpeed * T;
+  }
+  ASSERT_EQ(s.state(), MotionState::kCueing);
+  const TrackPreview* memory = s.chain().track_preview();
+  ASSERT_NE(memory, nullptr);
+  ASSERT_TRUE(memory->has_lap());
+  // Paused where it is until parked, and 1 s more.
+  for (int k = 0; k < 3000 && s.state() != MotionState::kParked; ++k) send(true);
+  ASSERT_EQ(s.state(), MotionState::kParked);
+  for (int k = 0; k < 100; ++k) send(true);
+  EXPECT_TRUE(memory->has_lap());
+  // Going on: the platform starts and the memory previews again.
+  for (int k = 0; k < 500; ++k) {
+    send(false);
+    along += test_support::kOvalSpeed * T;
+  }
+  EXPECT_EQ(s.state(), MotionState::kCueing);
+  EXPECT_TRUE(memory->has_lap());
+  EXPECT_EQ(memory->state(), TrackPreviewState::kPreviewing);
+  EXPECT_NEAR(memory->lap_length(), test_support::kOvalLapLength, 1.0);
+  EXPECT_EQ(memory->memories_dropped(), 0u);
+}
+
 TEST(SequenceFilter, DropsLatePacketsAndFollowsARestart) {
   SequenceFilter f(1000);
   using V = SequenceFilter::Verdict;

@@ -39,8 +39,13 @@ class MotionCueingChain {
   const ChainTick& tick(const VehicleSample& sample) noexcept;
   /// Offline only: the pre-processed references after the next tick, for oracle prediction.
   void preview(std::span<const CueingReference> future) noexcept { algorithm_->preview(future); }
-  /// Back to neutral at rest, every stage cleared.
+  /// Back to neutral at rest, every stage cleared (a new drive).
   void reset() noexcept;
+  /// The same but for the lap memory, which describes the track, not the platform: `serve`
+  /// resets the chain while the platform is parked (a pause), and the next lap still previews.
+  /// A restart from the grid is a jump its whole-memory search finds again; a new track departs
+  /// from the memory and drops it (track_preview.hpp).
+  void reset_keeping_lap_memory() noexcept;
 
   [[nodiscard]] const InputValidationCounters& input_counters() const noexcept {
     return validator_.counters();
