@@ -97,6 +97,7 @@
 
 // run: drives and the offline run
 #include "mpcue/run/drive.hpp"
+#include "mpcue/run/lap_memory_file.hpp"
 #include "mpcue/run/offline_run.hpp"
 #include "mpcue/run/run_bound.hpp"
 #include "mpcue/run/run_evaluation.hpp"

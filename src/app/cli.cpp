@@ -52,6 +52,7 @@ struct RunOptions {
   std::string out = "out";
   std::string dump_qp;
   int dump_every = 100;
+  std::string lap_memory;  // the MPC's lap memory kept between drives (docs/mpc.md)
   bool quiet = false;
   bool bound = false;  // also the achievable bound and the gap closed (docs/bound.md)
   bool plots = true;   // figures and report.html, drawn by Python (report_python.hpp)
@@ -192,6 +193,9 @@ int run_command(const RunOptions& o) {
 
   const std::filesystem::path out(o.out);
   const bool several = algorithms.size() * modes.size() > 1;
+  if (!o.lap_memory.empty() && several)
+    throw std::invalid_argument(
+        "--lap-memory takes one run: give --algorithm mpc and one --preprocess");
   if (!o.quiet)
     std::cout << fmt::format("mpcue: drive '{}' ({} samples, {:.1f} s{}), platform '{}'\n",
                              drive.name, drive.samples.size(),
@@ -213,6 +217,7 @@ int run_command(const RunOptions& o) {
         settings.dump_qp_dir =
             (std::filesystem::path(o.dump_qp) / variant_name(algorithm, mode)).string();
       settings.dump_every = o.dump_every;
+      settings.lap_memory = o.lap_memory;
       const auto start = std::chrono::steady_clock::now();
       std::optional<RunProgress> progress;
       if (show_progress)
@@ -238,6 +243,12 @@ int run_command(const RunOptions& o) {
       if (!o.quiet)
         std::cout << fmt::format("  {:<22} {:.2f} s  -> {}\n", variant_name(algorithm, mode),
                                  seconds, dir.string());
+      if (!o.quiet && !o.lap_memory.empty())
+        std::cout << fmt::format(
+            "  lap memory {}: {}, {}\n", o.lap_memory,
+            runs.back().lap_memory_loaded ? "read before the drive" : "no file yet",
+            runs.back().lap_memory_saved ? "this drive's lap written"
+                                         : "no lap closed, not written");
       if (!o.quiet && metrics.back().bound)
         print_bound_table(std::cout, *metrics.back().bound, true);
     }
@@ -364,6 +375,9 @@ int run_cli(int argc, char** argv) {
       "--dump-qp", run.dump_qp,
       "MPC: write the QPs of every K-th tick and of the slowest tick into this directory "
       "(solver dump format, docs/solver.md)");
+  run_cmd->add_option("--lap-memory", run.lap_memory,
+                      "the MPC's lap memory kept between drives: read from FILE before the drive "
+                      "when it exists, this drive's lap written there after it (docs/mpc.md)");
   run_cmd->add_option("--dump-every", run.dump_every, "K for --dump-qp (0: only the slowest tick)")
       ->check(setting_range("--dump-every", {.min = 0.0, .max = 1e9, .unit = "ticks"}))
       ->capture_default_str();
@@ -455,6 +469,9 @@ int run_cli(int argc, char** argv) {
       ->capture_default_str();
   serve_cmd->add_option("--config", serve_options.config, "TOML configuration")
       ->check(CLI::ExistingFile);
+  serve_cmd->add_option("--lap-memory", serve_options.lap_memory,
+                        "the MPC's lap memory kept between sessions: read from FILE at the start "
+                        "when it exists, written there when the server stops (docs/mpc.md)");
   serve_cmd
       ->add_option("--input-timeout", serve_options.server.input_timeout,
                    "s without valid telemetry before washing out to neutral, in (0, 60]")

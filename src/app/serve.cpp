@@ -17,6 +17,7 @@
 
 #include "mpcue/config/configuration.hpp"
 #include "mpcue/config/platform_file.hpp"
+#include "mpcue/run/lap_memory_file.hpp"
 #include "mpcue/server/control_port.hpp"
 #include "mpcue/server/controller_output.hpp"
 #include "mpcue/server/live_frame.hpp"
@@ -82,6 +83,11 @@ int serve(const ServeOptions& o) {
   if (!o.source.empty()) source = address(o.source);
   const PlatformDescription platform = resolve_platform_description(o.platform);
   MotionServer server(config, o.algorithm, platform, o.server);
+  const bool lap_memory_loaded =
+      !o.lap_memory.empty() && read_lap_memory(server.chain_for_set_up(), o.lap_memory);
+  if (lap_memory_loaded && !o.quiet)
+    std::cerr << fmt::format("mpcue serve: lap memory read from {} (a lap of {:.0f} m)\n",
+                             o.lap_memory, server.chain().track_preview()->lap_length());
   TelemetryInput input = set_up("", [&] { return TelemetryInput(listen, source); });
   OutputLink output = set_up("", [&] { return OutputLink(send_to); });
   std::optional<ControllerOutput> controller;
@@ -245,6 +251,13 @@ int serve(const ServeOptions& o) {
     }
   }
   reporter.reset();  // its last line is written before the summary
+  if (!o.lap_memory.empty()) {
+    const bool written = write_lap_memory(server.chain(), o.lap_memory);
+    if (!o.quiet)
+      std::cerr << fmt::format(
+          "mpcue serve: lap memory {}\n",
+          written ? "written to " + o.lap_memory : "not written: no lap was remembered");
+  }
   const StatusSnapshot summary = snapshot(wake, run.summary(wake - start));
   if (json) *json << status_json(summary, true) << std::flush;
   const OutputCounters& sent = output.counters();

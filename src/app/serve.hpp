@@ -28,7 +28,10 @@ struct ServeOptions {
   std::vector<std::string> control_sources;
   std::string algorithm = "mpc";
   std::string platform = "generic-mid";
-  std::string config;        ///< TOML file (empty: defaults)
+  std::string config;  ///< TOML file (empty: defaults)
+  /// The MPC's lap memory kept between drives: read at the start when the file exists, written
+  /// when the server stops (empty: none; docs/mpc.md).
+  std::string lap_memory;
   double rate = 100.0;       ///< Hz; must match the configuration's control period
   double output_rate = 0.0;  ///< Hz, packets out: a whole multiple of `rate` (0: `rate`)
   double duration = 0.0;     ///< s, then park and exit (0: until a signal or "quit")

@@ -127,6 +127,10 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
           {"samples", e.samples}};
     }
   }
+  if (!run.settings.lap_memory.empty())
+    j["lap_memory"] = {{"file", run.settings.lap_memory},
+                       {"loaded", run.lap_memory_loaded},
+                       {"saved", run.lap_memory_saved}};
   if (m.bound) j["bound"] = detail::bound_object(*m.bound, true);
   return j.dump(2) + "\n";
 }

@@ -11,6 +11,7 @@
 #include "mpcue/cueing/solver_diagnostics.hpp"
 #include "mpcue/platform/limits.hpp"
 #include "mpcue/platform/platform_output.hpp"
+#include "mpcue/run/lap_memory_file.hpp"
 #include "mpcue/run/run_evaluation.hpp"
 #include "mpcue/solver/qp_dump.hpp"
 
@@ -74,6 +75,8 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
                           make_algorithm(settings.algorithm, cfg, settings.platform,
                                          settings.hexapod ? &*settings.hexapod : nullptr),
                           settings.platform, cfg.sample_time);
+  const bool lap_memory_loaded =
+      !settings.lap_memory.empty() && read_lap_memory(chain, settings.lap_memory);
   // Solver statistics and QP dumps of an algorithm that solves QPs (the MPC).
   const SolverDiagnostics* mpc = chain.algorithm().solver_diagnostics();
   // The oracle needs the pre-processed future: one pass of validation and pre-processing first.
@@ -163,6 +166,9 @@ RunResult run_offline(const Drive& drive, const RunSettings& settings,
   }
   result.input_counters = chain.input_counters();
   result.limit_hits = chain.limit_hits();
+  result.lap_memory_loaded = lap_memory_loaded;
+  if (!settings.lap_memory.empty())
+    result.lap_memory_saved = write_lap_memory(chain, settings.lap_memory);
   if (output.has_hexapod()) result.actuator_hits = output.interventions();
   return result;
 }

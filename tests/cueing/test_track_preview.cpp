@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -77,6 +78,19 @@ void drive(TrackPreview& preview, const Oval& oval, double& s, double& t, double
   while (s < until) {
     preview.observe(oval.at(s), oval.reference(s, t));
     s += speed * kDt;
+    t += kDt;
+  }
+}
+
+// Drives `metres` of the same oval 5 km away (another track), at 30 m/s from distance s: never
+// previewed there.
+void drive_another_track(TrackPreview& preview, const Oval& oval, double& s, double& t,
+                         double metres) {
+  const Eigen::Vector2d away{5000.0, 0.0};
+  for (double driven = 0.0; driven < metres; driven += 30.0 * kDt) {
+    preview.observe(oval.at(s) + away, oval.reference(s, t));
+    EXPECT_NE(preview.state(), TrackPreviewState::kPreviewing);
+    s += 30.0 * kDt;
     t += kDt;
   }
 }
@@ -408,17 +422,118 @@ TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
   EXPECT_EQ(preview.memories_dropped(), 0u);
   // A different track: the same oval 5 km away. Nothing is matched there, so the memory is
   // never applied, and it is dropped after drop_after.
-  const Eigen::Vector2d away{5000.0, 0.0};
-  double driven = 0.0;
-  while (driven < settings.drop_after + 30.0) {
-    preview.observe(oval.at(s) + away, oval.reference(s, t));
-    EXPECT_NE(preview.state(), TrackPreviewState::kPreviewing);
-    s += 30.0 * kDt;
-    driven += 30.0 * kDt;
-    t += kDt;
-  }
+  drive_another_track(preview, oval, s, t, settings.drop_after + 30.0);
   EXPECT_EQ(preview.memories_dropped(), 1u);
   EXPECT_FALSE(preview.has_lap());
+}
+
+// The lap memory kept between drives: a new drive that starts from a saved lap previews its
+// first lap as the lap it was saved on, and a memory saved elsewhere is never applied.
+TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
+  const Oval oval;
+  const TrackPreviewSettings settings = memory_only();
+  TrackPreview first(settings, kDt);
+  double s = 0.0, t = 0.0;
+  drive(first, oval, s, t, 1.5 * oval.length());
+  ASSERT_TRUE(first.has_lap());
+  std::stringstream file;
+  first.save(file, "side-slip");
+  // Without a lap there is nothing to save.
+  TrackPreview empty(settings, kDt);
+  std::ostringstream nothing;
+  EXPECT_THROW(empty.save(nothing, "side-slip"), std::runtime_error);
+
+  // The next drive: from the grid, its first tick on the line. Found by the whole-memory search
+  // and previewed as the true future within a second.
+  TrackPreview next(settings, kDt);
+  next.load(file, "lap.txt", "side-slip");
+  EXPECT_TRUE(next.has_lap());
+  EXPECT_EQ(next.memory_points(), first.memory_points());
+  EXPECT_NEAR(next.lap_length(), first.lap_length(), 1e-9);
+  EXPECT_EQ(next.state(), TrackPreviewState::kDeparted);
+  std::vector<CueingReference> future(100);
+  s = 0.0;
+  drive(next, oval, s, t, 40.0);  // 1.3 s
+  EXPECT_EQ(next.state(), TrackPreviewState::kPreviewing);
+  EXPECT_EQ(next.confidence(), 1.0);
+  next.predict(future);
+  EXPECT_LT(max_error(future, oval, s - 30.0 * kDt, 30.0), 0.02);
+  EXPECT_EQ(next.memories_dropped(), 0u);
+
+  // Saved on another track (the oval 5 km away): never previewed, dropped after drop_after.
+  TrackPreview elsewhere(settings, kDt);
+  std::stringstream again;
+  first.save(again, "side-slip");
+  elsewhere.load(again, "lap.txt", "side-slip");
+  s = 0.0;
+  drive_another_track(elsewhere, oval, s, t, settings.drop_after + 30.0);
+  EXPECT_EQ(elsewhere.memories_dropped(), 1u);
+  EXPECT_FALSE(elsewhere.has_lap());
+}
+
+// A file that is not a lap memory for these settings is refused in one line naming the file
+// and the line, and the memory stays as it was.
+TEST(TrackPreview, ABadLapMemoryFileIsRefusedNamingItsLine) {
+  const Oval oval;
+  const TrackPreviewSettings settings = memory_only();
+  TrackPreview recorded(settings, kDt);
+  double s = 0.0, t = 0.0;
+  drive(recorded, oval, s, t, 1.2 * oval.length());
+  std::ostringstream saved;
+  recorded.save(saved, "side-slip");
+  const std::string good = saved.str();
+  const auto replace = [&](const std::string& from, const std::string& to) {
+    std::string text = good;
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  const std::string first_point = good.substr(good.find("points"));
+  const std::string point_line = first_point.substr(
+      first_point.find('\n') + 1,
+      first_point.find('\n', first_point.find('\n') + 1) - first_point.find('\n') - 1);
+  struct Bad {
+    std::string text, says;
+  };
+  const std::vector<Bad> bad = {
+      {"", "lap.txt:1: not a lap memory"},
+      {replace("mpcue lap memory 1", "mpcue lap memory 2"), "lap.txt:1: not a lap memory"},
+      {replace("reference side-slip", "reference vehicle"),
+       "lap.txt:2: the lap memory holds the 'vehicle' reference, this run pre-processes "
+       "'side-slip'"},
+      {replace("spacing 0.5", "spacing 1"), "lap.txt:3: recorded at a spacing of 1 m"},
+      {replace("spacing 0.5", "spacing x"), "lap.txt:3: spacing is not a number: 'x'"},
+      {replace("points ", "points 2000000000 "), "lap.txt:4: expected 'points VALUE'"},
+      {replace("points " + std::to_string(recorded.memory_points()), "points 99999999"),
+       "lap.txt:4: 99999999 points are longer than [mpc.track_preview] max_lap_length"},
+      {replace("points " + std::to_string(recorded.memory_points()), "points 2"),
+       "lap.txt:4: points must be a whole number of at least 3"},
+      {replace(point_line, "1 2 3"), "lap.txt:5: a point is 9 numbers"},
+      {replace(point_line, point_line + " 7"), "lap.txt:5: a point is 9 numbers"},
+      {replace(point_line, "1 2 -3 0 0 0 0 0 0"),
+       "lap.txt:5: a position beyond 1e7 m or a negative speed"},
+      {good.substr(0, good.rfind('\n', good.size() / 2) + 1), "lap.txt: ends at line"},
+  };
+  TrackPreview target(settings, kDt);
+  for (const Bad& b : bad) {
+    std::istringstream in(b.text);
+    try {
+      target.load(in, "lap.txt", "side-slip");
+      ADD_FAILURE() << "accepted: " << b.says;
+    } catch (const std::runtime_error& e) {
+      EXPECT_NE(std::string(e.what()).find(b.says), std::string::npos) << e.what();
+      EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << e.what();
+    }
+    EXPECT_FALSE(target.has_lap()) << b.says;  // as it was: nothing
+  }
+  std::istringstream in(good);
+  target.load(in, "lap.txt", "side-slip");
+  EXPECT_TRUE(target.has_lap());
+  // A bad file over a good memory leaves the good one.
+  std::istringstream truncated(good.substr(0, good.size() / 2));
+  EXPECT_THROW(target.load(truncated, "lap.txt", "side-slip"), std::runtime_error);
+  EXPECT_TRUE(target.has_lap());
+  EXPECT_EQ(target.memory_points(), recorded.memory_points());
 }
 
 TEST(TrackPreview, AnotherLineBlendsBackToTheLiveGuess) {

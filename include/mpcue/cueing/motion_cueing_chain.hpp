@@ -4,9 +4,11 @@
 // same object runs offline on a log and online on a stream; only the source and the sink differ.
 // This is the library call a simulator makes every control period.
 
+#include <iosfwd>
 #include <memory>
 #include <optional>
 #include <span>
+#include <string>
 #include <vector>
 
 #include "mpcue/cueing/cueing_algorithm.hpp"
@@ -46,6 +48,12 @@ class MotionCueingChain {
   /// A restart from the grid is a jump its whole-memory search finds again; a new track departs
   /// from the memory and drops it (track_preview.hpp).
   void reset_keeping_lap_memory() noexcept;
+  /// The lap memory kept between drives (docs/mpc.md, "A lap memory kept between drives"): its
+  /// remembered lap written (false: nothing remembered yet, nothing written), or a lap written
+  /// before loaded in its place. Not real-time. Both throw std::runtime_error when the algorithm
+  /// has no lap memory ([mpc] prediction = "track"); load() as TrackPreview::load().
+  bool save_lap_memory(std::ostream& out) const;
+  void load_lap_memory(std::istream& in, const std::string& source);
 
   [[nodiscard]] const InputValidationCounters& input_counters() const noexcept {
     return validator_.counters();

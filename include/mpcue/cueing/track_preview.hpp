@@ -31,7 +31,10 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <iosfwd>
 #include <span>
+#include <string>
+#include <string_view>
 #include <vector>
 
 #include <Eigen/Core>
@@ -92,6 +95,17 @@ class TrackPreview {
                std::span<const CueingReference> live = {}) const noexcept;
   /// Drops the memory (a new drive).
   void reset() noexcept;
+
+  /// The remembered lap as text (track_memory_file.cpp; docs/mpc.md, "A lap memory kept between
+  /// drives"), `reference` naming what the remembered reference is (the pre-processing). Not
+  /// real-time. Throws std::runtime_error without a lap (has_lap()).
+  void save(std::ostream& out, std::string_view reference) const;
+  /// Replaces the memory by a lap save() wrote, the vehicle not yet on it: the whole-memory
+  /// search finds it once it drives (and a drive elsewhere departs and drops it). Not real-time.
+  /// Throws std::runtime_error naming `source` (and the line) for a file that is not one, a
+  /// reference other than `reference`, another spacing, or a lap longer than max_lap_length;
+  /// the memory is then as it was.
+  void load(std::istream& in, const std::string& source, std::string_view reference);
 
   [[nodiscard]] TrackPreviewState state() const noexcept { return state_; }
   /// 0 (the live guess only) .. 1 (the memory only), blended over blend_time.

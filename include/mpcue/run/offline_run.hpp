@@ -35,6 +35,10 @@ struct RunSettings {
   /// directory (empty: none), in the solver's dump format (docs/solver.md).
   std::string dump_qp_dir;
   int dump_every = 100;
+  /// The MPC's lap memory kept between drives ([mpc] prediction = "track"; docs/mpc.md, "A lap
+  /// memory kept between drives"): read before the drive when the file exists, written after
+  /// it when a lap is remembered (empty: none).
+  std::string lap_memory;
 };
 
 /// What the MPC's solver did over a run (empty for other algorithms).
@@ -91,6 +95,10 @@ struct RunResult {
   ActuatorHits actuator_hits;
   std::size_t actuator_violations = 0;
   SolverRecord solver;
+  /// With RunSettings::lap_memory: whether the drive started from that file's lap and whether
+  /// its own lap was written there.
+  bool lap_memory_loaded = false;
+  bool lap_memory_saved = false;
 };
 
 /// Progress of a long run, for a terminal: `report(ticks_done, ticks_total)` every `every` ticks

@@ -88,6 +88,8 @@ class MotionServer {
   [[nodiscard]] bool has_hexapod() const noexcept { return platform_.has_hexapod(); }
   [[nodiscard]] const ServerCounters& counters() const noexcept { return counters_; }
   [[nodiscard]] const MotionCueingChain& chain() const noexcept { return chain_; }
+  /// Set-up only, before serving: the chain, to give it a lap memory kept between drives.
+  [[nodiscard]] MotionCueingChain& chain_for_set_up() noexcept { return chain_; }
   /// What the cueing chain produced in the last tick, stage by stage; null when the chain did
   /// not run in it (a hexapod starting, parking, parked or stopped). For the live view.
   [[nodiscard]] const ChainTick* last_chain_tick() const noexcept { return cued_; }
