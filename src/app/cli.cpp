@@ -301,13 +301,10 @@ int bound_command(const BoundOptions& o) {
   if (show_progress) progress = progress_line(label, config.sample_time, start);
   const RunResult run = run_offline(drive, settings, progress ? &*progress : nullptr);
   // The tilt trade-off (docs/bound.md) only when asked: its 16 QPs more than double the time.
-  BoundSettings bound_settings_asked = bound_settings(run.settings);
-  if (o.tilt_trade_off)
-    bound_settings_asked.trade_off_weights.assign(kTiltTradeOffWeights.begin(),
-                                                  kTiltTradeOffWeights.end());
   const RunBound bound = run_bound(
-      run, achievable_bound(bound_targets(run), bound_settings_asked, run.settings.hexapod,
-                            show_progress ? bound_progress_line(label, start) : BoundProgress{}));
+      run, drive_bound(run, show_progress ? bound_progress_line(label, start) : BoundProgress{},
+                       o.tilt_trade_off ? std::span<const double>(kTiltTradeOffWeights)
+                                        : std::span<const double>{}));
   if (!o.out.empty()) {
     std::filesystem::create_directories(o.out);
     const std::filesystem::path path = std::filesystem::path(o.out) / "bound.json";

@@ -62,24 +62,22 @@ void MotionCueingChain::reset() noexcept {
   if (track_) track_->reset();
 }
 
-namespace {
-void need_lap_memory(bool has) {
-  if (!has)
+void MotionCueingChain::require_lap_memory() const {
+  if (!track_)
     throw std::runtime_error(
         "lap memory: the algorithm keeps none (it needs the MPC with [mpc] prediction = "
         "\"track\")");
 }
-}  // namespace
 
 bool MotionCueingChain::save_lap_memory(std::ostream& out) const {
-  need_lap_memory(track_.has_value());
+  require_lap_memory();
   if (!track_->has_lap()) return false;
   track_->save(out, to_string(preprocessor_.parameters().mode));
   return true;
 }
 
 void MotionCueingChain::load_lap_memory(std::istream& in, const std::string& source) {
-  need_lap_memory(track_.has_value());
+  require_lap_memory();
   track_->load(in, source, to_string(preprocessor_.parameters().mode));
 }
 

@@ -136,7 +136,6 @@ void TrackPreview::load(std::istream& in, const std::string& source, std::string
   count_ = n;
   closed_ = true;
   lap_length_ = length;
-  recorded_length_ = length - read[n - 1].length;
   calibrate_profile();
   // Not yet on it: the whole-memory search runs once the vehicle drives.
   state_ = TrackPreviewState::kDeparted;

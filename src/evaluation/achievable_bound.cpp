@@ -54,6 +54,7 @@ void validate(const BoundSettings& s) {
 }
 
 void validate_target(std::span<const double> target) {
+  if (target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
   for (double v : target)
     if (!std::isfinite(v)) throw std::invalid_argument("bound: the target has non-finite values");
 }
@@ -199,7 +200,6 @@ ChannelBoundQp channel_bound_qp(int channel, std::span<const double> target,
                                 const BoundSettings& s) {
   validate(s);
   validate_target(target);
-  if (target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
   const ChannelModel cm = channel_model(channel);
   MpcSubsystemModel model = make_mpc_subsystem(cm.kind, s.vestibular, s.sample_time);
   const TrackedOutput output{.C = output_row(model, cm), .target = target};
@@ -236,7 +236,6 @@ std::vector<TiltTradeOffPoint> tilt_trade_off(int force_channel,
   validate(s);
   validate_target(force_target);
   validate_target(rate_target);
-  if (force_target.size() < 2) throw std::invalid_argument("bound: a drive needs at least 2 ticks");
   if (rate_target.size() != force_target.size())
     throw std::invalid_argument("bound: the tilt trade-off's targets differ in length");
   for (double w : weights)

@@ -6,15 +6,23 @@
 #include <system_error>
 
 namespace mpcue {
+namespace {
+
+// Where a write goes first, to be renamed over the file once whole.
+std::filesystem::path part_of(const std::filesystem::path& file) {
+  std::filesystem::path part = file;
+  part += ".part";
+  return part;
+}
+
+}  // namespace
 
 bool read_lap_memory(MotionCueingChain& chain, const std::filesystem::path& file) {
   if (!std::filesystem::exists(file)) {
     // Nothing to read yet: an algorithm without a lap memory is still refused, and a file that
     // could not be written, before the drive (not after it, losing the run).
-    std::ostringstream nothing;
-    (void)chain.save_lap_memory(nothing);
-    std::filesystem::path part = file;
-    part += ".part";
+    chain.require_lap_memory();
+    const std::filesystem::path part = part_of(file);
     if (!std::ofstream(part, std::ios::binary))
       throw std::runtime_error(file.string() + ": cannot write the lap memory there");
     std::filesystem::remove(part);
@@ -29,8 +37,7 @@ bool read_lap_memory(MotionCueingChain& chain, const std::filesystem::path& file
 bool write_lap_memory(const MotionCueingChain& chain, const std::filesystem::path& file) {
   std::ostringstream text;
   if (!chain.save_lap_memory(text)) return false;
-  std::filesystem::path part = file;
-  part += ".part";
+  const std::filesystem::path part = part_of(file);
   {
     std::ofstream out(part, std::ios::binary);
     if (!(out << text.str()) || !out.flush())

@@ -42,9 +42,11 @@ std::array<PerceivedSeries, kBoundTargets> bound_targets(const RunResult& run) {
   return t;
 }
 
-AchievableBound drive_bound(const RunResult& run, const BoundProgress& progress) {
-  return achievable_bound(bound_targets(run), bound_settings(run.settings), run.settings.hexapod,
-                          progress);
+AchievableBound drive_bound(const RunResult& run, const BoundProgress& progress,
+                            std::span<const double> trade_off_weights) {
+  BoundSettings settings = bound_settings(run.settings);
+  settings.trade_off_weights.assign(trade_off_weights.begin(), trade_off_weights.end());
+  return achievable_bound(bound_targets(run), settings, run.settings.hexapod, progress);
 }
 
 RunBound run_bound(const RunResult& run, const BoundProgress& progress) {

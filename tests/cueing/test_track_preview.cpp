@@ -82,6 +82,21 @@ void drive(TrackPreview& preview, const Oval& oval, double& s, double& t, double
   }
 }
 
+// A memory that drove `laps` of the oval from its start at 30 m/s.
+TrackPreview driven_laps(const Oval& oval, const TrackPreviewSettings& settings, double laps) {
+  TrackPreview preview(settings, kDt);
+  double s = 0.0, t = 0.0;
+  drive(preview, oval, s, t, laps * oval.length());
+  return preview;
+}
+
+// Its lap as a lap memory file (of the side-slip reference).
+std::string saved(const TrackPreview& preview) {
+  std::ostringstream out;
+  preview.save(out, "side-slip");
+  return out.str();
+}
+
 // Drives `metres` of the same oval 5 km away (another track), at 30 m/s from distance s: never
 // previewed there.
 void drive_another_track(TrackPreview& preview, const Oval& oval, double& s, double& t,
@@ -432,12 +447,9 @@ TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
 TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
   const Oval oval;
   const TrackPreviewSettings settings = memory_only();
-  TrackPreview first(settings, kDt);
-  double s = 0.0, t = 0.0;
-  drive(first, oval, s, t, 1.5 * oval.length());
+  const TrackPreview first = driven_laps(oval, settings, 1.5);
   ASSERT_TRUE(first.has_lap());
-  std::stringstream file;
-  first.save(file, "side-slip");
+  const std::string file = saved(first);
   // Without a lap there is nothing to save.
   TrackPreview empty(settings, kDt);
   std::ostringstream nothing;
@@ -446,13 +458,14 @@ TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
   // The next drive: from the grid, its first tick on the line. Found by the whole-memory search
   // and previewed as the true future within a second.
   TrackPreview next(settings, kDt);
-  next.load(file, "lap.txt", "side-slip");
+  std::istringstream in(file);
+  next.load(in, "lap.txt", "side-slip");
   EXPECT_TRUE(next.has_lap());
   EXPECT_EQ(next.memory_points(), first.memory_points());
   EXPECT_NEAR(next.lap_length(), first.lap_length(), 1e-9);
   EXPECT_EQ(next.state(), TrackPreviewState::kDeparted);
   std::vector<CueingReference> future(100);
-  s = 0.0;
+  double s = 0.0, t = 0.0;
   drive(next, oval, s, t, 40.0);  // 1.3 s
   EXPECT_EQ(next.state(), TrackPreviewState::kPreviewing);
   EXPECT_EQ(next.confidence(), 1.0);
@@ -462,8 +475,7 @@ TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
 
   // Saved on another track (the oval 5 km away): never previewed, dropped after drop_after.
   TrackPreview elsewhere(settings, kDt);
-  std::stringstream again;
-  first.save(again, "side-slip");
+  std::istringstream again(file);
   elsewhere.load(again, "lap.txt", "side-slip");
   s = 0.0;
   drive_another_track(elsewhere, oval, s, t, settings.drop_after + 30.0);
@@ -476,12 +488,8 @@ TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
 TEST(TrackPreview, ABadLapMemoryFileIsRefusedNamingItsLine) {
   const Oval oval;
   const TrackPreviewSettings settings = memory_only();
-  TrackPreview recorded(settings, kDt);
-  double s = 0.0, t = 0.0;
-  drive(recorded, oval, s, t, 1.2 * oval.length());
-  std::ostringstream saved;
-  recorded.save(saved, "side-slip");
-  const std::string good = saved.str();
+  const TrackPreview recorded = driven_laps(oval, settings, 1.2);
+  const std::string good = saved(recorded);
   const auto replace = [&](const std::string& from, const std::string& to) {
     std::string text = good;
     const auto at = text.find(from);

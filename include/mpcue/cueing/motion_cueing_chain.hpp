@@ -54,6 +54,9 @@ class MotionCueingChain {
   /// has no lap memory ([mpc] prediction = "track"); load() as TrackPreview::load().
   bool save_lap_memory(std::ostream& out) const;
   void load_lap_memory(std::istream& in, const std::string& source);
+  /// Throws that std::runtime_error when the algorithm keeps no lap memory: to refuse a lap
+  /// memory file before a drive.
+  void require_lap_memory() const;
 
   [[nodiscard]] const InputValidationCounters& input_counters() const noexcept {
     return validator_.counters();
