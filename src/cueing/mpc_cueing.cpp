@@ -240,6 +240,7 @@ struct MpcCueing::Subsystem {
   }
   solver::Solution solution;
   Eigen::VectorXd x, x_next, u, x0;  // x0: the initial state of the last QP
+  Eigen::VectorXd predicted, predicted_next, predicted_input;  // linearise_legs' re-blocked plan
   std::optional<PerceptionPredictor> otolith, canal;
   std::vector<double> force_reference, rate_reference;  // perceived, per period, k = 0..horizon
   std::vector<Eigen::VectorXd> plan;                    // last solved inputs, one per stage
@@ -505,6 +506,9 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.x = Eigen::VectorXd::Zero(n);
     sub.x_next = sub.x;
     sub.x0 = sub.x;
+    sub.predicted = sub.x;
+    sub.predicted_next = sub.x;
+    sub.predicted_input = Eigen::VectorXd::Zero(nu);
     sub.u = Eigen::VectorXd::Zero(nu);
     subsystems_.push_back(std::move(sub));
   }
@@ -513,7 +517,10 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     legs_.emplace(*hexapod, p.limit_margin);
     legs_full_.emplace(*hexapod, 0.0);
     leg_at_.resize(static_cast<std::size_t>(N) + 1);
+    leg_pose_.assign(static_cast<std::size_t>(N) + 1, PoseVector::Zero());
     leg_rate_.assign(static_cast<std::size_t>(N) + 1, PoseVector::Zero());
+    leg_pose_reblocked_ = leg_pose_;
+    leg_rate_reblocked_ = leg_rate_;
     // The new plan's stage end k is one control period later in the last plan (which started a
     // period ago): in its stage leg_from_stage_[k], leg_from_time_[k] seconds after that
     // stage's start (past the last stage's end for the final one: the last input continues).
@@ -592,10 +599,12 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   ++counters_.ticks;
   for (Subsystem& s : subsystems_) s.restore_bounds();
   if (legs_) {
-    linearise_legs();
+    predict_leg_trajectories();
+    linearise_legs(leg_pose_);
     write_leg_bounds(*legs_, leg_room_, false);
   }
   bool legs_unmargined_written = false;
+  std::array<solver::Status, kMpcSubsystems> statuses{};
 
   for (std::size_t si = 0; si < subsystems_.size(); ++si) {
     Subsystem& s = subsystems_[si];
@@ -645,7 +654,31 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
       s.periods_since_shift = 0;
     }
     s.x0 = s.x;
-    solver::Status status = s.qp->solve(s.x, s.stage, s.solution);
+    statuses[si] = s.qp->solve(s.x, s.stage, s.solution);
+  }
+  // On a hexapod a QP the boxes about the last plan make infeasible (the last plan, sampled at
+  // the new stage ends, is one its blocking cannot follow, and an axis between two legs at
+  // opposite strokes has no room either side of it) is the linearisation's fault, not the
+  // limits': linearise about the last plan re-blocked onto the new stages, which every QP can
+  // follow, and solve all four again (the boxes guarantee the legs only together). Measured on
+  // the ten training drives: dim-hexapod's relaxed QPs 6667 -> 317 and the envelope's
+  // alterations 2608 -> 577 ticks of 163,676; generic-hexapod's 1384 -> 0 and 1004 -> 648.
+  if (legs_ &&
+      std::find(statuses.begin(), statuses.end(), solver::Status::kInfeasible) != statuses.end()) {
+    ++counters_.leg_relinearisations;
+    leg_rate_.swap(leg_rate_reblocked_);
+    linearise_legs(leg_pose_reblocked_);
+    write_leg_bounds(*legs_, leg_room_, false);
+    for (std::size_t si = 0; si < subsystems_.size(); ++si) {
+      Subsystem& s = subsystems_[si];
+      statuses[si] = s.qp->solve(s.x, s.stage, s.solution);
+    }
+  }
+
+  for (std::size_t si = 0; si < subsystems_.size(); ++si) {
+    Subsystem& s = subsystems_[si];
+    const MpcSubsystemModel& m = s.model;
+    solver::Status status = statuses[si];
     // The state bounds hold only at the stage ends, and with stages of unequal length the last
     // plan's stage ends are not the new plan's: the platform can reach a bound with a speed it
     // cannot brake from inside the margin (measured: 1-8 QPs per training drive at 3 s). Such a
@@ -749,32 +782,70 @@ void MpcCueing::write_braking_bounds(Subsystem& s) noexcept {
   if (m.angle >= 0) widen(m.angle, m.rate, m.angular_input, s.bound_angle, s.bound_angle + 1);
 }
 
-void MpcCueing::linearise_legs() noexcept {
-  for (int k = 1; k <= layout_.stages; ++k) {
-    const auto ku = static_cast<std::size_t>(k);
-    // The pose and its rates the last plan predicts for this stage end: its piecewise-constant
-    // accelerations integrated exactly from its stage end before (the current state held when
-    // a subsystem has no plan solved last tick).
-    PoseVector pose = PoseVector::Zero();
-    PoseVector& rate = leg_rate_[ku];
-    const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
-    const double t = leg_from_time_[ku];
-    for (const Subsystem& s : subsystems_) {
-      const MpcSubsystemModel& m = s.model;
-      const bool planned = s.has_plan && s.plan_offset == 0;
+void MpcCueing::predict_leg_trajectories() noexcept {
+  // Two trajectories from the last plan, per stage end k = 1..N (a subsystem without a plan
+  // solved last tick holds its current state in both):
+  // - leg_pose_: the last plan itself at the new stage ends, its piecewise-constant
+  //   accelerations integrated exactly from its stage end before (it started a period ago, its
+  //   final input continuing past its end). The linearisation of every tick.
+  // - leg_pose_reblocked_: the last plan re-blocked onto the new stages, each new stage's input
+  //   the one that gives the last plan's velocity at the new stage's end (an average of its
+  //   inputs, so within their bounds), simulated from the current state with the QP's own stage
+  //   dynamics: a trajectory the new QP can follow exactly. The linearisation of a tick whose
+  //   QPs the first one makes infeasible (step()). Not every tick's: it is not the plan the
+  //   QP will choose, and linearised about it the legs' MPC tracked worse and had the envelope
+  //   alter 568 and 657 of double-s's 1001 ticks (generic-, dim-hexapod) where the last plan's
+  //   linearisation has it alter none.
+  for (Subsystem& s : subsystems_) {
+    const MpcSubsystemModel& m = s.model;
+    const bool planned = s.has_plan && s.plan_offset == 0;
+    s.predicted = s.x;
+    for (int k = 1; k <= layout_.stages; ++k) {
+      const auto ku = static_cast<std::size_t>(k);
+      const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
+      const double into = leg_from_time_[ku];
+      if (planned) {
+        const solver::LqProblemData& d = s.data;
+        const bool varying = d.time_varying();
+        const auto model = varying ? static_cast<std::size_t>(d.stage_model[ku - 1]) : 0;
+        const Eigen::MatrixXd& A = varying ? d.stage_models[model].A : d.A;
+        const Eigen::MatrixXd& B = varying ? d.stage_models[model].B : d.B;
+        const double dt = sample_time_ * layout_.stage_periods[ku - 1];
+        s.predicted_input.setZero();
+        const auto match = [&](int velocity, int input) {
+          const double target = s.solution.x[from](velocity) + s.solution.u[from](input) * into;
+          s.predicted_input(input) =
+              std::clamp((target - s.predicted(velocity)) / dt, s.stage.lbu[ku - 1](input),
+                         s.stage.ubu[ku - 1](input));
+        };
+        if (m.linear_input >= 0) match(m.velocity, m.linear_input);
+        if (m.angular_input >= 0) match(m.rate, m.angular_input);
+        s.predicted_next.noalias() = A * s.predicted;
+        s.predicted_next.noalias() += B * s.predicted_input;
+        s.predicted_next += d.c;
+        s.predicted.swap(s.predicted_next);
+      }
       const Eigen::Map<const Eigen::VectorXd> x(planned ? s.solution.x[from].data() : s.x.data(),
                                                 s.x.size());
       const auto predict = [&](Axis axis, int position, int velocity, int input) {
         const auto a = static_cast<int>(axis);
         const double acceleration = planned ? s.solution.u[from](input) : 0.0;
-        const double dt = planned ? t : 0.0;
-        pose[a] = x(position) + x(velocity) * dt + 0.5 * acceleration * dt * dt;
-        rate[a] = planned ? x(velocity) + acceleration * dt : 0.0;
+        const double t = planned ? into : 0.0;
+        leg_pose_[ku][a] = x(position) + x(velocity) * t + 0.5 * acceleration * t * t;
+        leg_rate_[ku][a] = planned ? x(velocity) + acceleration * t : 0.0;
+        leg_pose_reblocked_[ku][a] = s.predicted(position);
+        leg_rate_reblocked_[ku][a] = planned ? s.predicted(velocity) : 0.0;
       };
       if (m.position >= 0) predict(m.linear_axis, m.position, m.velocity, m.linear_input);
       if (m.angle >= 0) predict(m.angular_axis, m.angle, m.rate, m.angular_input);
     }
-    legs_->linearise(pose, leg_room_.pose, leg_at_[ku]);
+  }
+}
+
+void MpcCueing::linearise_legs(const std::vector<PoseVector>& poses) noexcept {
+  for (int k = 1; k <= layout_.stages; ++k) {
+    const auto ku = static_cast<std::size_t>(k);
+    legs_->linearise(poses[ku], leg_room_.pose, leg_at_[ku]);
   }
 }
 

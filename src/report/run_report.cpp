@@ -120,6 +120,7 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
     const bool legs = run.settings.hexapod && run.settings.config.mpc.workspace == "legs";
     j["solver"]["workspace"] = legs ? "legs" : "box";
     if (legs) {
+      j["solver"]["leg_relinearisations"] = sr.counters.leg_relinearisations;
       const MpcCounters::LegLinearisation& e = sr.counters.leg_linearisation;
       j["solver"]["leg_linearisation_error_m"] = {
           {"rms", e.samples > 0 ? std::sqrt(e.squared_sum / static_cast<double>(e.samples)) : 0.0},

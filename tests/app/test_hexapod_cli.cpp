@@ -104,13 +104,14 @@ INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod
 // the Cartesian box only ("box"), into DIR/out (empty on failure).
 fs::path mpc_double_s(const std::string& platform, const std::string& workspace,
                       const std::string& input = "--scenario double-s",
-                      const std::string& live_guess = "linear") {
-  const fs::path dir =
-      fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace + "_" + live_guess);
+                      const std::string& live_guess = "linear",
+                      const std::string& prediction = "track") {
+  const fs::path dir = fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace +
+                                 "_" + live_guess + "_" + prediction);
   fs::create_directories(dir);
   const fs::path config = dir / "workspace.toml";
   std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\nlive_guess = \""
-                        << live_guess << "\"\n";
+                        << live_guess << "\"\nprediction = \"" << prediction << "\"\n";
   const Outcome o =
       run("run --no-plots " + input + " --algorithm mpc --preprocess side-slip --platform " +
           platform + " --quiet --config " + config.string() + " --out " + (dir / "out").string());
@@ -193,6 +194,23 @@ TEST(HexapodCli, MpcPlansInsideTheLegsOnTheTorcsLap) {
             0.01 * static_cast<double>(cols.at("t").size()));
   EXPECT_EQ(m["solver"]["fallbacks"], 0);
   EXPECT_LT(m["solver"]["leg_linearisation_error_m"]["rms"].get<double>(), 1e-3);
+}
+
+TEST(HexapodCli, MpcSolvesAgainAboutTheReblockedPlanWhereTheBoxesLeaveNoRoom) {
+  // With the true future on dim-hexapod the boxes about the last plan make QPs infeasible (it
+  // sampled at the new stage ends is a trajectory the new stages cannot follow): they are solved
+  // again about the last plan re-blocked onto the new stages, not at the unmargined strokes
+  // (docs/mpc.md, "Leg constraints": 32 relaxed QPs before, the envelope altering 109 ticks).
+  const fs::path out =
+      mpc_double_s("dim-hexapod", "legs", "--scenario double-s", "linear", "oracle");
+  ASSERT_FALSE(out.empty());
+  const auto cols = read_csv(out / "trajectory.csv");
+  expect_legs_inside(cols, "dim-hexapod");
+  const nlohmann::json m = read_json(out / "metrics.json");
+  EXPECT_GT(m["solver"]["leg_relinearisations"].get<int>(), 0);
+  EXPECT_LE(m["solver"]["relaxed_solves"].get<int>(), 3);
+  EXPECT_EQ(m["solver"]["fallbacks"], 0);
+  EXPECT_EQ(m["actuators"]["violations"], 0);
 }
 
 TEST(HexapodCli, MpcKeepsSlowLegsWithinTheirVelocityLimit) {

@@ -252,14 +252,16 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
  private:
   struct Subsystem;
   void predict_reference(const CueingReference& now) noexcept;
-  /// Leg constraints: each stage's legs linearised about the pose the last plan predicts there;
-  /// the stage's pose and rate bounds from them (the margined ones into the QPs' stage data,
-  /// the unmargined ones into the retry's bounds); after the solves, the linearisation's error
-  /// at the new plan.
+  /// Leg constraints: the poses the last plan predicts at the new stage ends (as it is, and
+  /// re-blocked onto the new stages); each stage's legs linearised about one of them; the
+  /// stage's pose and rate bounds from them (the margined ones into the QPs' stage data, the
+  /// unmargined ones into the retry's bounds); after the solves, the linearisation's error at
+  /// the new plan.
   struct LegRoom {
     PoseBox pose, rate;
   };
-  void linearise_legs() noexcept;
+  void predict_leg_trajectories() noexcept;
+  void linearise_legs(const std::vector<PoseVector>& poses) noexcept;
   /// A QP infeasible even at the platform's limits: its state bounds widened to the stage ends
   /// of the hardest braking from the current state (the last retry's bounds).
   void write_braking_bounds(Subsystem& s) noexcept;
@@ -286,7 +288,9 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   std::optional<LegConstraints> legs_, legs_full_;  // with limit_margin, without
   LegRoom leg_room_, leg_room_full_;
   std::vector<LegConstraints::Linearisation> leg_at_;
-  std::vector<PoseVector> leg_rate_;  // the predicted pose rates, per stage end
+  // The predicted poses and rates per stage end: the last plan's, and it re-blocked onto the
+  // new stages (predict_leg_trajectories).
+  std::vector<PoseVector> leg_pose_, leg_rate_, leg_pose_reblocked_, leg_rate_reblocked_;
   std::vector<int> leg_from_stage_;
   std::vector<double> leg_from_time_;
   std::span<const CueingReference> preview_;

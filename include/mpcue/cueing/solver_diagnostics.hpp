@@ -28,6 +28,9 @@ struct MpcCounters {
   std::uint64_t braking_fallbacks = 0;  ///< of those, with no previous plan to shift
   /// QPs whose state bounds could not all hold, solved again with them relaxed (MpcCueing).
   std::uint64_t relaxed_solves = 0;
+  /// Ticks whose QPs the leg boxes about the last plan made infeasible, solved again about the
+  /// last plan re-blocked onto the new stages (MpcCueing on a hexapod; docs/mpc.md).
+  std::uint64_t leg_relinearisations = 0;
   std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
   std::uint64_t time_limit_hits = 0;
   /// Leg constraints (MpcCueing on a hexapod): the linearised leg lengths of each solved plan's
