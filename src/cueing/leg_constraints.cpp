@@ -1,6 +1,7 @@
 #include "mpcue/cueing/leg_constraints.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 namespace mpcue {
@@ -51,7 +52,35 @@ LegConstraints::LegConstraints(const HexapodGeometry& geometry, double margin)
     min_length_[i] = neutral[i] - keep * (neutral[i] - a.min_length);
     max_length_[i] = neutral[i] + keep * (a.max_length - neutral[i]);
     max_velocity_[i] = keep * a.max_velocity;
+    stroke_min_[i] = a.min_length;
+    stroke_max_[i] = a.max_length;
+    brake_acceleration_[i] = keep * a.max_acceleration;
+    brake_jerk_[i] = keep * a.max_jerk;
   }
+}
+
+double LegConstraints::arrival_speed(int leg, double room) const noexcept {
+  // The envelope's braking from speed v, the deceleration ramped up at the jerk limit J and
+  // held at A: v^2 / (2 A) + v A / (2 J) (to first order in the ramp). The largest v whose
+  // braking fits in `room`, the positive root of that quadratic.
+  const auto i = static_cast<Eigen::Index>(leg);
+  const double a = brake_acceleration_[i], ramp = a / (2.0 * brake_jerk_[i]);
+  const double d = std::max(0.0, room);
+  return a * (std::sqrt(ramp * ramp + 2.0 * d / a) - ramp);
+}
+
+LegVector LegConstraints::lengthening_limit(const Linearisation& at) const noexcept {
+  LegVector v;
+  for (int i = 0; i < kLegs; ++i)
+    v[i] = std::min(max_velocity_[i], arrival_speed(i, stroke_max_[i] - at.lengths[i]));
+  return v;
+}
+
+LegVector LegConstraints::shortening_limit(const Linearisation& at) const noexcept {
+  LegVector v;
+  for (int i = 0; i < kLegs; ++i)
+    v[i] = std::min(max_velocity_[i], arrival_speed(i, at.lengths[i] - stroke_min_[i]));
+  return v;
 }
 
 void LegConstraints::linearise(const PoseVector& predicted, const PoseBox& room,
@@ -79,13 +108,21 @@ PoseBox LegConstraints::rate_box(const Linearisation& at, const PoseVector& pred
                                  const PoseBox& room) const noexcept {
   const PoseVector r = predicted_rate.cwiseMax(room.lower).cwiseMin(room.upper);
   const LegVector rates = at.jacobian * r;
-  // Only where the legs move fast: the Cartesian rate limits' corners exceed the legs' limit
-  // at every pose of these presets, and a box about the predicted rates at every stage made
-  // 2-133 QPs per drive infeasible for no change in tracking (docs/mpc.md).
-  if ((rates.cwiseAbs() - kRateBoxFrom * max_velocity_).maxCoeff() <= 0.0) return room;
+  // Each leg's limit towards each stroke: its velocity limit, and near the stroke the speed
+  // the actuator envelope can still brake from inside it (arriving faster, the envelope acts:
+  // measured on the training drives, 9 of the 10 episodes of the envelope left by the boxes
+  // alone, docs/mpc.md).
+  const LegVector lengthen = lengthening_limit(at), shorten = shortening_limit(at);
+  // Only where a leg moves fast for its limit: the Cartesian rate limits' corners exceed the
+  // legs' limit at every pose of these presets, and a box about the predicted rates at every
+  // stage made 2-133 QPs per drive infeasible for no change in tracking (docs/mpc.md).
+  bool fast = false;
+  for (int i = 0; i < kLegs; ++i)
+    fast |= rates[i] > kRateBoxFrom * lengthen[i] || -rates[i] > kRateBoxFrom * shorten[i];
+  if (!fast) return room;
   PoseVector lo = room.lower - r, hi = room.upper - r;
-  const LegVector up = (max_velocity_ - rates).cwiseMax(0.0);
-  const LegVector down = (rates + max_velocity_).cwiseMax(0.0);
+  const LegVector up = (lengthen - rates).cwiseMax(0.0);
+  const LegVector down = (rates + shorten).cwiseMax(0.0);
   shrink_into_leg_rows(at.jacobian, up, down, lo, hi);
   return {r + lo, r + hi};
 }

@@ -196,11 +196,13 @@ TEST(HexapodCli, MpcPlansInsideTheLegsOnTheTorcsLap) {
   EXPECT_LT(m["solver"]["leg_linearisation_error_m"]["rms"].get<double>(), 1e-3);
 }
 
-TEST(HexapodCli, MpcSolvesAgainAboutTheReblockedPlanWhereTheBoxesLeaveNoRoom) {
-  // With the true future on dim-hexapod the boxes about the last plan make QPs infeasible (it
-  // sampled at the new stage ends is a trajectory the new stages cannot follow): they are solved
-  // again about the last plan re-blocked onto the new stages, not at the unmargined strokes
-  // (docs/mpc.md, "Leg constraints": 32 relaxed QPs before, the envelope altering 109 ticks).
+TEST(HexapodCli, MpcWithTheTrueFutureLeavesTheEnvelopeAloneToo) {
+  // With the true future on dim-hexapod the plans press the strokes harder than the default's
+  // (docs/mpc.md, "Leg constraints"). The boxes about the last plan make QPs infeasible (it,
+  // sampled at the new stage ends, is a trajectory the new stages cannot follow): they are
+  // solved again about the last plan re-blocked onto the new stages, not at the unmargined
+  // strokes (32 relaxed QPs before). And the legs arrive at their strokes no faster than the
+  // envelope can brake them (before, it altered 109 ticks, then 110 with the re-blocking).
   const fs::path out =
       mpc_double_s("dim-hexapod", "legs", "--scenario double-s", "linear", "oracle");
   ASSERT_FALSE(out.empty());
@@ -210,6 +212,8 @@ TEST(HexapodCli, MpcSolvesAgainAboutTheReblockedPlanWhereTheBoxesLeaveNoRoom) {
   EXPECT_GT(m["solver"]["leg_relinearisations"].get<int>(), 0);
   EXPECT_LE(m["solver"]["relaxed_solves"].get<int>(), 3);
   EXPECT_EQ(m["solver"]["fallbacks"], 0);
+  EXPECT_LE(m["actuators"]["limit_hits"].get<double>(),
+            0.01 * static_cast<double>(cols.at("t").size()));
   EXPECT_EQ(m["actuators"]["violations"], 0);
 }
 

@@ -30,9 +30,10 @@ HexapodJacobian central_difference_jacobian(const HexapodGeometry& g, const Pose
   return J;
 }
 
-// The shrunk strokes, from the definition (a share of neutral-to-end kept).
+// The shrunk strokes, from the definition (a share of neutral-to-end kept), and the shrunk
+// acceleration and jerk limits the legs' braking is judged with.
 struct Strokes {
-  LegVector min, max, velocity;
+  LegVector min, max, velocity, acceleration, jerk;
 };
 Strokes strokes(const HexapodGeometry& g, double margin) {
   Strokes s;
@@ -41,8 +42,16 @@ Strokes strokes(const HexapodGeometry& g, double margin) {
     s.min[i] = neutral[i] - (1.0 - margin) * (neutral[i] - g.actuators[i].min_length);
     s.max[i] = neutral[i] + (1.0 - margin) * (g.actuators[i].max_length - neutral[i]);
     s.velocity[i] = (1.0 - margin) * g.actuators[i].max_velocity;
+    s.acceleration[i] = (1.0 - margin) * g.actuators[i].max_acceleration;
+    s.jerk[i] = (1.0 - margin) * g.actuators[i].max_jerk;
   }
   return s;
+}
+
+// The distance a leg moving at v covers while braking: the deceleration ramped up at the jerk
+// limit J, then held at A (the ramp's distance to first order, as docs/mpc.md states it).
+double braking_distance(double v, double A, double J) {
+  return v * v / (2.0 * A) + v * A / (2.0 * J);
 }
 
 PoseVector corner(const PoseBox& box, int bits) {
@@ -179,9 +188,32 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
       shrunk |= box.lower[j] > rates.lower[j] || box.upper[j] < rates.upper[j];
     cut += shrunk;
     const LegVector centre_rates = leg_rates_of(g, at.centre, rate);
-    const bool inside = (centre_rates.cwiseAbs() - s.velocity).maxCoeff() <= 0.0;
+    // Each leg's limit towards each stroke: its velocity limit, and the speed it can brake
+    // from inside the (unshrunk) stroke, found here by bisection on the braking distance.
+    const LegVector L = leg_lengths_of(g, at.centre);
+    LegVector towards_max, towards_min;
+    for (int i = 0; i < kLegs; ++i) {
+      const auto arrival = [&](double room_left) {
+        double lo = 0.0, hi = 10.0;
+        for (int n = 0; n < 200; ++n) {
+          const double v = 0.5 * (lo + hi);
+          (braking_distance(v, s.acceleration[i], s.jerk[i]) <= room_left ? lo : hi) = v;
+        }
+        return lo;
+      };
+      towards_max[i] = std::min(s.velocity[i], arrival(g.actuators[i].max_length - L[i]));
+      towards_min[i] = std::min(s.velocity[i], arrival(L[i] - g.actuators[i].min_length));
+      EXPECT_NEAR(legs.lengthening_limit(at)[i], towards_max[i], 1e-9) << "trial " << trial;
+      EXPECT_NEAR(legs.shortening_limit(at)[i], towards_min[i], 1e-9) << "trial " << trial;
+    }
+    bool inside = true, fast = false;
+    for (int i = 0; i < kLegs; ++i) {
+      inside &= centre_rates[i] <= towards_max[i] && -centre_rates[i] <= towards_min[i];
+      fast |= centre_rates[i] > LegConstraints::kRateBoxFrom * towards_max[i] + 1e-9 ||
+              -centre_rates[i] > LegConstraints::kRateBoxFrom * towards_min[i] + 1e-9;
+    }
     // Legs moving at under half their limit: no cut (the rates cannot get there in a tick).
-    if ((centre_rates.cwiseAbs() - LegConstraints::kRateBoxFrom * s.velocity).maxCoeff() < -1e-9) {
+    if (!fast) {
       ++slow;
       EXPECT_EQ(box.lower, rates.lower) << "trial " << trial;
       EXPECT_EQ(box.upper, rates.upper) << "trial " << trial;
@@ -191,13 +223,32 @@ TEST_P(LegBoxes, EveryRateCornerKeepsTheLegRatesWithinTheShrunkLimit) {
       const LegVector r = leg_rates_of(g, at.centre, corner(box, bits));
       for (int i = 0; i < kLegs; ++i) {
         if (inside) {
-          EXPECT_LE(std::abs(r[i]), s.velocity[i] + 1e-7) << "trial " << trial;
+          EXPECT_LE(r[i], towards_max[i] + 1e-7) << "trial " << trial;
+          EXPECT_GE(r[i], -towards_min[i] - 1e-7) << "trial " << trial;
         }
       }
     }
   }
   EXPECT_GT(cut, 50);
   EXPECT_GT(slow, 20);
+}
+
+TEST_P(LegBoxes, NearAStrokeALegMayArriveOnlyAsFastAsItCanBrake) {
+  // At the stroke a leg may not move towards it at all; far from it, at its velocity limit; in
+  // between, at the speed whose braking distance is what is left (checked against the distance
+  // itself, and against the envelope's own braking in docs/mpc.md's figures).
+  for (int i = 0; i < kLegs; ++i) {
+    EXPECT_EQ(legs.arrival_speed(i, 0.0), 0.0);
+    EXPECT_EQ(legs.arrival_speed(i, -0.01), 0.0);
+    for (double room_left : {1e-4, 1e-3, 4e-3, 0.02, 0.1}) {
+      const double v = legs.arrival_speed(i, room_left);
+      EXPECT_NEAR(braking_distance(v, s.acceleration[i], s.jerk[i]), room_left, 1e-12)
+          << "leg " << i << " room " << room_left;
+      EXPECT_GT(v, 0.0);
+    }
+    EXPECT_LT(legs.arrival_speed(i, 4e-3), 0.5 * s.velocity[i]);  // binds within the margin
+    EXPECT_GT(legs.arrival_speed(i, 0.1), s.velocity[i]);         // and not far from a stroke
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(Presets, LegBoxes, ::testing::Values("generic-hexapod", "dim-hexapod"));

@@ -58,11 +58,21 @@ class LegConstraints {
   /// inside its shrunk stroke (L2). Real-time.
   [[nodiscard]] PoseBox pose_box(const Linearisation& at, const PoseBox& room) const noexcept;
   /// The box of pose rates about `predicted_rate` (clamped into `room`), inside `room`, whose
-  /// corners keep every leg's rate J(c) q' within its shrunk velocity limit, where the legs move
-  /// fast: `room` itself when every leg's predicted rate is below kRateBoxFrom of its limit, or
-  /// when no combination of the room's rates can exceed a leg's limit. Real-time.
+  /// corners keep every leg's rate J(c) q' towards each stroke within its limit that way
+  /// (lengthening_limit, shortening_limit), where the legs move fast: `room` itself when every
+  /// leg's predicted rate is below kRateBoxFrom of its limit, or when no combination of the
+  /// room's rates can exceed a leg's limit. Real-time.
   [[nodiscard]] PoseBox rate_box(const Linearisation& at, const PoseVector& predicted_rate,
                                  const PoseBox& room) const noexcept;
+  /// Each leg's limit on its rate towards its longest and its shortest length at `at`: the
+  /// shrunk velocity limit, and the speed from which braking at the shrunk acceleration and jerk
+  /// limits (the actuator envelope's model, docs/platform.md) stops it inside its unshrunk stroke
+  /// from the centre's length (arrival_speed). Real-time.
+  [[nodiscard]] LegVector lengthening_limit(const Linearisation& at) const noexcept;
+  [[nodiscard]] LegVector shortening_limit(const Linearisation& at) const noexcept;
+  /// The largest speed from which leg `leg` brakes within `room` (m, clamped at 0): the positive
+  /// v of v^2 / (2 A) + v A / (2 J) = room, A and J the shrunk acceleration and jerk limits.
+  [[nodiscard]] double arrival_speed(int leg, double room) const noexcept;
   /// The linearised leg lengths (L1) at `pose`.
   [[nodiscard]] LegVector predicted_lengths(const Linearisation& at,
                                             const PoseVector& pose) const noexcept;
@@ -75,6 +85,8 @@ class LegConstraints {
  private:
   HexapodKinematics kinematics_;
   LegVector min_length_, max_length_, max_velocity_;  // shrunk by the margin
+  LegVector stroke_min_, stroke_max_;                 // the actuators' own
+  LegVector brake_acceleration_, brake_jerk_;         // shrunk by the margin
 };
 
 }  // namespace mpcue
