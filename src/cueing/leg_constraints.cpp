@@ -56,6 +56,10 @@ LegConstraints::LegConstraints(const HexapodGeometry& geometry, double margin)
     stroke_max_[i] = a.max_length;
     brake_acceleration_[i] = keep * a.max_acceleration;
     brake_jerk_[i] = keep * a.max_jerk;
+    // Farther from a stroke than a brake from the velocity limit needs, that limit binds.
+    const double v = max_velocity_[i];
+    braking_room_[i] = v * v / (2.0 * brake_acceleration_[i]) +
+                       v * brake_acceleration_[i] / (2.0 * brake_jerk_[i]);
   }
 }
 
@@ -69,17 +73,21 @@ double LegConstraints::arrival_speed(int leg, double room) const noexcept {
   return a * (std::sqrt(ramp * ramp + 2.0 * d / a) - ramp);
 }
 
+double LegConstraints::limit_towards(int leg, double room) const noexcept {
+  const auto i = static_cast<Eigen::Index>(leg);
+  return room >= braking_room_[i] ? max_velocity_[i]
+                                  : std::min(max_velocity_[i], arrival_speed(leg, room));
+}
+
 LegVector LegConstraints::lengthening_limit(const Linearisation& at) const noexcept {
   LegVector v;
-  for (int i = 0; i < kLegs; ++i)
-    v[i] = std::min(max_velocity_[i], arrival_speed(i, stroke_max_[i] - at.lengths[i]));
+  for (int i = 0; i < kLegs; ++i) v[i] = limit_towards(i, stroke_max_[i] - at.lengths[i]);
   return v;
 }
 
 LegVector LegConstraints::shortening_limit(const Linearisation& at) const noexcept {
   LegVector v;
-  for (int i = 0; i < kLegs; ++i)
-    v[i] = std::min(max_velocity_[i], arrival_speed(i, at.lengths[i] - stroke_min_[i]));
+  for (int i = 0; i < kLegs; ++i) v[i] = limit_towards(i, at.lengths[i] - stroke_min_[i]);
   return v;
 }
 

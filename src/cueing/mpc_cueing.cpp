@@ -240,7 +240,6 @@ struct MpcCueing::Subsystem {
   }
   solver::Solution solution;
   Eigen::VectorXd x, x_next, u, x0;  // x0: the initial state of the last QP
-  Eigen::VectorXd predicted, predicted_next, predicted_input;  // linearise_legs' re-blocked plan
   std::optional<PerceptionPredictor> otolith, canal;
   std::vector<double> force_reference, rate_reference;  // perceived, per period, k = 0..horizon
   std::vector<Eigen::VectorXd> plan;                    // last solved inputs, one per stage
@@ -506,9 +505,6 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     sub.x = Eigen::VectorXd::Zero(n);
     sub.x_next = sub.x;
     sub.x0 = sub.x;
-    sub.predicted = sub.x;
-    sub.predicted_next = sub.x;
-    sub.predicted_input = Eigen::VectorXd::Zero(nu);
     sub.u = Eigen::VectorXd::Zero(nu);
     subsystems_.push_back(std::move(sub));
   }
@@ -790,55 +786,43 @@ void MpcCueing::predict_leg_trajectories() noexcept {
   //   final input continuing past its end). The linearisation of every tick.
   // - leg_pose_reblocked_: the last plan re-blocked onto the new stages, each new stage's input
   //   the one that gives the last plan's velocity at the new stage's end (an average of its
-  //   inputs, so within their bounds), simulated from the current state with the QP's own stage
-  //   dynamics: a trajectory the new QP can follow exactly. The linearisation of a tick whose
-  //   QPs the first one makes infeasible (step()). Not every tick's: it is not the plan the
-  //   QP will choose, and linearised about it the legs' MPC tracked worse and had the envelope
-  //   alter 568 and 657 of double-s's 1001 ticks (generic-, dim-hexapod) where the last plan's
-  //   linearisation has it alter none.
+  //   inputs, so within their bounds), integrated from the current state: a trajectory the new
+  //   QP can follow exactly (the platform's states are double integrators of its inputs, the
+  //   perception states only read them). The linearisation of a tick whose QPs the first one
+  //   makes infeasible (step()). Not every tick's: it is not the plan the QP will choose, and
+  //   linearised about it the legs' MPC tracked worse and had the envelope alter 568 and 657 of
+  //   double-s's 1001 ticks (generic-, dim-hexapod) where the last plan's linearisation has it
+  //   alter none.
   for (Subsystem& s : subsystems_) {
     const MpcSubsystemModel& m = s.model;
     const bool planned = s.has_plan && s.plan_offset == 0;
-    s.predicted = s.x;
-    for (int k = 1; k <= layout_.stages; ++k) {
-      const auto ku = static_cast<std::size_t>(k);
-      const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
-      const double into = leg_from_time_[ku];
-      if (planned) {
-        const solver::LqProblemData& d = s.data;
-        const bool varying = d.time_varying();
-        const auto model = varying ? static_cast<std::size_t>(d.stage_model[ku - 1]) : 0;
-        const Eigen::MatrixXd& A = varying ? d.stage_models[model].A : d.A;
-        const Eigen::MatrixXd& B = varying ? d.stage_models[model].B : d.B;
-        const double dt = sample_time_ * layout_.stage_periods[ku - 1];
-        s.predicted_input.setZero();
-        const auto match = [&](int velocity, int input) {
-          const double target = s.solution.x[from](velocity) + s.solution.u[from](input) * into;
-          s.predicted_input(input) =
-              std::clamp((target - s.predicted(velocity)) / dt, s.stage.lbu[ku - 1](input),
-                         s.stage.ubu[ku - 1](input));
-        };
-        if (m.linear_input >= 0) match(m.velocity, m.linear_input);
-        if (m.angular_input >= 0) match(m.rate, m.angular_input);
-        s.predicted_next.noalias() = A * s.predicted;
-        s.predicted_next.noalias() += B * s.predicted_input;
-        s.predicted_next += d.c;
-        s.predicted.swap(s.predicted_next);
-      }
-      const Eigen::Map<const Eigen::VectorXd> x(planned ? s.solution.x[from].data() : s.x.data(),
-                                                s.x.size());
-      const auto predict = [&](Axis axis, int position, int velocity, int input) {
-        const auto a = static_cast<int>(axis);
-        const double acceleration = planned ? s.solution.u[from](input) : 0.0;
-        const double t = planned ? into : 0.0;
+    const auto predict = [&](Axis axis, int position, int velocity, int input) {
+      const auto a = static_cast<int>(axis);
+      double p = s.x(position), v = s.x(velocity);  // the re-blocked plan, from now
+      for (int k = 1; k <= layout_.stages; ++k) {
+        const auto ku = static_cast<std::size_t>(k);
+        if (!planned) {
+          leg_pose_[ku][a] = leg_pose_reblocked_[ku][a] = s.x(position);
+          leg_rate_[ku][a] = leg_rate_reblocked_[ku][a] = 0.0;
+          continue;
+        }
+        const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
+        const double t = leg_from_time_[ku];
+        const Eigen::VectorXd& x = s.solution.x[from];
+        const double acceleration = s.solution.u[from](input);
         leg_pose_[ku][a] = x(position) + x(velocity) * t + 0.5 * acceleration * t * t;
-        leg_rate_[ku][a] = planned ? x(velocity) + acceleration * t : 0.0;
-        leg_pose_reblocked_[ku][a] = s.predicted(position);
-        leg_rate_reblocked_[ku][a] = planned ? s.predicted(velocity) : 0.0;
-      };
-      if (m.position >= 0) predict(m.linear_axis, m.position, m.velocity, m.linear_input);
-      if (m.angle >= 0) predict(m.angular_axis, m.angle, m.rate, m.angular_input);
-    }
+        leg_rate_[ku][a] = x(velocity) + acceleration * t;
+        const double dt = sample_time_ * layout_.stage_periods[ku - 1];
+        const double held = std::clamp((leg_rate_[ku][a] - v) / dt, s.stage.lbu[ku - 1](input),
+                                       s.stage.ubu[ku - 1](input));
+        p += v * dt + 0.5 * held * dt * dt;
+        v += held * dt;
+        leg_pose_reblocked_[ku][a] = p;
+        leg_rate_reblocked_[ku][a] = v;
+      }
+    };
+    if (m.position >= 0) predict(m.linear_axis, m.position, m.velocity, m.linear_input);
+    if (m.angle >= 0) predict(m.angular_axis, m.angle, m.rate, m.angular_input);
   }
 }
 
