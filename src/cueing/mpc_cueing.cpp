@@ -808,7 +808,7 @@ void MpcCueing::predict_leg_trajectories() noexcept {
         }
         const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
         const double t = leg_from_time_[ku];
-        const Eigen::VectorXd& x = s.solution.x[from];
+        const auto x = s.solution.x[from];  // a view: no copy in the tick
         const double acceleration = s.solution.u[from](input);
         leg_pose_[ku][a] = x(position) + x(velocity) * t + 0.5 * acceleration * t * t;
         leg_rate_[ku][a] = x(velocity) + acceleration * t;

@@ -345,6 +345,18 @@ TEST(MpcCueing, TickDoesNotAllocate) {
   EXPECT_GT(test_support::allocations(), before);
 }
 
+TEST(MpcCueing, TheAllocationCounterSeesEigensOwnAllocations) {
+  // A copy of a run-time-sized Eigen vector (a Map bound to a const VectorXd&, say) allocates
+  // with std::malloc, which operator new's count does not see.
+  if (!test_support::counts_malloc()) GTEST_SKIP() << "AddressSanitizer keeps its own malloc";
+  const Eigen::VectorXd source = Eigen::VectorXd::LinSpaced(64, 0.0, 1.0);
+  const Eigen::Map<const Eigen::VectorXd> view(source.data(), source.size());
+  const long before = test_support::allocations();
+  const Eigen::VectorXd& copy = view;  // a temporary: allocates
+  EXPECT_EQ(copy.size(), 64);
+  EXPECT_GT(test_support::allocations(), before);
+}
+
 TEST(MpcCueing, TickInsideAHexapodsLegsDoesNotAllocate) {
   const HexapodGeometry legs = hexapod_preset("dim-hexapod");
   MpcCueing mpc(MpcParameters{}, platform_preset("dim-hexapod"), kDt, &legs);
