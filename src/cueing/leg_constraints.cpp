@@ -57,16 +57,20 @@ LegConstraints::LegConstraints(const HexapodGeometry& geometry, double margin)
     brake_acceleration_[i] = keep * a.max_acceleration;
     brake_jerk_[i] = keep * a.max_jerk;
     // Farther from a stroke than a brake from the velocity limit needs, that limit binds.
-    const double v = max_velocity_[i];
-    braking_room_[i] = v * v / (2.0 * brake_acceleration_[i]) +
-                       v * brake_acceleration_[i] / (2.0 * brake_jerk_[i]);
+    braking_room_[i] = braking_distance(i, max_velocity_[i]);
   }
 }
 
-double LegConstraints::arrival_speed(int leg, double room) const noexcept {
+double LegConstraints::braking_distance(int leg, double speed) const noexcept {
   // The envelope's braking from speed v, the deceleration ramped up at the jerk limit J and
-  // held at A: v^2 / (2 A) + v A / (2 J) (to first order in the ramp). The largest v whose
-  // braking fits in `room`, the positive root of that quadratic.
+  // held at A: v^2 / (2 A) + v A / (2 J) (to first order in the ramp).
+  const auto i = static_cast<Eigen::Index>(leg);
+  const double a = brake_acceleration_[i];
+  return speed * speed / (2.0 * a) + speed * a / (2.0 * brake_jerk_[i]);
+}
+
+double LegConstraints::arrival_speed(int leg, double room) const noexcept {
+  // The largest v whose braking_distance fits in `room`: the positive root of that quadratic.
   const auto i = static_cast<Eigen::Index>(leg);
   const double a = brake_acceleration_[i], ramp = a / (2.0 * brake_jerk_[i]);
   const double d = std::max(0.0, room);
@@ -74,9 +78,10 @@ double LegConstraints::arrival_speed(int leg, double room) const noexcept {
 }
 
 double LegConstraints::limit_towards(int leg, double room) const noexcept {
-  const auto i = static_cast<Eigen::Index>(leg);
-  return room >= braking_room_[i] ? max_velocity_[i]
-                                  : std::min(max_velocity_[i], arrival_speed(leg, room));
+  // arrival_speed grows with the room and reaches the velocity limit at braking_room_.
+  return room >= braking_room_[static_cast<Eigen::Index>(leg)]
+             ? max_velocity_[static_cast<Eigen::Index>(leg)]
+             : arrival_speed(leg, room);
 }
 
 LegVector LegConstraints::lengthening_limit(const Linearisation& at) const noexcept {

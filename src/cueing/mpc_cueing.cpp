@@ -596,7 +596,7 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   for (Subsystem& s : subsystems_) s.restore_bounds();
   if (legs_) {
     predict_leg_trajectories();
-    linearise_legs(leg_pose_);
+    linearise_legs(leg_pose_, leg_rate_);
     write_leg_bounds(*legs_, leg_room_, false);
   }
   bool legs_unmargined_written = false;
@@ -662,8 +662,7 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   if (legs_ &&
       std::find(statuses.begin(), statuses.end(), solver::Status::kInfeasible) != statuses.end()) {
     ++counters_.leg_relinearisations;
-    leg_rate_.swap(leg_rate_reblocked_);
-    linearise_legs(leg_pose_reblocked_);
+    linearise_legs(leg_pose_reblocked_, leg_rate_reblocked_);
     write_leg_bounds(*legs_, leg_room_, false);
     for (std::size_t si = 0; si < subsystems_.size(); ++si) {
       Subsystem& s = subsystems_[si];
@@ -798,14 +797,17 @@ void MpcCueing::predict_leg_trajectories() noexcept {
     const bool planned = s.has_plan && s.plan_offset == 0;
     const auto predict = [&](Axis axis, int position, int velocity, int input) {
       const auto a = static_cast<int>(axis);
+      if (!planned) {
+        for (int k = 1; k <= layout_.stages; ++k) {
+          const auto ku = static_cast<std::size_t>(k);
+          leg_pose_[ku][a] = leg_pose_reblocked_[ku][a] = s.x(position);
+          leg_rate_[ku][a] = leg_rate_reblocked_[ku][a] = 0.0;
+        }
+        return;
+      }
       double p = s.x(position), v = s.x(velocity);  // the re-blocked plan, from now
       for (int k = 1; k <= layout_.stages; ++k) {
         const auto ku = static_cast<std::size_t>(k);
-        if (!planned) {
-          leg_pose_[ku][a] = leg_pose_reblocked_[ku][a] = s.x(position);
-          leg_rate_[ku][a] = leg_rate_reblocked_[ku][a] = 0.0;
-          continue;
-        }
         const auto from = static_cast<std::size_t>(leg_from_stage_[ku]);
         const double t = leg_from_time_[ku];
         const auto x = s.solution.x[from];  // a view: no copy in the tick
@@ -826,7 +828,9 @@ void MpcCueing::predict_leg_trajectories() noexcept {
   }
 }
 
-void MpcCueing::linearise_legs(const std::vector<PoseVector>& poses) noexcept {
+void MpcCueing::linearise_legs(const std::vector<PoseVector>& poses,
+                               const std::vector<PoseVector>& rates) noexcept {
+  linearised_rates_ = &rates;
   for (int k = 1; k <= layout_.stages; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     legs_->linearise(poses[ku], leg_room_.pose, leg_at_[ku]);
@@ -838,7 +842,7 @@ void MpcCueing::write_leg_bounds(const LegConstraints& legs, const LegRoom& room
   for (int k = 1; k <= layout_.stages; ++k) {
     const auto ku = static_cast<std::size_t>(k);
     const PoseBox poses = legs.pose_box(leg_at_[ku], room.pose);
-    const PoseBox rates = legs.rate_box(leg_at_[ku], leg_rate_[ku], room.rate);
+    const PoseBox rates = legs.rate_box(leg_at_[ku], (*linearised_rates_)[ku], room.rate);
     for (Subsystem& s : subsystems_) {
       const MpcSubsystemModel& m = s.model;
       auto lower = unmargined ? s.lbx_unmargined[ku] : s.stage.lbx[ku];  // views

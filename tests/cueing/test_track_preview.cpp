@@ -110,6 +110,25 @@ void drive_another_track(TrackPreview& preview, const Oval& oval, double& s, dou
   }
 }
 
+// Previewing the oval's true future from `s` (within 2 cm/s² over the horizon), no memory
+// dropped.
+void expect_previews_the_true_future(const TrackPreview& preview, const Oval& oval, double s) {
+  std::vector<CueingReference> future(100);
+  EXPECT_EQ(preview.state(), TrackPreviewState::kPreviewing);
+  preview.predict(future);
+  EXPECT_LT(max_error(future, oval, s - 30.0 * kDt, 30.0), 0.02);
+  EXPECT_EQ(preview.memories_dropped(), 0u);
+}
+
+// Driven on another track (the same oval 5 km away): nothing is matched there, so the memory is
+// never applied, and it is dropped after drop_after.
+void expect_dropped_on_another_track(TrackPreview& preview, const TrackPreviewSettings& settings,
+                                     const Oval& oval, double& s, double& t) {
+  drive_another_track(preview, oval, s, t, settings.drop_after + 30.0);
+  EXPECT_EQ(preview.memories_dropped(), 1u);
+  EXPECT_FALSE(preview.has_lap());
+}
+
 TEST(TrackPreview, FirstLapIsTheLiveGuessThenTheTrueFuture) {
   const Oval oval;
   const TrackPreviewSettings settings = memory_only();
@@ -420,7 +439,6 @@ TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
   const Oval oval;
   const TrackPreviewSettings settings = memory_only();
   TrackPreview preview(settings, kDt);
-  std::vector<CueingReference> future(100);
   double s = 0.0, t = 0.0;
   drive(preview, oval, s, t, 1.5 * oval.length());
   ASSERT_EQ(preview.state(), TrackPreviewState::kPreviewing);
@@ -431,15 +449,8 @@ TEST(TrackPreview, ANewTrackDropsTheMemoryAndARestartOnTheGridIsFoundAgain) {
     s += 30.0 * kDt;
     t += kDt;
   }
-  EXPECT_EQ(preview.state(), TrackPreviewState::kPreviewing);
-  preview.predict(future);
-  EXPECT_LT(max_error(future, oval, s - 30.0 * kDt, 30.0), 0.02);
-  EXPECT_EQ(preview.memories_dropped(), 0u);
-  // A different track: the same oval 5 km away. Nothing is matched there, so the memory is
-  // never applied, and it is dropped after drop_after.
-  drive_another_track(preview, oval, s, t, settings.drop_after + 30.0);
-  EXPECT_EQ(preview.memories_dropped(), 1u);
-  EXPECT_FALSE(preview.has_lap());
+  expect_previews_the_true_future(preview, oval, s);
+  expect_dropped_on_another_track(preview, settings, oval, s, t);
 }
 
 // The lap memory kept between drives: a new drive that starts from a saved lap previews its
@@ -464,23 +475,17 @@ TEST(TrackPreview, ASavedLapPreviewsTheNextDrivesFirstLap) {
   EXPECT_EQ(next.memory_points(), first.memory_points());
   EXPECT_NEAR(next.lap_length(), first.lap_length(), 1e-9);
   EXPECT_EQ(next.state(), TrackPreviewState::kDeparted);
-  std::vector<CueingReference> future(100);
   double s = 0.0, t = 0.0;
   drive(next, oval, s, t, 40.0);  // 1.3 s
-  EXPECT_EQ(next.state(), TrackPreviewState::kPreviewing);
   EXPECT_EQ(next.confidence(), 1.0);
-  next.predict(future);
-  EXPECT_LT(max_error(future, oval, s - 30.0 * kDt, 30.0), 0.02);
-  EXPECT_EQ(next.memories_dropped(), 0u);
+  expect_previews_the_true_future(next, oval, s);
 
-  // Saved on another track (the oval 5 km away): never previewed, dropped after drop_after.
+  // Saved on another track: never previewed, dropped after drop_after.
   TrackPreview elsewhere(settings, kDt);
   std::istringstream again(file);
   elsewhere.load(again, "lap.txt", "side-slip");
   s = 0.0;
-  drive_another_track(elsewhere, oval, s, t, settings.drop_after + 30.0);
-  EXPECT_EQ(elsewhere.memories_dropped(), 1u);
-  EXPECT_FALSE(elsewhere.has_lap());
+  expect_dropped_on_another_track(elsewhere, settings, oval, s, t);
 }
 
 // A file that is not a lap memory for these settings is refused in one line naming the file

@@ -87,7 +87,8 @@ class LegConstraints {
   LegVector min_length_, max_length_, max_velocity_;  // shrunk by the margin
   LegVector stroke_min_, stroke_max_;                 // the actuators' own
   LegVector brake_acceleration_, brake_jerk_;         // shrunk by the margin
-  LegVector braking_room_;  // what a brake from the shrunk velocity limit needs
+  LegVector braking_room_;  // braking_distance from the shrunk velocity limit
+  [[nodiscard]] double braking_distance(int leg, double speed) const noexcept;
   [[nodiscard]] double limit_towards(int leg, double room) const noexcept;
 };
 

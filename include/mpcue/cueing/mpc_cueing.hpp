@@ -261,7 +261,10 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
     PoseBox pose, rate;
   };
   void predict_leg_trajectories() noexcept;
-  void linearise_legs(const std::vector<PoseVector>& poses) noexcept;
+  /// Linearises every stage end about `poses`; the rate boxes are then cut about `rates` (the
+  /// same trajectory's), until the next linearisation.
+  void linearise_legs(const std::vector<PoseVector>& poses,
+                      const std::vector<PoseVector>& rates) noexcept;
   /// A QP infeasible even at the platform's limits: its state bounds widened to the stage ends
   /// of the hardest braking from the current state (the last retry's bounds).
   void write_braking_bounds(Subsystem& s) noexcept;
@@ -291,6 +294,7 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   // The predicted poses and rates per stage end: the last plan's, and it re-blocked onto the
   // new stages (predict_leg_trajectories).
   std::vector<PoseVector> leg_pose_, leg_rate_, leg_pose_reblocked_, leg_rate_reblocked_;
+  const std::vector<PoseVector>* linearised_rates_ = nullptr;  // of the linearisation in leg_at_
   std::vector<int> leg_from_stage_;
   std::vector<double> leg_from_time_;
   std::span<const CueingReference> preview_;
