@@ -8,6 +8,10 @@ VALIDATION drives (issue 11, item 4; docs/mpc.md, "Tuned on the corpus").
     /usr/bin/python3 tools/tune_mpc.py best --out out/tune-mpc/best.toml
     # whole validation drives, exact gap_closed (mpcue run --bound), one or more settings
     nice -n 19 /usr/bin/python3 tools/tune_mpc.py validate --config out/tune-mpc/best.toml
+    # the guess weights of today's defaults: each training drive's first lap, one study per
+    # subsystem (docs/mpc.md, "Weights for a guessed future")
+    nice -n 19 /usr/bin/python3 tools/tune_mpc.py --corpus-dir /work/corpus tune --first-laps \
+        --per-subsystem --subsystems longitudinal,lateral --trials 150 --out out/tune-mpc/guess.toml
 
 Objective (maximised) on the training drives (`split = train` in data/corpus/corpus.csv), each
 cut to the window [--window-start, --window-start + --window-length) s (default 30-75 s: every
@@ -20,6 +24,15 @@ bound (`mpcue bound`) is computed once and cached, and a trial's gap uses the ru
 RMSE of the evaluation chain (`channels.C.reference_rmse`), which agrees with the bound's
 linear-model `run_rmse` to about 0.01 in gap closed. `validate` uses `mpcue run --bound` (the
 exact figures) on whole drives.
+
+What is tuned: the guess weights ([mpc.guess.*]), because a window holds no remembered lap (the
+lap memory previews from a drive's second lap on), so every plan in it rests on a guess and the
+weights for a known future ([mpc.longitudinal] ...) are never used. --first-laps replaces the
+window by each drive's first lap (its end from the laps of `mpcue run --bound`, cached).
+--per-subsystem searches the longitudinal weights on f_x, the lateral on f_y and the yaw on
+omega_z, each by its own TPE study on the same runs (the subsystems' QPs are independent: one
+subsystem's weights do not move another's channel), each study's score 1/2 mean + 1/2 worst of
+its channel; decay_time, terminal_scale and the solver settings stay at their defaults.
 
 The search: Optuna's TPE (Debian's python3-optuna) when installed, otherwise a (1+1) random
 search in log space around the best so far. The first trial is today's defaults. Runs go over
@@ -35,24 +48,27 @@ COMMON = ["--preprocess", "side-slip", "--platform", "generic-mid"]
 # fixed scale (a QP's solution does not change when every weight is scaled): perceived_force of
 # longitudinal and lateral (1) and the yaw perceived_rate (20). Vertical is not in the
 # objective and keeps its defaults; max_tilt_rate and limit_margin are limits, not tuning.
+# The defaults are read from `mpcue config` (Evaluator), so a search starts from today's.
 SPACE = {}
 for sub in ("longitudinal", "lateral"):
     SPACE.update({
-        f"mpc.{sub}.perceived_rate": (10.0, 0.1, 100.0),
-        f"mpc.{sub}.position": (4.0 if sub == "longitudinal" else 1.0, 0.03, 100.0),
-        f"mpc.{sub}.velocity": (1.0, 0.01, 100.0),
-        f"mpc.{sub}.angle": (1.0, 0.01, 100.0),
-        f"mpc.{sub}.rate": (1.0, 0.01, 100.0),
-        f"mpc.{sub}.linear_input": (1e-3, 1e-5, 1e-1),
-        f"mpc.{sub}.angular_input": (1e-2, 1e-4, 1.0),
+        f"mpc.guess.{sub}.perceived_rate": (None, 0.1, 300.0),
+        f"mpc.guess.{sub}.position": (None, 0.03, 100.0),
+        f"mpc.guess.{sub}.velocity": (None, 0.01, 100.0),
+        f"mpc.guess.{sub}.angle": (None, 0.01, 100.0),
+        f"mpc.guess.{sub}.rate": (None, 0.01, 100.0),
+        f"mpc.guess.{sub}.linear_input": (None, 1e-5, 1e-1),
+        f"mpc.guess.{sub}.angular_input": (None, 1e-4, 1.0),
     })
 SPACE.update({
-    "mpc.yaw.angle": (1.0, 0.01, 100.0),
-    "mpc.yaw.rate": (0.1, 0.001, 10.0),
-    "mpc.yaw.angular_input": (1e-3, 1e-5, 1e-1),
-    "mpc.decay_time": (0.5, 0.1, 3.0),
-    "mpc.terminal_scale": (1.0, 0.01, 10.0),
+    "mpc.guess.yaw.angle": (None, 0.01, 100.0),
+    "mpc.guess.yaw.rate": (None, 0.001, 10.0),
+    "mpc.guess.yaw.angular_input": (None, 1e-5, 1e-1),
+    "mpc.decay_time": (None, 0.1, 3.0),
+    "mpc.terminal_scale": (None, 0.01, 10.0),
 })
+# --per-subsystem: the channel each subsystem's weights are scored on.
+SUBSYSTEM_CHANNEL = {"longitudinal": "f_x", "lateral": "f_y", "yaw": "omega_z"}
 # Integer choices: Gondzio correctors per interior-point iteration. With 0 (plain Mehrotra) a
 # few QPs per drive hit the iteration cap (30, and still 100) on the corpus; 2 solved them.
 CHOICES = {"mpc.correctors": (0, (0, 1, 2))}
@@ -62,8 +78,23 @@ CHOICES = {"mpc.correctors": (0, (0, 1, 2))}
 SOLVER_FIXED = {"mpc.correctors": 2, "mpc.max_iterations": 50}
 
 
-def defaults():
-    return {**{k: v[0] for k, v in SPACE.items()}, **{k: v[0] for k, v in CHOICES.items()}}
+def shipped_defaults(mpcue):
+    """Today's values of the SPACE and CHOICES keys, from `mpcue config`."""
+    text = subprocess.run([mpcue, "config"], capture_output=True, text=True, check=True).stdout
+    values, section = {}, ""
+    for line in text.splitlines():
+        line = line.split("#")[0].strip()
+        if line.startswith("["):
+            section = line.strip("[]")
+        elif "=" in line:
+            k, v = (x.strip() for x in line.split("=", 1))
+            values[f"{section}.{k}"] = v
+    out = {}
+    for k in SPACE:
+        out[k] = float(values[k])
+    for k in CHOICES:
+        out[k] = int(values[k])
+    return out
 
 
 def drives(split):
@@ -100,13 +131,13 @@ def read_toml(path):
     return params
 
 
-def cut_window(name, start, length, work):
+def cut_window(corpus, name, start, length, work, tag=None):
     """The drive's rows with start <= t < start + length, time re-based to 0 (cached)."""
-    out = os.path.join(work, "windows", f"{name}_{start:g}_{length:g}.csv")
+    out = os.path.join(work, "windows", f"{name}_{tag or f'{start:g}_{length:g}'}.csv")
     if os.path.exists(out):
         return out
     os.makedirs(os.path.dirname(out), exist_ok=True)
-    with open(os.path.join(REPO, "data/corpus", f"{name}.csv")) as f, open(out + ".part", "w") as g:
+    with open(os.path.join(corpus, f"{name}.csv")) as f, open(out + ".part", "w") as g:
         g.write(f.readline())
         for line in f:
             t, rest = line.split(",", 1)
@@ -114,6 +145,20 @@ def cut_window(name, start, length, work):
                 g.write(f"{float(t) - start:.3f},{rest}")
     os.rename(out + ".part", out)
     return out
+
+
+def first_lap_end(mpcue, corpus, name, work):
+    """s: where the drive's first lap ends (the laps of `mpcue run --bound`, whose lap memory
+    finds them; cached)."""
+    out = os.path.join(work, "laps", name)
+    path = os.path.join(out, "metrics.json")
+    if not os.path.exists(path):
+        run([mpcue, "run", "--no-plots", "--input", os.path.join(corpus, f"{name}.csv"),
+             "--algorithm", "mpc", *COMMON, "--bound", "--quiet", "--out", out])
+    laps = json.load(open(path))["bound"].get("laps") or []
+    if not laps:
+        raise RuntimeError(f"{name}: no lap found (the drive needs positions)")
+    return laps[0]["end_s"]
 
 
 def run(cmd):
@@ -159,8 +204,17 @@ class Evaluator:
     def __init__(self, args):
         self.args, self.mpcue = args, os.path.abspath(args.mpcue)
         self.work = os.path.abspath(args.work)
-        self.logs = {n: cut_window(n, args.window_start, args.window_length, self.work)
-                     for n in drives("train")}
+        corpus = os.path.abspath(args.corpus_dir)
+        if args.first_laps:
+            with cf.ThreadPoolExecutor(args.jobs) as pool:
+                ends = dict(zip(drives("train"), pool.map(
+                    lambda n: first_lap_end(self.mpcue, corpus, n, self.work), drives("train"))))
+            # Up to and including the lap's last sample.
+            self.logs = {n: cut_window(corpus, n, 0.0, end + 1e-6, self.work, "first_lap")
+                         for n, end in ends.items()}
+        else:
+            self.logs = {n: cut_window(corpus, n, args.window_start, args.window_length, self.work)
+                         for n in drives("train")}
         with cf.ThreadPoolExecutor(args.jobs) as pool:
             self.bounds = dict(zip(self.logs, pool.map(
                 lambda n: cached_bound(self.mpcue, self.logs[n], self.work), self.logs)))
@@ -201,10 +255,61 @@ class Evaluator:
         return record
 
 
+def tune_per_subsystem(args, ev, start):
+    """One TPE study per subsystem, told its own channel's score, on one run per trial."""
+    import optuna
+    optuna.logging.set_verbosity(optuna.logging.WARNING)
+    chosen = {sub: SUBSYSTEM_CHANNEL[sub] for sub in args.subsystems.split(",")}
+    spaces = {sub: {k: v for k, v in SPACE.items() if k.startswith(f"mpc.guess.{sub}.")}
+              for sub in chosen}
+    studies = {sub: optuna.create_study(direction="maximize",
+                                        sampler=optuna.samplers.TPESampler(seed=args.seed + i))
+               for i, sub in enumerate(chosen)}
+    for sub, study in studies.items():
+        study.enqueue_trial({k: start[k] for k in spaces[sub]})
+    best = {sub: None for sub in chosen}
+    deadline = time.time() + args.time_limit
+    try:
+        while time.time() < deadline and ev.trial < args.trials:
+            asked = {sub: study.ask() for sub, study in studies.items()}
+            params = dict(start)
+            for sub, trial in asked.items():
+                params.update({k: trial.suggest_float(k, lo, hi, log=True)
+                               for k, (_, lo, hi) in spaces[sub].items()})
+            r = ev(params)
+            line = []
+            for sub, channel in chosen.items():
+                gaps = [d["gap"][channel] for d in r["per_drive"].values()
+                        if d["gap"][channel] is not None]
+                score = 0.5 * sum(gaps) / len(gaps) + 0.5 * min(gaps) - (
+                    1 + 0.1 * r["events"] if r["events"] else 0)
+                studies[sub].tell(asked[sub], score)
+                if best[sub] is None or score > best[sub][0]:
+                    best[sub] = (score, {k: params[k] for k in spaces[sub]})
+                line.append(f"{channel} {score:+.4f} (best {best[sub][0]:+.4f})")
+            print(f"trial {ev.trial:4d} {r['seconds']:5.1f}s " + " ".join(line)
+                  + f" events {r['events']}", flush=True)
+    except KeyboardInterrupt:
+        pass
+    merged = dict(start)
+    for sub in chosen:
+        merged.update(best[sub][1])
+    print("best:", json.dumps(merged), flush=True)
+    if args.out:
+        write_toml(merged, args.out)
+        print("written", args.out)
+
+
 def tune(args):
     ev = Evaluator(args)
-    print(f"training windows: {len(ev.logs)} drives, {args.window_start:g}-"
-          f"{args.window_start + args.window_length:g} s; results -> {args.results}", flush=True)
+    where = ("first laps" if args.first_laps else
+             f"{args.window_start:g}-{args.window_start + args.window_length:g} s")
+    print(f"training windows: {len(ev.logs)} drives, {where}; results -> {args.results}",
+          flush=True)
+    start = shipped_defaults(ev.mpcue)
+    if args.per_subsystem:
+        tune_per_subsystem(args, ev, start)
+        return
     best = [None]
     deadline = time.time() + args.time_limit
 
@@ -217,7 +322,6 @@ def tune(args):
               f"omega_z {pc['omega_z']:.3f}) events {r['events']}  best {best[0]['score']:+.4f}",
               flush=True)
 
-    start = defaults()
     fixed = SOLVER_FIXED if args.solver_fixed else {}
     try:
         import optuna
@@ -300,7 +404,8 @@ def validate(args):
     def one(job):
         label, cfg, n = job
         out = os.path.join(os.path.abspath(args.work), "validate", label.replace(" ", "_"), n)
-        m = run_one(mpcue, os.path.join(REPO, "data/corpus", f"{n}.csv"), cfg, out, exact=True,
+        m = run_one(mpcue, os.path.join(os.path.abspath(args.corpus_dir), f"{n}.csv"), cfg, out,
+                    exact=True,
                     algorithm=args.algorithm)
         return job, m
 
@@ -335,6 +440,8 @@ def main():
     p.add_argument("--mpcue", default=os.path.join(REPO, "build/mpcue"))
     p.add_argument("--work", default=os.path.join(REPO, "out/tune-mpc"))
     p.add_argument("--jobs", type=int, default=2, help="parallel mpcue processes (at most 2 here)")
+    p.add_argument("--corpus-dir", default=os.path.join(REPO, "data/corpus"),
+                   help="the corpus's logs (scripts/record-corpus.sh --out DIR)")
     sub = p.add_subparsers(dest="command", required=True)
     t = sub.add_parser("tune")
     t.add_argument("--time-limit", type=float, default=1800.0, help="s")
@@ -349,6 +456,13 @@ def main():
                    help="fix correctors = 2, max_iterations = 50 (implies --sampler local)")
     t.add_argument("--resume", nargs="*", default=[],
                    help="Optuna: seed the study with these earlier results files")
+    t.add_argument("--first-laps", action="store_true",
+                   help="each training drive's first lap instead of the window")
+    t.add_argument("--per-subsystem", action="store_true",
+                   help="one TPE study per subsystem, each on its own channel")
+    t.add_argument("--subsystems", default="longitudinal,lateral,yaw",
+                   help="--per-subsystem: which ones, comma-separated")
+    t.add_argument("--out", default=None, help="--per-subsystem: the best weights as TOML")
     t.add_argument("--results", default=None)
     b = sub.add_parser("best")
     b.add_argument("--results", default=None)

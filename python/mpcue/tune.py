@@ -58,6 +58,15 @@ DEFAULT_SPACE = {
         "mpc.lateral.angle": (0.01, 10.0, True),
         "mpc.yaw.angle": (0.1, 10.0, True),
         "mpc.yaw.rate": (0.01, 1.0, True),
+        # A guessed future (first laps, drives without a lap) is planned with these.
+        "mpc.guess.longitudinal.perceived_rate": (0.1, 100.0, True),
+        "mpc.guess.longitudinal.position": (0.1, 40.0, True),
+        "mpc.guess.longitudinal.velocity": (0.1, 100.0, True),
+        "mpc.guess.longitudinal.angle": (0.01, 10.0, True),
+        "mpc.guess.lateral.perceived_rate": (0.1, 100.0, True),
+        "mpc.guess.lateral.position": (0.1, 10.0, True),
+        "mpc.guess.lateral.velocity": (0.1, 100.0, True),
+        "mpc.guess.lateral.angle": (0.01, 10.0, True),
     },
 }
 # Keys the bound depends on: a tuning that changed them would compare with a stale bound.

@@ -410,12 +410,23 @@ std::vector<Binding> bindings(RunConfiguration& c) {
                "share of the memory in the predicted yaw rate, the rest the live guess (the "
                "memory replays the last lap's side-slip transients)",
                R{.min = 0.0, .max = 1.0, .unit = ""}});
+  // The weights for a known future, then those for a guessed one (MpcParameters::
+  // guess_longitudinal: every prediction but "oracle", and "track" where the memory has nothing).
   for (auto [name, w] :
        {std::pair{"mpc.longitudinal", &m.longitudinal}, std::pair{"mpc.lateral", &m.lateral},
-        std::pair{"mpc.vertical", &m.vertical}, std::pair{"mpc.yaw", &m.yaw}}) {
+        std::pair{"mpc.vertical", &m.vertical}, std::pair{"mpc.yaw", &m.yaw},
+        std::pair{"mpc.guess.longitudinal", &m.guess_longitudinal},
+        std::pair{"mpc.guess.lateral", &m.guess_lateral},
+        std::pair{"mpc.guess.vertical", &m.guess_vertical},
+        std::pair{"mpc.guess.yaw", &m.guess_yaw}}) {
     const std::string section = name;
+    const bool guess = section.starts_with("mpc.guess.");
     b.push_back({section, "perceived_force", &w->perceived_force,
-                 "weight on the perceived specific-force error, (m/s^2)^-2", kWeight});
+                 guess ? "weight on the perceived specific-force error, (m/s^2)^-2; this "
+                         "section's weights plan a guessed future (every prediction but "
+                         "\"oracle\"; \"track\" where the memory has nothing)"
+                       : "weight on the perceived specific-force error, (m/s^2)^-2",
+                 kWeight});
     b.push_back({section, "perceived_rate", &w->perceived_rate,
                  "weight on the perceived angular-rate error, (rad/s)^-2", kWeight});
     b.push_back(

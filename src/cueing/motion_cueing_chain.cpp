@@ -43,12 +43,14 @@ const ChainTick& MotionCueingChain::tick(const VehicleSample& sample) noexcept {
                             : Eigen::Vector2d::Constant(std::numeric_limits<double>::quiet_NaN());
     track_->observe(position, last_.reference);
     track_->predict(prediction_, live_);
-    algorithm_->preview(prediction_);
+    // Known where the memory outweighs the guess it blends with.
+    algorithm_->preview(prediction_,
+                        track_->confidence() >= 0.5 ? Foresight::kKnown : Foresight::kGuessed);
   } else if (linear_) {
-    algorithm_->preview(prediction_);
+    algorithm_->preview(prediction_, Foresight::kGuessed);
   } else if (!prediction_.empty()) {
     preprocessor_.predict(prediction_, algorithm_->prediction_transient_time());
-    algorithm_->preview(prediction_);
+    algorithm_->preview(prediction_, Foresight::kGuessed);
   }
   last_.desired = algorithm_->step(last_.reference);
   last_.command = limiter_.limit(last_.desired);

@@ -219,9 +219,23 @@ std::string weights_section(MpcSubsystemKind kind) {
 
 struct MpcCueing::Subsystem {
   MpcSubsystemModel model;
-  MpcWeights weights;
-  solver::LqProblemData data;
-  std::optional<solver::QpSolver> qp;
+  // The QP for a known future and, where its weights differ, the one for a guessed future
+  // (MpcParameters::guess_longitudinal ...); `guessed` says which one this tick plans with. Both
+  // read the same stage data (bounds, and linear terms written with the active weights).
+  MpcWeights weights, guess_weights;
+  solver::LqProblemData data, guess_data;
+  std::optional<solver::QpSolver> known_qp, guess_qp;
+  bool guessed = false;
+  solver::QpSolver& qp() noexcept { return guessed && guess_qp ? *guess_qp : *known_qp; }
+  [[nodiscard]] const solver::QpSolver& qp() const noexcept {
+    return guessed && guess_qp ? *guess_qp : *known_qp;
+  }
+  [[nodiscard]] const MpcWeights& active_weights() const noexcept {
+    return guessed && guess_qp ? guess_weights : weights;
+  }
+  [[nodiscard]] const solver::LqProblemData& active_data() const noexcept {
+    return guessed && guess_qp ? guess_data : data;
+  }
   solver::StageData stage;
   // State bounds to retry with when the QP's own cannot all hold (step()): the platform's
   // limits without the margin, then those limits widened to what the hardest braking from the
@@ -389,62 +403,76 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     for (int periods : distinct)
       per_length.push_back(
           periods == 1 ? m : make_mpc_subsystem(kind, vestibular, periods * sample_time));
-    sub.weights = kind == MpcSubsystemKind::kLongitudinalPitch ? p.longitudinal
-                  : kind == MpcSubsystemKind::kLateralRoll     ? p.lateral
-                  : kind == MpcSubsystemKind::kVertical        ? p.vertical
-                                                               : p.yaw;
-    const MpcWeights& w = sub.weights;
-    const std::string weights = "[mpc." + weights_section(kind) + "] weights";
-    for (double v : {w.perceived_force, w.perceived_rate, w.position, w.velocity, w.angle, w.rate,
-                     w.linear_input, w.angular_input})
-      if (!(v >= 0.0) || !std::isfinite(v))
-        throw std::invalid_argument(weights + " must be finite and >= 0");
+    const auto pick = [kind](const MpcWeights& longitudinal, const MpcWeights& lateral,
+                             const MpcWeights& vertical, const MpcWeights& yaw) {
+      return kind == MpcSubsystemKind::kLongitudinalPitch ? longitudinal
+             : kind == MpcSubsystemKind::kLateralRoll     ? lateral
+             : kind == MpcSubsystemKind::kVertical        ? vertical
+                                                          : yaw;
+    };
+    sub.weights = pick(p.longitudinal, p.lateral, p.vertical, p.yaw);
+    sub.guess_weights = pick(p.guess_longitudinal, p.guess_lateral, p.guess_vertical, p.guess_yaw);
     const int n = m.states();
     const int nu = m.inputs();
 
-    // Stage cost: tracking of the perceived signals, washout of the platform states, effort.
-    Eigen::MatrixXd Q = w.perceived_force * m.perceived_force.transpose() * m.perceived_force +
-                        w.perceived_rate * m.perceived_rate.transpose() * m.perceived_rate;
-    if (m.position >= 0) Q(m.position, m.position) += w.position;
-    if (m.velocity >= 0) Q(m.velocity, m.velocity) += w.velocity;
-    if (m.angle >= 0) Q(m.angle, m.angle) += w.angle;
-    if (m.rate >= 0) Q(m.rate, m.rate) += w.rate;
-    Eigen::MatrixXd R = Eigen::MatrixXd::Zero(nu, nu);
-    if (m.linear_input >= 0) R(m.linear_input, m.linear_input) = std::max(w.linear_input, 1e-9);
-    if (m.angular_input >= 0) R(m.angular_input, m.angular_input) = std::max(w.angular_input, 1e-9);
+    // The QP's data for one set of weights (`section` names them in errors): stage cost, the
+    // tracking of the perceived signals, the washout of the platform states and the effort; the
+    // terminal cost.
+    const auto lq_problem = [&](const MpcWeights& w, const std::string& section) {
+      for (double v : {w.perceived_force, w.perceived_rate, w.position, w.velocity, w.angle, w.rate,
+                       w.linear_input, w.angular_input})
+        if (!(v >= 0.0) || !std::isfinite(v))
+          throw std::invalid_argument(section + " must be finite and >= 0");
+      Eigen::MatrixXd Q = w.perceived_force * m.perceived_force.transpose() * m.perceived_force +
+                          w.perceived_rate * m.perceived_rate.transpose() * m.perceived_rate;
+      if (m.position >= 0) Q(m.position, m.position) += w.position;
+      if (m.velocity >= 0) Q(m.velocity, m.velocity) += w.velocity;
+      if (m.angle >= 0) Q(m.angle, m.angle) += w.angle;
+      if (m.rate >= 0) Q(m.rate, m.rate) += w.rate;
+      Eigen::MatrixXd R = Eigen::MatrixXd::Zero(nu, nu);
+      if (m.linear_input >= 0) R(m.linear_input, m.linear_input) = std::max(w.linear_input, 1e-9);
+      if (m.angular_input >= 0)
+        R(m.angular_input, m.angular_input) = std::max(w.angular_input, 1e-9);
 
-    sub.data.A = staged.Ad;
-    sub.data.B = staged.Bd;
-    sub.data.c = Eigen::VectorXd::Zero(n);
-    sub.data.Q = Q;
-    sub.data.S = Eigen::MatrixXd::Zero(n, nu);
-    sub.data.R = R;
-    if (uniform) {
-      sub.data.P = p.terminal_scale * solve_dare(staged.Ad, staged.Bd, Q, R);
-    } else {
-      for (std::size_t i = 0; i < distinct.size(); ++i) {
-        const double weight = weight_of(distinct[i]);
-        sub.data.stage_models.push_back({per_length[i].Ad, per_length[i].Bd, weight * Q,
-                                         Eigen::MatrixXd::Zero(n, nu), weight * R});
+      solver::LqProblemData data;
+      data.A = staged.Ad;
+      data.B = staged.Bd;
+      data.c = Eigen::VectorXd::Zero(n);
+      data.Q = Q;
+      data.S = Eigen::MatrixXd::Zero(n, nu);
+      data.R = R;
+      if (uniform) {
+        data.P = p.terminal_scale * solve_dare(staged.Ad, staged.Bd, Q, R);
+      } else {
+        for (std::size_t i = 0; i < distinct.size(); ++i) {
+          const double weight = weight_of(distinct[i]);
+          data.stage_models.push_back({per_length[i].Ad, per_length[i].Bd, weight * Q,
+                                       Eigen::MatrixXd::Zero(n, nu), weight * R});
+        }
+        for (int periods : lengths)
+          data.stage_model.push_back(static_cast<int>(
+              std::lower_bound(distinct.begin(), distinct.end(), periods) - distinct.begin()));
+        // The shared matrices (unused by the stages) as the first stage's; the terminal cost the
+        // infinite-horizon cost-to-go of stages like the last one.
+        const solver::LqStageModel first = data.at(0), last = data.at(N - 1);
+        data.A = first.A;
+        data.B = first.B;
+        data.Q = first.Q;
+        data.R = first.R;
+        data.P = p.terminal_scale * solve_dare(last.A, last.B, last.Q, last.R);
       }
-      for (int periods : lengths)
-        sub.data.stage_model.push_back(static_cast<int>(
-            std::lower_bound(distinct.begin(), distinct.end(), periods) - distinct.begin()));
-      // The shared matrices (unused by the stages) as the first stage's; the terminal cost the
-      // infinite-horizon cost-to-go of stages like the last one.
-      const solver::LqStageModel first = sub.data.at(0), last = sub.data.at(N - 1);
-      sub.data.A = first.A;
-      sub.data.B = first.B;
-      sub.data.Q = first.Q;
-      sub.data.R = first.R;
-      sub.data.P = p.terminal_scale * solve_dare(last.A, last.B, last.Q, last.R);
-    }
-    if (!sub.data.P.allFinite())
-      throw std::invalid_argument(weights +
-                                  " give no finite terminal cost (keep the weights "
-                                  "within 0..1e12, plausible <= 1e4)");
+      if (!data.P.allFinite())
+        throw std::invalid_argument(section +
+                                    " give no finite terminal cost (keep the weights "
+                                    "within 0..1e12, plausible <= 1e4)");
+      return data;
+    };
+    const std::string weights = "[mpc." + weights_section(kind) + "] weights";
+    const std::string guess_weights = "[mpc.guess." + weights_section(kind) + "] weights";
+    sub.data = lq_problem(sub.weights, weights);
+    const bool own_guess = sub.guess_weights != sub.weights;
+    if (own_guess) sub.guess_data = lq_problem(sub.guess_weights, guess_weights);
     const MpcSubsystemBounds bounds = mpc_subsystem_bounds(m, limits, p);
-    sub.data.idxbx = bounds.idxbx;
     MpcParameters unmargined = p;
     unmargined.limit_margin = 0.0;
     const MpcSubsystemBounds full = mpc_subsystem_bounds(m, limits, unmargined);
@@ -466,14 +494,19 @@ MpcCueing::MpcCueing(const MpcParameters& p, const PlatformLimits& limits, doubl
     };
     if (m.position >= 0) room(m.linear_axis, sub.bound_position = bound_of(m.position));
     if (m.angle >= 0) room(m.angular_axis, sub.bound_angle = bound_of(m.angle));
-    sub.data.Cg = Eigen::MatrixXd::Zero(0, n);
-    sub.data.Dg = Eigen::MatrixXd::Zero(0, nu);
-    try {
-      sub.qp.emplace(sub.data, N, settings);
-    } catch (const std::invalid_argument& e) {
-      // The solver's own words ("Riccati recursion broke down") do not say which setting.
-      throw std::invalid_argument(weights + " make the QP ill-posed (keep them within 0..1e12, " +
-                                  "plausible <= 1e4): " + e.what());
+    for (auto [data, qp, section] : {std::tuple{&sub.data, &sub.known_qp, &weights},
+                                     std::tuple{&sub.guess_data, &sub.guess_qp, &guess_weights}}) {
+      if (qp == &sub.guess_qp && !own_guess) break;
+      data->idxbx = bounds.idxbx;
+      data->Cg = Eigen::MatrixXd::Zero(0, n);
+      data->Dg = Eigen::MatrixXd::Zero(0, nu);
+      try {
+        qp->emplace(*data, N, settings);
+      } catch (const std::invalid_argument& e) {
+        // The solver's own words ("Riccati recursion broke down") do not say which setting.
+        throw std::invalid_argument(*section + " make the QP ill-posed (keep them within " +
+                                    "0..1e12, plausible <= 1e4): " + e.what());
+      }
     }
     sub.stage = solver::make_stage_data(sub.data, N);
     sub.solution = solver::make_solution(sub.data, N);
@@ -543,7 +576,9 @@ void MpcCueing::reset() noexcept {
     s.u.setZero();
     if (s.otolith) s.otolith->x.fill(0.0);
     if (s.canal) s.canal->x.fill(0.0);
-    s.qp->reset_warm_start();
+    s.known_qp->reset_warm_start();
+    if (s.guess_qp) s.guess_qp->reset_warm_start();
+    s.guessed = false;
     s.has_plan = false;
     s.solved_once = false;
     s.plan_offset = 0;
@@ -593,7 +628,23 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
   const int N = layout_.stages;
   PlatformCommand cmd;
   ++counters_.ticks;
-  for (Subsystem& s : subsystems_) s.restore_bounds();
+  // The future this tick plans on: known (the true future; the lap memory where it previews)
+  // or guessed, planned with the guess weights.
+  const ReferencePrediction prediction = parameters_.prediction;
+  const bool guessed =
+      prediction != ReferencePrediction::kOracle &&
+      (prediction == ReferencePrediction::kHold || prediction == ReferencePrediction::kDecay ||
+       foresight_ == Foresight::kGuessed);
+  if (guessed) ++counters_.guessed_ticks;
+  for (Subsystem& s : subsystems_) {
+    s.restore_bounds();
+    // The other QP's warm start is a plan of ticks ago: it starts cold.
+    if (s.guess_qp && s.guessed != guessed) {
+      s.guessed = guessed;
+      s.qp().reset_warm_start();
+      s.periods_since_shift = 0;
+    }
+  }
   if (legs_) {
     predict_leg_trajectories();
     linearise_legs(leg_pose_, leg_rate_);
@@ -634,8 +685,8 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
         rate += s.rate_reference[static_cast<std::size_t>(j)];
       }
       const double share = 1.0 / static_cast<double>(last - first + 1);
-      const double wf = stage_weight_[ku] * s.weights.perceived_force;
-      const double wr = stage_weight_[ku] * s.weights.perceived_rate;
+      const double wf = stage_weight_[ku] * s.active_weights().perceived_force;
+      const double wr = stage_weight_[ku] * s.active_weights().perceived_rate;
       q.setZero();
       if (m.has_force) q.noalias() -= (wf * force * share) * m.perceived_force.transpose();
       if (m.has_rate) q.noalias() -= (wr * rate * share) * m.perceived_rate.transpose();
@@ -646,11 +697,11 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     // (up to its own length), while the unshifted plan is one period off (measured at 3 s:
     // 2.6 against 3.4 iterations per QP on double-s, tick median 139 against 157 us).
     if (uniform_ && s.solved_once && ++s.periods_since_shift >= block) {
-      s.qp->shift_warm_start();
+      s.qp().shift_warm_start();
       s.periods_since_shift = 0;
     }
     s.x0 = s.x;
-    statuses[si] = s.qp->solve(s.x, s.stage, s.solution);
+    statuses[si] = s.qp().solve(s.x, s.stage, s.solution);
   }
   // On a hexapod a QP the boxes about the last plan make infeasible (the last plan, sampled at
   // the new stage ends, is one its blocking cannot follow, and an axis between two legs at
@@ -666,7 +717,7 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
     write_leg_bounds(*legs_, leg_room_, false);
     for (std::size_t si = 0; si < subsystems_.size(); ++si) {
       Subsystem& s = subsystems_[si];
-      statuses[si] = s.qp->solve(s.x, s.stage, s.solution);
+      statuses[si] = s.qp().solve(s.x, s.stage, s.solution);
     }
   }
 
@@ -699,13 +750,13 @@ PlatformCommand MpcCueing::step(const CueingReference& reference) noexcept {
       s.stage.ubx.swap(*upper);
       s.swapped_lower = lower;
       s.swapped_upper = upper;
-      status = s.qp->solve(s.x, s.stage, s.solution);
+      status = s.qp().solve(s.x, s.stage, s.solution);
       last_.relaxed[si] = status == solver::Status::kSolved;
     }
     if (last_.relaxed[si]) ++counters_.relaxed_solves;
     s.solved_once = true;
     last_.status[si] = status;
-    last_.iterations[si] = s.qp->info().iterations;
+    last_.iterations[si] = s.qp().info().iterations;
     if (status == solver::Status::kMaxIterations) ++counters_.iteration_limit_hits;
     if (status == solver::Status::kTimeLimit) ++counters_.time_limit_hits;
     last_.fallback[si] = status != solver::Status::kSolved;
@@ -900,12 +951,15 @@ void MpcCueing::track_actual(const PlatformCommand& command) noexcept {
 }
 
 void MpcCueing::set_warm_start(bool on) noexcept {
-  for (Subsystem& s : subsystems_) s.qp->settings().warm_start = on;
+  for (Subsystem& s : subsystems_) {
+    s.known_qp->settings().warm_start = on;
+    if (s.guess_qp) s.guess_qp->settings().warm_start = on;
+  }
 }
 
 MpcCueing::QpView MpcCueing::last_qp(MpcSubsystemKind kind) const noexcept {
   const Subsystem& s = subsystems_[static_cast<std::size_t>(kind)];
-  return {stages(), &s.model, &s.data, &s.x0, &s.stage, &s.solution, &s.qp->info()};
+  return {stages(), &s.model, &s.active_data(), &s.x0, &s.stage, &s.solution, &s.qp().info()};
 }
 
 }  // namespace mpcue

@@ -106,6 +106,7 @@ std::string metrics_json(const RunResult& run, const RunMetrics& m) {
         {"fallbacks", sr.counters.fallbacks},
         {"braking_fallbacks", sr.counters.braking_fallbacks},
         {"relaxed_solves", sr.counters.relaxed_solves},
+        {"guessed_ticks", sr.counters.guessed_ticks},
         {"iteration_limit_hits", sr.counters.iteration_limit_hits},
         {"time_limit_hits", sr.counters.time_limit_hits},
         {"qps", sr.qp_iterations.size()},

@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iomanip>
 #include <map>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -15,6 +16,7 @@
 #include <vector>
 
 #include "mpcue/config/platform_file.hpp"
+#include "mpcue/cueing/mpc_cueing.hpp"
 #include "mpcue/platform/presets.hpp"
 
 #include "cli_runner.hpp"
@@ -105,18 +107,37 @@ INSTANTIATE_TEST_SUITE_P(Presets, HexapodRun, ::testing::Values("generic-hexapod
 fs::path mpc_double_s(const std::string& platform, const std::string& workspace,
                       const std::string& input = "--scenario double-s",
                       const std::string& live_guess = "linear",
-                      const std::string& prediction = "track") {
-  const fs::path dir = fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace +
-                                 "_" + live_guess + "_" + prediction);
+                      const std::string& prediction = "track", const std::string& more = "") {
+  const fs::path dir =
+      fresh_dir("mpc_" + fs::path(platform).stem().string() + "_" + workspace + "_" + live_guess +
+                "_" + prediction + (more.empty() ? "" : "_more"));
   fs::create_directories(dir);
   const fs::path config = dir / "workspace.toml";
   std::ofstream(config) << "[mpc]\nworkspace = \"" << workspace << "\"\nlive_guess = \""
-                        << live_guess << "\"\nprediction = \"" << prediction << "\"\n";
+                        << live_guess << "\"\nprediction = \"" << prediction << "\"\n"
+                        << more;
   const Outcome o =
       run("run --no-plots " + input + " --algorithm mpc --preprocess side-slip --platform " +
           platform + " --quiet --config " + config.string() + " --out " + (dir / "out").string());
   EXPECT_EQ(o.exit_code, 0) << o.output;
   return o.exit_code == 0 ? dir / "out" : fs::path();
+}
+
+// The weights for a known future as the guess weights too ([mpc.guess.*]): the MPC issue 14's
+// figures were measured with, before it had guess weights of its own.
+std::string known_weights_on_a_guess() {
+  const mpcue::MpcParameters p;
+  std::ostringstream out;
+  out << std::setprecision(17);
+  for (const auto& [name, w] :
+       {std::pair{"longitudinal", &p.longitudinal}, std::pair{"lateral", &p.lateral}}) {
+    out << "[mpc.guess." << name << "]\nperceived_force = " << w->perceived_force
+        << "\nperceived_rate = " << w->perceived_rate << "\nposition = " << w->position
+        << "\nvelocity = " << w->velocity << "\nangle = " << w->angle << "\nrate = " << w->rate
+        << "\nlinear_input = " << w->linear_input << "\nangular_input = " << w->angular_input
+        << "\n";
+  }
+  return out.str();
 }
 
 // The MPC on dim-hexapod in the Cartesian box, run once for the tests that read it.
@@ -150,11 +171,15 @@ TEST(HexapodCli, MpcDrivenIntoTheStrokesStaysInsideThem) {
 class MpcLegs : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(MpcLegs, OnDoubleSTheEnvelopeRarelyActsAndTheForcesTrackBetter) {
-  // With the decay guess, as issue 14's figures were measured: this compares the workspaces.
-  // With the default linear guess the box MPC's f_y on generic-hexapod improves to 1.44 m/s^2
-  // and passes the legs' 1.50 (docs/mpc.md, "The linear guess").
-  const fs::path legs = mpc_double_s(GetParam(), "legs", "--scenario double-s", "decay");
-  const fs::path box = mpc_double_s(GetParam(), "box", "--scenario double-s", "decay");
+  // With the decay guess and one set of weights, as issue 14's figures were measured: this
+  // compares the workspaces. With the default linear guess the box MPC's f_y on generic-hexapod
+  // improves to 1.44 m/s^2 and passes the legs' 1.50 (docs/mpc.md, "The linear guess"); with
+  // the guess weights, which wash the platform's velocity out harder, the box MPC needs the
+  // envelope less and tracks f_y at 1.45 against the legs' 1.47.
+  const fs::path legs = mpc_double_s(GetParam(), "legs", "--scenario double-s", "decay", "track",
+                                     known_weights_on_a_guess());
+  const fs::path box = mpc_double_s(GetParam(), "box", "--scenario double-s", "decay", "track",
+                                    known_weights_on_a_guess());
   ASSERT_FALSE(legs.empty());
   ASSERT_FALSE(box.empty());
   const auto cols = read_csv(legs / "trajectory.csv");

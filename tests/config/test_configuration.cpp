@@ -43,6 +43,7 @@ TEST(Configuration, TomlRoundTripsEveryParameter) {
   c.mpc.horizon_time = 0.77;
   c.mpc.prediction = ReferencePrediction::kOracle;
   c.mpc.lateral.perceived_force = 3.25;
+  c.mpc.guess_lateral.velocity = 7.5;
   const std::string text = to_toml(c);
   const RunConfiguration back = parse_configuration(text, "roundtrip.toml");
   EXPECT_EQ(to_toml(back), text);
@@ -53,6 +54,8 @@ TEST(Configuration, TomlRoundTripsEveryParameter) {
   EXPECT_EQ(back.mpc.horizon_time, 0.77);
   EXPECT_EQ(back.mpc.prediction, ReferencePrediction::kOracle);
   EXPECT_EQ(back.mpc.lateral.perceived_force, 3.25);
+  EXPECT_EQ(back.mpc.guess_lateral.velocity, 7.5);
+  EXPECT_EQ(back.mpc.lateral.velocity, MpcParameters{}.lateral.velocity);
 }
 
 TEST(Configuration, ShippedDefaultFileEqualsTheBuiltInDefaults) {
@@ -93,6 +96,8 @@ TEST(Configuration, ErrorsNameTheFileAndTheKey) {
   expect_error("[mpc]\nmax_iterations = 1.5\n", "[mpc] max_iterations");
   expect_error("[mpc]\nprediction = \"crystal-ball\"\n", "[mpc] prediction");
   expect_error("[mpc]\nhorizon = 100\n", "horizon_time");
+  expect_error("[mpc.guess.lateral]\nvelocity = -1.0\n", "[mpc.guess.lateral] velocity");
+  expect_error("[mpc.guess.lateral]\nvelcity = 1.0\n", "mpc.guess.lateral.velcity");
 }
 
 TEST(Configuration, BlockTimesAreAListOfStageLengths) {

@@ -8,6 +8,7 @@
 #include <bit>
 #include <cmath>
 #include <cstdint>
+#include <memory>
 #include <numbers>
 #include <random>
 #include <span>
@@ -173,6 +174,35 @@ TEST(MotionCueingChain, TrackPreviewPredictsTheReferenceFromTheSecondLap) {
   decay_error = std::sqrt(decay_error / count);
   EXPECT_GT(decay_error, 0.1);                // the guess is poor at a curve's entry and exit
   EXPECT_LT(track_error, 0.1 * decay_error);  // the memory is not
+}
+
+TEST(MotionCueingChain, TheFirstLapIsPlannedAsAGuessAndTheRememberedLapsAsKnown) {
+  // Until the memory previews (it closes the first lap when the vehicle passes its start again,
+  // and its share then grows over blend_time) the MPC plans on the live guess, with the guess
+  // weights; from then on with its own. Three laps of the oval, with positions and without.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  const double lap_time = test_support::kOvalLapLength / test_support::kOvalSpeed;
+  const int ticks = static_cast<int>(3.0 * lap_time / kDt);
+  for (const bool positions : {true, false}) {
+    SCOPED_TRACE(positions ? "with positions" : "without");
+    MpcParameters m;
+    auto mpc = std::make_unique<MpcCueing>(m, limits, kDt);
+    const MpcCueing& planner = *mpc;
+    MotionCueingChain chain(InputLimits{}, PreprocessingParameters::side_slip(), std::move(mpc),
+                            limits, kDt);
+    for (int n = 0; n < ticks; ++n)
+      expect_safe(limits,
+                  chain.tick(test_support::oval_circuit_sample(30.0 * kDt * n, n * kDt, positions)),
+                  n);
+    const double guessed = static_cast<double>(planner.counters().guessed_ticks) * kDt;
+    if (positions) {
+      // The first lap and at most 1 s more (the blend to the memory is half done in 0.25 s).
+      EXPECT_GE(guessed, lap_time - 1.0);
+      EXPECT_LE(guessed, lap_time + 1.0);
+    } else {
+      EXPECT_EQ(planner.counters().guessed_ticks, static_cast<std::uint64_t>(ticks));
+    }
+  }
 }
 
 TEST(MotionCueingChain, TrackPreviewWithoutPositionsIsTheLiveGuess) {

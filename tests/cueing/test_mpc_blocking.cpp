@@ -254,7 +254,7 @@ void expect_inside_limits(const std::string& name, const std::vector<VehicleSamp
     std::vector<CueingReference> refs;
     for (const VehicleSample& s : drive) refs.push_back(pre.step(s));
     for (std::size_t k = 0; k < refs.size(); ++k) {
-      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1));
+      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1), Foresight::kKnown);
       const PlatformCommand cmd = mpc.step(refs[k]);
       for (int i = 0; i < kAxes; ++i)
         ASSERT_TRUE(std::isfinite(cmd.axes[i].position) && std::isfinite(cmd.axes[i].velocity) &&

@@ -132,7 +132,8 @@ void expect_bounded(const std::string& name, const std::vector<VehicleSample>& d
     MpcCueing mpc(p, limits, kDt);
     std::vector<Eigen::VectorXd> inputs;
     for (std::size_t k = 0; k < ref.references.size(); ++k) {
-      mpc.preview(std::span<const CueingReference>(ref.references).subspan(k + 1));
+      mpc.preview(std::span<const CueingReference>(ref.references).subspan(k + 1),
+                  Foresight::kKnown);
       const PlatformCommand cmd = mpc.step(ref.references[k]);
       Eigen::VectorXd u(2);
       u << cmd[Axis::kSway].acceleration, cmd[Axis::kRoll].acceleration;

@@ -6,10 +6,13 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <memory>
 #include <random>
 #include <span>
+#include <stdexcept>
+#include <string>
 #include <vector>
 
 #include "mpcue/cueing/motion_cueing_chain.hpp"
@@ -199,8 +202,10 @@ TEST(MpcCueing, WithTheDefaultHorizonRandomAndSpikyReferencesStayNearTheLimits) 
     EXPECT_LT(worst_linear, 5e-3) << preset;
     EXPECT_LT(worst_angular, 1e-3) << preset;
     // A few QPs of the 12000 end in the solver's numerical error on the 1e6 m/s^2 spikes (the
-    // chain's input validation never lets those through): on the shifted plan, counted.
-    EXPECT_LE(mpc.counters().fallbacks, 12u) << preset;
+    // chain's input validation never lets those through): on the shifted plan, counted. This
+    // bare MPC's future is a guess (the held reference), planned with the guess weights: 13-14
+    // such QPs per preset, where the weights for a known future had 7-9.
+    EXPECT_LE(mpc.counters().fallbacks, 16u) << preset;
   }
 }
 
@@ -427,10 +432,13 @@ TEST(MpcCueing, AnOracleWithoutForesightIsTheDecayGuessAndWithTheHorizonTheOracl
     MpcParameters p;
     p.prediction = prediction;
     p.oracle_foresight = foresight;
+    // One set of weights: `decay` plans a guess, with the guess weights.
+    p.guess_longitudinal = p.longitudinal;
+    p.guess_lateral = p.lateral;
     MpcCueing mpc(p, limits, kDt);
     std::vector<PlatformCommand> out;
     for (std::size_t k = 0; k + 1 < refs.size(); ++k) {
-      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1));
+      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1), Foresight::kKnown);
       out.push_back(mpc.step(refs[k]));
     }
     return out;
@@ -454,6 +462,68 @@ TEST(MpcCueing, AnOracleWithoutForesightIsTheDecayGuessAndWithTheHorizonTheOracl
   MpcParameters p;
   p.oracle_foresight = -0.1;
   EXPECT_THROW(MpcCueing(p, limits, kDt), std::invalid_argument);
+}
+
+TEST(MpcCueing, AGuessedFutureIsPlannedWithTheGuessWeights) {
+  // The same future, told known and told guessed: guessed, the MPC must plan exactly as an MPC
+  // whose own weights are the guess weights plans it known, and known as it did before. Both
+  // tilt subsystems get guess weights of their own; a lateral pulse and a braking one.
+  const PlatformLimits limits = platform_preset("generic-mid");
+  std::vector<CueingReference> refs(700);
+  for (std::size_t k = 0; k < refs.size(); ++k) {
+    refs[k].t = static_cast<double>(k) * kDt;
+    refs[k].specific_force = {k > 300 && k < 450 ? -4.0 : 0.0, k > 200 && k < 400 ? 2.0 : 0.0, 0.0};
+  }
+  MpcParameters mine;  // the track prediction, the default: its future comes in by preview()
+  mine.guess_longitudinal.position = 10.0;
+  mine.guess_longitudinal.velocity = 20.0;
+  mine.guess_lateral.velocity = 10.0;
+  mine.guess_lateral.perceived_rate = 5.0;
+  MpcParameters theirs = mine;  // the guess weights as its own
+  theirs.longitudinal = mine.guess_longitudinal;
+  theirs.lateral = mine.guess_lateral;
+  const auto run = [&](const MpcParameters& p, Foresight foresight, std::uint64_t* guessed) {
+    MpcCueing mpc(p, limits, kDt);
+    std::vector<PlatformCommand> out;
+    for (std::size_t k = 0; k + 1 < refs.size(); ++k) {
+      mpc.preview(std::span<const CueingReference>(refs).subspan(k + 1), foresight);
+      out.push_back(mpc.step(refs[k]));
+    }
+    *guessed = mpc.counters().guessed_ticks;
+    return out;
+  };
+  const auto largest_difference = [](const std::vector<PlatformCommand>& a,
+                                     const std::vector<PlatformCommand>& b) {
+    double d = 0.0;
+    for (std::size_t k = 0; k < a.size(); ++k)
+      for (int i = 0; i < kAxes; ++i)
+        d = std::max(d, std::abs(a[k].axes[i].position - b[k].axes[i].position));
+    return d;
+  };
+  std::uint64_t guessed_ticks = 0, known_ticks = 0, theirs_ticks = 0;
+  const auto guessed = run(mine, Foresight::kGuessed, &guessed_ticks);
+  const auto known = run(mine, Foresight::kKnown, &known_ticks);
+  const auto with_their_weights = run(theirs, Foresight::kKnown, &theirs_ticks);
+  EXPECT_EQ(largest_difference(guessed, with_their_weights), 0.0);
+  EXPECT_GT(largest_difference(guessed, known), 0.01);  // m or rad: the weights matter here
+  EXPECT_EQ(guessed_ticks, refs.size() - 1);
+  EXPECT_EQ(known_ticks, 0u);
+  EXPECT_EQ(theirs_ticks, 0u);
+  // The oracle's future is known, however the preview is told.
+  MpcParameters oracle = mine;
+  oracle.prediction = ReferencePrediction::kOracle;
+  std::uint64_t oracle_ticks = 0;
+  EXPECT_EQ(largest_difference(run(oracle, Foresight::kGuessed, &oracle_ticks), known), 0.0);
+  EXPECT_EQ(oracle_ticks, 0u);
+  // A guess weight out of range is refused, naming its section.
+  MpcParameters bad = mine;
+  bad.guess_lateral.position = -1.0;
+  try {
+    MpcCueing rejected(bad, limits, kDt);
+    ADD_FAILURE() << "a negative guess weight was accepted";
+  } catch (const std::invalid_argument& e) {
+    EXPECT_NE(std::string(e.what()).find("[mpc.guess.lateral]"), std::string::npos) << e.what();
+  }
 }
 
 TEST(MpcCueing, RejectsInvalidParameters) {

@@ -45,16 +45,16 @@ def test_the_cluster_has_two_workers(cluster):
 def test_rows_equal_the_clis_metrics_for_the_same_runs(cluster, tmp_path):
     out = tmp_path / "sweep"
     rc = sweep.main(["--scheduler", cluster.address, "--mpcue", MPCUE, "--quiet",
-                     "--grid", "mpc.lateral.position=0.5,4", "--drives", "scenario:double-s,scenario:lane-change",
+                     "--grid", "mpc.guess.lateral.position=0.5,4", "--drives", "scenario:double-s,scenario:lane-change",
                      "--algorithm", "mpc", "--out", str(out)])
     assert rc == 0
     rows = read_rows(out / "results.csv")
     assert len(rows) == 4
-    assert {(r["drive"], float(r["config.mpc.lateral.position"])) for r in rows} == {
+    assert {(r["drive"], float(r["config.mpc.guess.lateral.position"])) for r in rows} == {
         (d, p) for d in ("double-s", "lane-change") for p in (0.5, 4.0)}
     for r in rows:
         assert r["error"] == ""
-        m = cli_metrics(str(tmp_path), r["drive"], "mpc", {"mpc.lateral.position": float(r["config.mpc.lateral.position"])})
+        m = cli_metrics(str(tmp_path), r["drive"], "mpc", {"mpc.guess.lateral.position": float(r["config.mpc.guess.lateral.position"])})
         for ch in ("f_x", "f_y", "omega_z"):
             for key in ("reference_rmse", "rmse", "false_cue_share"):
                 # CSV holds repr() of the float: exact.
@@ -65,7 +65,7 @@ def test_rows_equal_the_clis_metrics_for_the_same_runs(cluster, tmp_path):
         assert int(r["limit_violations"]) == m["limit_violations"]
         assert float(r["run_time_s"]) > 0
     # The two positions differ in what the platform does (the sweep did pass the key on).
-    by = {(r["drive"], float(r["config.mpc.lateral.position"])): r for r in rows}
+    by = {(r["drive"], float(r["config.mpc.guess.lateral.position"])): r for r in rows}
     assert by[("double-s", 0.5)]["channels.f_y.reference_rmse"] != by[("double-s", 4.0)]["channels.f_y.reference_rmse"]
     with open(out / "summary.json") as f:
         s = json.load(f)

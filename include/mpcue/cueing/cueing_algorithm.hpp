@@ -4,6 +4,7 @@
 #include <Eigen/Core>
 #include <cmath>
 #include <cstddef>
+#include <cstdint>
 #include <span>
 #include <string_view>
 
@@ -32,6 +33,11 @@ struct CueingReference {
   return v;
 }
 
+/// What a preview of the reference's future is: what will happen (the true future, offline; the
+/// lap memory where it previews) or a live guess of it (the linear guess, decay, the vehicle's
+/// prediction). The MPC plans a guessed future with its own weights ([mpc.guess.*]).
+enum class Foresight : std::uint8_t { kKnown, kGuessed };
+
 class SolverDiagnostics;      // solver_diagnostics.hpp
 struct TrackPreviewSettings;  // track_preview.hpp
 
@@ -43,9 +49,11 @@ class CueingAlgorithm {
   /// Back to neutral with all internal states cleared.
   virtual void reset() noexcept = 0;
   [[nodiscard]] virtual std::string_view name() const noexcept = 0;
-  /// Offline only: the pre-processed references of the ticks after this one (for an "oracle"
-  /// prediction). Algorithms that do not predict ignore it. The span must outlive the next step.
-  virtual void preview(std::span<const CueingReference> /*future*/) noexcept {}
+  /// The pre-processed references of the ticks after this one: offline the true future (for an
+  /// "oracle" prediction), live the chain's prediction, and which of the two it is. Algorithms
+  /// that do not predict ignore it. The span must outlive the next step.
+  virtual void preview(std::span<const CueingReference> /*future*/,
+                       Foresight /*foresight*/) noexcept {}
   /// The command actually sent this tick (after the final limiter), so that an algorithm with
   /// internal platform states can follow what the platform really does.
   virtual void track_actual(const PlatformCommand& /*command*/) noexcept {}

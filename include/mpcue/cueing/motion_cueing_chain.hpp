@@ -40,7 +40,9 @@ class MotionCueingChain {
   /// is finite and inside the platform limits for any input.
   const ChainTick& tick(const VehicleSample& sample) noexcept;
   /// Offline only: the pre-processed references after the next tick, for oracle prediction.
-  void preview(std::span<const CueingReference> future) noexcept { algorithm_->preview(future); }
+  void preview(std::span<const CueingReference> future) noexcept {
+    algorithm_->preview(future, Foresight::kKnown);
+  }
   /// Back to neutral at rest, every stage cleared (a new drive).
   void reset() noexcept;
   /// The same but for the lap memory, which describes the track, not the platform: `serve`

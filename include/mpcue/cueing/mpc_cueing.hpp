@@ -58,6 +58,7 @@ struct MpcWeights {
   double rate = 0.1;
   double linear_input = 1e-3;   ///< linear acceleration^2
   double angular_input = 1e-2;  ///< angular acceleration^2
+  friend bool operator==(const MpcWeights&, const MpcWeights&) = default;
 };
 
 struct MpcParameters {
@@ -123,6 +124,31 @@ struct MpcParameters {
                  .rate = 0.1,
                  .linear_input = 0.0,
                  .angular_input = 1e-3};
+  /// The weights while the plan rests on a guess of the future (Foresight::kGuessed): every
+  /// prediction but kOracle, and kTrack where the memory does not preview (a first lap, a
+  /// departure, inputs without a position). A guess is often wrong, so these keep more of the
+  /// workspace in reserve (washout) than the weights for a known future above. Chosen on the
+  /// corpus's training drives' first laps (docs/mpc.md, "Weights for a guessed future"). A
+  /// subsystem whose guess weights equal its weights solves one QP; different ones cost a second
+  /// QP's set-up and memory, not time per tick.
+  MpcWeights guess_longitudinal{.perceived_force = 1.0,
+                                .perceived_rate = 10.0,
+                                .position = 0.5,
+                                .velocity = 20.0,
+                                .angle = 0.2,
+                                .rate = 0.06,
+                                .linear_input = 5e-5,
+                                .angular_input = 0.2};
+  MpcWeights guess_lateral{.perceived_force = 1.0,
+                           .perceived_rate = 4.5,
+                           .position = 1.0,
+                           .velocity = 14.0,
+                           .angle = 0.3,
+                           .rate = 1.7,
+                           .linear_input = 2e-4,
+                           .angular_input = 1.2e-3};
+  MpcWeights guess_vertical = vertical;
+  MpcWeights guess_yaw = yaw;
   /// Terminal cost: this times the infinite-horizon cost-to-go of the stage cost (DARE).
   double terminal_scale = 1.0;
   /// Roll and pitch rates are kept below this (tilt-rate perception threshold, 3 deg/s).
@@ -207,7 +233,10 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   MpcCueing& operator=(const MpcCueing&) = delete;
   PlatformCommand step(const CueingReference& reference) noexcept override;
   void reset() noexcept override;
-  void preview(std::span<const CueingReference> future) noexcept override { preview_ = future; }
+  void preview(std::span<const CueingReference> future, Foresight foresight) noexcept override {
+    preview_ = future;
+    foresight_ = foresight;
+  }
   void track_actual(const PlatformCommand& command) noexcept override;
   [[nodiscard]] std::string_view name() const noexcept override { return "mpc"; }
   [[nodiscard]] std::size_t prediction_length() const noexcept override {
@@ -298,6 +327,7 @@ class MpcCueing final : public CueingAlgorithm, public SolverDiagnostics {
   std::vector<int> leg_from_stage_;
   std::vector<double> leg_from_time_;
   std::span<const CueingReference> preview_;
+  Foresight foresight_ = Foresight::kGuessed;  // of preview_
   MpcTickStatistics last_;
   MpcCounters counters_;
 };

@@ -31,6 +31,9 @@ struct MpcCounters {
   /// Ticks whose QPs the leg boxes about the last plan made infeasible, solved again about the
   /// last plan re-blocked onto the new stages (MpcCueing on a hexapod; docs/mpc.md).
   std::uint64_t leg_relinearisations = 0;
+  /// Ticks planned on a guess of the future, with the guess weights (MpcParameters::
+  /// guess_longitudinal ...).
+  std::uint64_t guessed_ticks = 0;
   std::uint64_t iteration_limit_hits = 0;  ///< QPs that stopped at the iteration cap
   std::uint64_t time_limit_hits = 0;
   /// Leg constraints (MpcCueing on a hexapod): the linearised leg lengths of each solved plan's
