@@ -88,6 +88,16 @@ TEST(MpcModel, PredictsWhatTheEvaluationChainPerceives) {
   }
 }
 
+// The largest difference of any axis's position between two runs' commands, m or rad.
+double largest_difference(const std::vector<PlatformCommand>& a,
+                          const std::vector<PlatformCommand>& b) {
+  double d = 0.0;
+  for (std::size_t k = 0; k < a.size(); ++k)
+    for (int i = 0; i < kAxes; ++i)
+      d = std::max(d, std::abs(a[k].axes[i].position - b[k].axes[i].position));
+  return d;
+}
+
 PlatformCommand run_constant(MpcCueing& mpc, const CueingReference& ref, int ticks) {
   PlatformCommand cmd;
   for (int k = 0; k < ticks; ++k) cmd = mpc.step(ref);
@@ -443,14 +453,6 @@ TEST(MpcCueing, AnOracleWithoutForesightIsTheDecayGuessAndWithTheHorizonTheOracl
     }
     return out;
   };
-  const auto largest_difference = [](const std::vector<PlatformCommand>& a,
-                                     const std::vector<PlatformCommand>& b) {
-    double d = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k)
-      for (int i = 0; i < kAxes; ++i)
-        d = std::max(d, std::abs(a[k].axes[i].position - b[k].axes[i].position));
-    return d;
-  };
   const auto decay = run(ReferencePrediction::kDecay, 100.0);
   const auto oracle = run(ReferencePrediction::kOracle, 100.0);
   EXPECT_EQ(largest_difference(run(ReferencePrediction::kOracle, 0.0), decay), 0.0);
@@ -491,14 +493,6 @@ TEST(MpcCueing, AGuessedFutureIsPlannedWithTheGuessWeights) {
     }
     *guessed = mpc.counters().guessed_ticks;
     return out;
-  };
-  const auto largest_difference = [](const std::vector<PlatformCommand>& a,
-                                     const std::vector<PlatformCommand>& b) {
-    double d = 0.0;
-    for (std::size_t k = 0; k < a.size(); ++k)
-      for (int i = 0; i < kAxes; ++i)
-        d = std::max(d, std::abs(a[k].axes[i].position - b[k].axes[i].position));
-    return d;
   };
   std::uint64_t guessed_ticks = 0, known_ticks = 0, theirs_ticks = 0;
   const auto guessed = run(mine, Foresight::kGuessed, &guessed_ticks);
