@@ -81,20 +81,8 @@ SOLVER_FIXED = {"mpc.correctors": 2, "mpc.max_iterations": 50}
 def shipped_defaults(mpcue):
     """Today's values of the SPACE and CHOICES keys, from `mpcue config`."""
     text = subprocess.run([mpcue, "config"], capture_output=True, text=True, check=True).stdout
-    values, section = {}, ""
-    for line in text.splitlines():
-        line = line.split("#")[0].strip()
-        if line.startswith("["):
-            section = line.strip("[]")
-        elif "=" in line:
-            k, v = (x.strip() for x in line.split("=", 1))
-            values[f"{section}.{k}"] = v
-    out = {}
-    for k in SPACE:
-        out[k] = float(values[k])
-    for k in CHOICES:
-        out[k] = int(values[k])
-    return out
+    values = parse_toml(text.splitlines())
+    return {**{k: values[k] for k in SPACE}, **{k: int(values[k]) for k in CHOICES}}
 
 
 def drives(split):
@@ -117,8 +105,14 @@ def write_toml(params, path):
 
 def read_toml(path):
     """The flat `section.key = number` pairs of a simple TOML file (what write_toml writes)."""
+    with open(path) as f:
+        return parse_toml(f)
+
+
+def parse_toml(lines):
+    """The flat `section.key = value` pairs of simple TOML lines (numbers as floats)."""
     params, section = {}, ""
-    for line in open(path):
+    for line in lines:
         line = line.split("#")[0].strip()
         if line.startswith("["):
             section = line.strip("[]")

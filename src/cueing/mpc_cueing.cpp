@@ -220,21 +220,22 @@ std::string weights_section(MpcSubsystemKind kind) {
 struct MpcCueing::Subsystem {
   MpcSubsystemModel model;
   // The QP for a known future and, where its weights differ, the one for a guessed future
-  // (MpcParameters::guess_longitudinal ...); `guessed` says which one this tick plans with. Both
-  // read the same stage data (bounds, and linear terms written with the active weights).
+  // (MpcParameters::guess_longitudinal ...); `guessed` says which one this tick plans with (set
+  // only where guess_qp exists). Both read the same stage data (bounds, and linear terms
+  // written with the active weights).
   MpcWeights weights, guess_weights;
   solver::LqProblemData data, guess_data;
   std::optional<solver::QpSolver> known_qp, guess_qp;
   bool guessed = false;
-  solver::QpSolver& qp() noexcept { return guessed && guess_qp ? *guess_qp : *known_qp; }
+  solver::QpSolver& qp() noexcept { return guessed ? *guess_qp : *known_qp; }
   [[nodiscard]] const solver::QpSolver& qp() const noexcept {
-    return guessed && guess_qp ? *guess_qp : *known_qp;
+    return guessed ? *guess_qp : *known_qp;
   }
   [[nodiscard]] const MpcWeights& active_weights() const noexcept {
-    return guessed && guess_qp ? guess_weights : weights;
+    return guessed ? guess_weights : weights;
   }
   [[nodiscard]] const solver::LqProblemData& active_data() const noexcept {
-    return guessed && guess_qp ? guess_data : data;
+    return guessed ? guess_data : data;
   }
   solver::StageData stage;
   // State bounds to retry with when the QP's own cannot all hold (step()): the platform's
